@@ -1,0 +1,90 @@
+//! The continuous extension of an accepted Dormand–Prince step.
+//!
+//! Hairer–Nørsett–Wanner, *Solving ODEs I*, II.6: the 5th-degree polynomial
+//! `y(t0 + θh) = r1 + θ (r2 + (1-θ) (r3 + θ (r4 + (1-θ) r5)))`, an order-4 interpolant that
+//! matches the step's endpoints and their derivatives. It costs no extra right-hand-side
+//! evaluation: `r1..r5` are combinations of the seven stages the step computed anyway.
+
+/// The interpolant of one accepted step on `[t0, t0 + h]`.
+#[derive(Debug, Clone, Default)]
+pub struct DenseOutput {
+    t0: f64,
+    h: f64,
+    dim: usize,
+    /// `r1..r5`, each `dim` long, stored back to back.
+    coef: Vec<f64>,
+}
+
+impl DenseOutput {
+    /// An empty interpolant for `dim` components (filled by the stepper).
+    pub fn new(dim: usize) -> Self {
+        Self {
+            t0: 0.0,
+            h: 0.0,
+            dim,
+            coef: vec![0.0; 5 * dim],
+        }
+    }
+
+    /// Start of the step (s).
+    pub fn t0(&self) -> f64 {
+        self.t0
+    }
+
+    /// End of the step (s).
+    pub fn t1(&self) -> f64 {
+        self.t0 + self.h
+    }
+
+    /// Length of the step (s).
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// Number of state components.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Sets the step span and hands out the coefficient storage to fill.
+    pub(crate) fn reset(&mut self, t0: f64, h: f64) -> &mut [f64] {
+        self.t0 = t0;
+        self.h = h;
+        &mut self.coef
+    }
+
+    /// The interpolated state at time `t` (s), written into `out`. `t` should lie within the
+    /// step; outside it the polynomial extrapolates.
+    #[inline]
+    pub fn eval(&self, t: f64, out: &mut [f64]) {
+        let theta = if self.h == 0.0 {
+            0.0
+        } else {
+            (t - self.t0) / self.h
+        };
+        let theta1 = 1.0 - theta;
+        let n = self.dim;
+        let (r1, rest) = self.coef.split_at(n);
+        let (r2, rest) = rest.split_at(n);
+        let (r3, rest) = rest.split_at(n);
+        let (r4, r5) = rest.split_at(n);
+        for i in 0..n {
+            out[i] = r1[i] + theta * (r2[i] + theta1 * (r3[i] + theta * (r4[i] + theta1 * r5[i])));
+        }
+    }
+
+    /// One interpolated component at time `t` (s).
+    #[inline]
+    pub fn eval_component(&self, t: f64, i: usize) -> f64 {
+        let theta = if self.h == 0.0 {
+            0.0
+        } else {
+            (t - self.t0) / self.h
+        };
+        let theta1 = 1.0 - theta;
+        let n = self.dim;
+        let c = &self.coef;
+        c[i] + theta
+            * (c[n + i] + theta1 * (c[2 * n + i] + theta * (c[3 * n + i] + theta1 * c[4 * n + i])))
+    }
+}

@@ -1,0 +1,183 @@
+//! The model side: what a hybrid system tells the integrator.
+
+/// The direction in which a guard must cross zero to fire.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Direction {
+    /// Fires when `g` goes from strictly negative to zero or positive.
+    Rising,
+    /// Fires when `g` goes from strictly positive to zero or negative.
+    Falling,
+    /// Fires on either crossing.
+    Either,
+}
+
+impl Direction {
+    /// Whether a change of the guard value from `left` to `right` is a crossing in this
+    /// direction. A left value of exactly zero never counts: a guard that starts a step on its
+    /// surface (for instance right after the jump it caused) is not armed until it leaves it.
+    #[inline]
+    pub fn crossed(self, left: f64, right: f64) -> bool {
+        match self {
+            Direction::Rising => left < 0.0 && right >= 0.0,
+            Direction::Falling => left > 0.0 && right <= 0.0,
+            Direction::Either => (left < 0.0 && right >= 0.0) || (left > 0.0 && right <= 0.0),
+        }
+    }
+
+    /// Whether a guard moving at rate `rate` (units of g per second) moves in this direction.
+    #[inline]
+    pub fn admits_rate(self, rate: f64) -> bool {
+        match self {
+            Direction::Rising => rate > 0.0,
+            Direction::Falling => rate < 0.0,
+            Direction::Either => rate != 0.0,
+        }
+    }
+}
+
+/// What happens when a guard fires.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GuardKind {
+    /// The reset map ([`HybridModel::jump`]) runs and may change the mode and the state.
+    /// The first-same-as-last stage is dropped and the step size restarted. Jumps count
+    /// towards Zeno detection and may start a sliding mode.
+    Jump,
+    /// A kink of the right-hand side (for instance of a quadrature's integrand `max(P, 0)`):
+    /// the step ends exactly there and the reset map runs so that the model can switch the
+    /// branch of its integrand held in the mode; the state must not change. No sliding check,
+    /// no Zeno count.
+    Kink,
+    /// Located and reported to the observer only; the step is not cut.
+    Observe,
+    /// The run stops at the crossing ([`crate::EndReason::Terminal`]).
+    Terminal,
+}
+
+/// What the integrator does when a guard's surface turns out to be sliding
+/// (both neighbouring vector fields point into it).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum SlidingPolicy {
+    /// Continue on the surface with the Filippov convex combination (default).
+    #[default]
+    Filippov,
+    /// Stop with [`crate::SimError::SlidingNotAllowed`] naming the surface and time.
+    Error,
+}
+
+/// How one guard behaves in the current mode.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuardSpec {
+    /// A short name used in diagnostics and event records (for example `"thruster1_on"`).
+    pub name: &'static str,
+    /// The crossing direction that fires the guard.
+    pub direction: Direction,
+    /// What firing does.
+    pub kind: GuardKind,
+    /// What to do if the surface turns out to be sliding (only meaningful for [`GuardKind::Jump`]).
+    pub sliding: SlidingPolicy,
+}
+
+impl GuardSpec {
+    /// A guard with the default sliding policy ([`SlidingPolicy::Filippov`]).
+    pub const fn new(name: &'static str, direction: Direction, kind: GuardKind) -> Self {
+        Self {
+            name,
+            direction,
+            kind,
+            sliding: SlidingPolicy::Filippov,
+        }
+    }
+
+    /// The same guard with another sliding policy.
+    pub const fn with_sliding(mut self, sliding: SlidingPolicy) -> Self {
+        self.sliding = sliding;
+        self
+    }
+}
+
+/// Why the reset map is called.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Jump {
+    /// Once, at the initial time, before the first step: the model may make its mode
+    /// consistent with the initial state (for instance decide which thrusters are on).
+    Initial,
+    /// Guard `i` crossed zero in its declared direction.
+    Guard(usize),
+    /// The time event the model scheduled ([`HybridModel::next_time_event`]) is reached.
+    Time,
+}
+
+/// What the model asks for after a jump.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JumpAction {
+    /// Carry on integrating.
+    Continue,
+    /// Stop the run here ([`crate::EndReason::Stopped`]).
+    Stop,
+}
+
+/// A hybrid dynamical system: a continuous flow per discrete mode, guards, a reset map and
+/// time events.
+///
+/// The state `x` is a flat slice of `dim()` components; integrals the model wants computed
+/// exactly (fuel, energy) ride along as extra components whose flow is their integrand.
+pub trait HybridModel {
+    /// The discrete state: which branch of the flow is active, plus any data the reset map
+    /// needs (held commands, pending delayed switchings, random-number streams).
+    type Mode: Clone + std::fmt::Debug;
+
+    /// Number of continuous state components.
+    fn dim(&self) -> usize;
+
+    /// The flow `dx = f(t, x, mode)`. Must be smooth in `t` and `x` within one mode.
+    fn flow(&self, t: f64, x: &[f64], mode: &Self::Mode, dx: &mut [f64]);
+
+    /// Number of guards (active or not). Guard indices are stable across modes.
+    fn guard_count(&self) -> usize {
+        0
+    }
+
+    /// The behaviour of guard `i` in `mode`, or `None` where it is inactive in that mode.
+    fn guard_spec(&self, _i: usize, _mode: &Self::Mode) -> Option<GuardSpec> {
+        None
+    }
+
+    /// The value of guard `i` (the event function `g_i(t, x, mode)`).
+    fn guard(&self, _i: usize, _t: f64, _x: &[f64], _mode: &Self::Mode) -> f64 {
+        0.0
+    }
+
+    /// The rate of change of guard `i` along the velocity `dx` (`dg/dt = dg/dt|_x + grad g . dx`),
+    /// used for sliding-mode detection and the Filippov combination.
+    ///
+    /// The default is a central finite difference along `(1, dx)`, exact for guards affine in
+    /// `t` and `x` up to rounding; override it with the exact expression where the guard is
+    /// known in closed form (sliding is then exact to rounding).
+    fn guard_rate(&self, i: usize, t: f64, x: &[f64], mode: &Self::Mode, dx: &[f64]) -> f64 {
+        let delta = 1e-6 * (1.0 + t.abs());
+        let mut xp: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + delta * b).collect();
+        let gp = self.guard(i, t + delta, &xp, mode);
+        for ((p, a), b) in xp.iter_mut().zip(x).zip(dx) {
+            *p = a - delta * b;
+        }
+        let gm = self.guard(i, t - delta, &xp, mode);
+        (gp - gm) / (2.0 * delta)
+    }
+
+    /// The reset map. `cause` says which guard fired (or that a time event or the initial
+    /// instant is reached); the model may change `mode` and, for [`GuardKind::Jump`] and time
+    /// events, `x`.
+    fn jump(&mut self, cause: Jump, t: f64, x: &mut [f64], mode: &mut Self::Mode) -> JumpAction;
+
+    /// The earliest time event strictly after `t`, given `mode`, or `None`. The stepper lands
+    /// on it exactly (no root finding) and calls [`HybridModel::jump`] with [`Jump::Time`].
+    /// Queried again after every jump, so a reset may reschedule.
+    fn next_time_event(&self, _t: f64, _mode: &Self::Mode) -> Option<f64> {
+        None
+    }
+}

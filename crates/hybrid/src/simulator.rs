@@ -1,0 +1,896 @@
+//! The event-driven loop: step, accept or reject, locate guard crossings on the accepted
+//! step's interpolant, cut the step at the earliest event, apply the reset map, detect
+//! sliding, count jumps for Zeno, land on time events exactly.
+
+use std::collections::VecDeque;
+
+use serde::Serialize;
+
+use crate::config::SolverConfig;
+use crate::dense::DenseOutput;
+use crate::dopri::Stepper;
+use crate::error::SimError;
+use crate::events::{sample_time, sign_changes, Active, Crossing, Slot};
+use crate::model::{GuardKind, HybridModel, Jump, JumpAction, SlidingPolicy};
+use crate::observer::{EventKind, EventRecord, Observer, StepView};
+use crate::root::illinois;
+use crate::sliding::SlidingState;
+use crate::stats::Stats;
+use crate::step_control::{initial_step, StepControl};
+
+/// Why a run ended without failing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case", tag = "reason")]
+pub enum EndReason {
+    /// The end time was reached.
+    ReachedEnd,
+    /// A terminal guard fired.
+    Terminal {
+        /// Guard index.
+        guard: usize,
+        /// Guard name.
+        name: &'static str,
+    },
+    /// The model's reset map asked to stop ([`JumpAction::Stop`]).
+    Stopped,
+    /// The observer asked to stop ([`Observer::should_stop`]).
+    Interrupted,
+}
+
+/// The result of a successful run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Outcome {
+    /// Time reached (s).
+    pub t: f64,
+    /// Why the run ended.
+    pub reason: EndReason,
+    /// What it cost.
+    pub stats: Stats,
+}
+
+/// Owns the solver configuration and runs models. See the crate docs for the algorithm.
+#[derive(Debug, Clone, Default)]
+pub struct Simulator {
+    config: SolverConfig,
+    stats: Stats,
+}
+
+impl Simulator {
+    /// A simulator with this configuration.
+    pub fn new(config: SolverConfig) -> Self {
+        Self {
+            config,
+            stats: Stats::default(),
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+
+    /// The statistics of the last run, also when it failed.
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// Integrates `model` from `(t0, x, mode)` to `t_end` (s), reporting to `observer`.
+    ///
+    /// On return `x` and `mode` hold the final state; on failure, the last accepted state
+    /// (the partial run up to the failure has been reported to the observer).
+    pub fn run<M: HybridModel, O: Observer<M>>(
+        &mut self,
+        model: &mut M,
+        t0: f64,
+        x: &mut [f64],
+        mode: &mut M::Mode,
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<Outcome, SimError> {
+        let n = model.dim();
+        self.config.validate(n)?;
+        if x.len() != n {
+            return Err(SimError::InvalidStart {
+                what: format!("state has {} components, the model {}", x.len(), n),
+            });
+        }
+        if !(t0.is_finite() && t_end.is_finite() && t_end >= t0) {
+            return Err(SimError::InvalidStart {
+                what: format!("time span [{t0}, {t_end}] s"),
+            });
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::InvalidStart {
+                what: format!("initial state component {i} is {}", x[i]),
+            });
+        }
+        let mut run = Run::new(&self.config, model, observer, mode, n);
+        let result = run.integrate(t0, x, t_end);
+        self.stats = run.stats;
+        result
+    }
+}
+
+/// Everything one run needs, allocated once.
+struct Run<'a, M: HybridModel, O> {
+    cfg: &'a SolverConfig,
+    model: &'a mut M,
+    obs: &'a mut O,
+    mode: &'a mut M::Mode,
+    n: usize,
+    stats: Stats,
+    stepper: Stepper,
+    dense: DenseOutput,
+    ctl: StepControl,
+    sliding: Option<SlidingState<M::Mode>>,
+    active: Vec<Active>,
+    /// Active guard values at the current time.
+    g_now: Vec<f64>,
+    /// Guard values at the sample points of the current step.
+    samples: Vec<f64>,
+    changes: Vec<(usize, usize)>,
+    crossings: Vec<Crossing>,
+    xs: Vec<f64>,
+    fp: Vec<f64>,
+    fm: Vec<f64>,
+    before: Vec<f64>,
+    jump_times: VecDeque<f64>,
+    next_time_event: f64,
+    wants_steps: bool,
+}
+
+/// The right-hand side of the current phase: the mode's flow, or the Filippov combination.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+fn phase_rhs<M: HybridModel>(
+    model: &M,
+    mode: &M::Mode,
+    sliding: Option<&SlidingState<M::Mode>>,
+    fp: &mut [f64],
+    fm: &mut [f64],
+    t: f64,
+    x: &[f64],
+    dx: &mut [f64],
+) {
+    match sliding {
+        None => model.flow(t, x, mode, dx),
+        Some(s) => {
+            s.field(model, t, x, fp, fm, dx);
+        }
+    }
+}
+
+impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
+    fn new(
+        cfg: &'a SolverConfig,
+        model: &'a mut M,
+        obs: &'a mut O,
+        mode: &'a mut M::Mode,
+        n: usize,
+    ) -> Self {
+        let wants_steps = obs.wants_steps();
+        Self {
+            cfg,
+            model,
+            obs,
+            mode,
+            n,
+            stats: Stats::default(),
+            stepper: Stepper::new(n),
+            dense: DenseOutput::new(n),
+            ctl: StepControl::new(cfg),
+            sliding: None,
+            active: Vec::new(),
+            g_now: Vec::new(),
+            samples: Vec::new(),
+            changes: Vec::new(),
+            crossings: Vec::new(),
+            xs: vec![0.0; n],
+            fp: vec![0.0; n],
+            fm: vec![0.0; n],
+            before: vec![0.0; n],
+            jump_times: VecDeque::new(),
+            next_time_event: f64::INFINITY,
+            wants_steps,
+        }
+    }
+
+    fn rhs_cost(&self) -> u64 {
+        if self.sliding.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// Error scale of component `i` at magnitude `y` (units of component `i`).
+    fn scale(cfg: &SolverConfig) -> impl Fn(usize, f64) -> f64 + '_ {
+        move |i, y| cfg.atol.get(i) + cfg.rtol.get(i) * y
+    }
+
+    fn integrate(&mut self, t0: f64, x: &mut [f64], t_end: f64) -> Result<Outcome, SimError> {
+        let mut t = t0;
+        // The initial jump: the model makes its mode consistent with the initial state.
+        let mode_before = self.mode.clone();
+        self.before.copy_from_slice(x);
+        let action = self.model.jump(Jump::Initial, t, x, self.mode);
+        self.report(t, EventKind::Initial, x, &mode_before);
+        if action == JumpAction::Stop {
+            return self.finish(t, x, crate::EndReason::Stopped);
+        }
+        self.refresh(t, x);
+        let mut h = self.restart_step(t, x, t_end)?;
+        let mut nonfinite_tries = 0u32;
+
+        loop {
+            if t >= t_end {
+                return self.finish(t, x, crate::EndReason::ReachedEnd);
+            }
+            let t_stop = t_end.min(self.next_time_event);
+            let tiny = 4.0 * f64::EPSILON * t.abs().max(1.0);
+            if t_stop - t <= tiny {
+                // Nothing left to integrate before the stop: land on it without a step.
+                t = t_stop;
+                if t >= t_end {
+                    return self.finish(t, x, crate::EndReason::ReachedEnd);
+                }
+                if let Some(o) = self.time_event(t, x)? {
+                    return Ok(o);
+                }
+                h = self.restart_step(t, x, t_end)?;
+                continue;
+            }
+            if self.stats.steps + self.stats.rejected_steps >= self.cfg.max_steps {
+                return Err(SimError::TooManySteps {
+                    time: t,
+                    max_steps: self.cfg.max_steps,
+                });
+            }
+            h = h.min(self.cfg.h_max);
+            let landing = t + h >= t_stop - 0.01 * h;
+            if landing {
+                h = t_stop - t;
+            }
+            let h_min = 16.0 * f64::EPSILON * t.abs().max(1.0);
+            if h < h_min && !landing {
+                return Err(SimError::StepSizeUnderflow { time: t, h });
+            }
+            let (err, evals) = {
+                let model = &*self.model;
+                let mode = &*self.mode;
+                let sliding = self.sliding.as_ref();
+                let (fp, fm) = (&mut self.fp, &mut self.fm);
+                let mut f = |tt: f64, y: &[f64], dy: &mut [f64]| {
+                    phase_rhs(model, mode, sliding, fp, fm, tt, y, dy)
+                };
+                self.stepper.attempt(&mut f, t, x, h, Self::scale(self.cfg))
+            };
+            self.stats.rhs_evals += evals * self.rhs_cost();
+            let (accepted, h_next) = self.ctl.next(err, h);
+            let finite = self.stepper.y_new().iter().all(|v| v.is_finite());
+            if !finite {
+                nonfinite_tries += 1;
+                self.stats.rejected_steps += 1;
+                if nonfinite_tries >= 8 {
+                    let (i, v) = self
+                        .stepper
+                        .y_new()
+                        .iter()
+                        .enumerate()
+                        .find(|(_, v)| !v.is_finite())
+                        .map(|(i, v)| (i, *v))
+                        .unwrap();
+                    return Err(SimError::NonFiniteState {
+                        time: t + h,
+                        component: i,
+                        value: v,
+                    });
+                }
+                h *= self.cfg.fac_min;
+                continue;
+            }
+            nonfinite_tries = 0;
+            if !accepted {
+                self.stats.rejected_steps += 1;
+                h = h_next;
+                continue;
+            }
+            let t1 = if landing { t_stop } else { t + h };
+            self.stats.steps += 1;
+            let need_dense = !self.active.is_empty() || self.wants_steps;
+            if need_dense {
+                self.stepper.fill_dense(&mut self.dense, t, x, t1 - t);
+            }
+            // Guard crossings on the interpolant.
+            let cut = if self.active.is_empty() {
+                None
+            } else {
+                self.locate(t, t1)?
+            };
+            match cut {
+                Some(t_star) => {
+                    self.dense.eval(t_star, &mut self.xs);
+                    x.copy_from_slice(&self.xs);
+                    self.step_report(t, t_star);
+                    self.report_observes(t_star);
+                    t = t_star;
+                    match self.handle_group(t, x)? {
+                        Some(outcome) => return Ok(outcome),
+                        None => {
+                            h = self.restart_step(t, x, t_end)?;
+                        }
+                    }
+                }
+                None => {
+                    self.stepper.accept(x);
+                    self.step_report(t, t1);
+                    self.report_observes(f64::INFINITY);
+                    let m = self.cfg.guard_samples;
+                    let na = self.active.len();
+                    if na > 0 {
+                        self.g_now
+                            .copy_from_slice(&self.samples[(m + 1) * na..(m + 2) * na]);
+                    }
+                    t = t1;
+                    h = h_next;
+                    if self.obs.should_stop() {
+                        return self.finish(t, x, crate::EndReason::Interrupted);
+                    }
+                    if landing && t_stop == self.next_time_event && t < t_end {
+                        if let Some(o) = self.time_event(t, x)? {
+                            return Ok(o);
+                        }
+                        h = self.restart_step(t, x, t_end)?;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Rebuilds the active guard list for the current mode (and sliding phase) and evaluates
+    /// the guards at `(t, x)`; queries the next time event.
+    fn refresh(&mut self, t: f64, x: &[f64]) {
+        self.active.clear();
+        let sliding_guard = self.sliding.as_ref().map(|s| s.guard);
+        for i in 0..self.model.guard_count() {
+            if Some(i) == sliding_guard {
+                continue;
+            }
+            if let Some(spec) = self.model.guard_spec(i, self.mode) {
+                self.active.push(Active {
+                    slot: Slot::Model(i),
+                    direction: spec.direction,
+                    kind: spec.kind,
+                    name: spec.name,
+                });
+            }
+        }
+        if let Some(s) = &self.sliding {
+            use crate::model::Direction;
+            self.active.push(Active {
+                slot: Slot::ExitPlus,
+                direction: Direction::Rising,
+                kind: GuardKind::Jump,
+                name: s.name,
+            });
+            self.active.push(Active {
+                slot: Slot::ExitMinus,
+                direction: Direction::Falling,
+                kind: GuardKind::Jump,
+                name: s.name,
+            });
+        }
+        let na = self.active.len();
+        self.g_now.resize(na, 0.0);
+        self.samples.resize((self.cfg.guard_samples + 2) * na, 0.0);
+        for j in 0..na {
+            self.g_now[j] = self.eval_slot(j, t, x);
+        }
+        self.next_time_event = self
+            .model
+            .next_time_event(t, self.mode)
+            .filter(|&te| te > t)
+            .unwrap_or(f64::INFINITY);
+    }
+
+    /// The value of active slot `j` at `(t, x)`.
+    fn eval_slot(&mut self, j: usize, t: f64, x: &[f64]) -> f64 {
+        self.stats.guard_evals += 1;
+        match self.active[j].slot {
+            Slot::Model(i) => self.model.guard(i, t, x, self.mode),
+            Slot::ExitPlus => {
+                let s = self
+                    .sliding
+                    .as_ref()
+                    .expect("exit slots exist only while sliding");
+                self.model.flow(t, x, &s.plus, &mut self.fp);
+                self.stats.rhs_evals += 1;
+                self.model.guard_rate(s.guard, t, x, &s.plus, &self.fp)
+            }
+            Slot::ExitMinus => {
+                let s = self
+                    .sliding
+                    .as_ref()
+                    .expect("exit slots exist only while sliding");
+                self.model.flow(t, x, &s.minus, &mut self.fm);
+                self.stats.rhs_evals += 1;
+                self.model.guard_rate(s.guard, t, x, &s.minus, &self.fm)
+            }
+        }
+    }
+
+    /// Samples the guards over the accepted step `[t0, t1]`, brackets every crossing and
+    /// returns the time at which the step must be cut (the latest located time among the
+    /// cutting events within tolerance of the earliest one), or `None`.
+    fn locate(&mut self, t0: f64, t1: f64) -> Result<Option<f64>, SimError> {
+        let m = self.cfg.guard_samples;
+        let na = self.active.len();
+        self.samples[..na].copy_from_slice(&self.g_now);
+        let mut xk = std::mem::take(&mut self.xs);
+        for k in 1..=m + 1 {
+            let tk = sample_time(t0, t1, m, k);
+            if k == m + 1 {
+                xk.copy_from_slice(self.stepper.y_new());
+            } else {
+                self.dense.eval(tk, &mut xk);
+            }
+            for j in 0..na {
+                self.samples[k * na + j] = self.eval_slot(j, tk, &xk);
+            }
+        }
+        self.xs = xk;
+        let mut changes = std::mem::take(&mut self.changes);
+        sign_changes(&self.active, &self.samples, m, &mut changes);
+        self.crossings.clear();
+        for &(j, k) in &changes {
+            let (ta, tb) = (sample_time(t0, t1, m, k - 1), sample_time(t0, t1, m, k));
+            let (ga, gb) = (self.samples[(k - 1) * na + j], self.samples[k * na + j]);
+            let tol = self.cfg.event_tolerance(tb);
+            let mut xk = std::mem::take(&mut self.xs);
+            let result = {
+                let max_iter = self.cfg.max_root_iterations;
+                illinois(
+                    |tau| {
+                        self.dense.eval(tau, &mut xk);
+                        self.eval_slot(j, tau, &xk)
+                    },
+                    ta,
+                    ga,
+                    tb,
+                    gb,
+                    tol,
+                    max_iter,
+                )
+            };
+            self.xs = xk;
+            match result {
+                Ok(b) => {
+                    self.stats.root_iterations += u64::from(b.iterations);
+                    self.crossings.push(Crossing {
+                        active: j,
+                        t: b.hi,
+                        g_before: ga,
+                    });
+                }
+                Err(b) => {
+                    self.changes = changes;
+                    return Err(SimError::RootNotConverged {
+                        surface: self.active[j].name.to_string(),
+                        time: b.lo,
+                        iterations: b.iterations,
+                        width: b.hi - b.lo,
+                    });
+                }
+            }
+        }
+        self.changes = changes;
+        let earliest = self
+            .crossings
+            .iter()
+            .filter(|c| self.active[c.active].kind != GuardKind::Observe)
+            .map(|c| c.t)
+            .fold(f64::INFINITY, f64::min);
+        if earliest.is_finite() {
+            let tol = self.cfg.event_tolerance(earliest);
+            let cut = self
+                .crossings
+                .iter()
+                .filter(|c| {
+                    self.active[c.active].kind != GuardKind::Observe && c.t <= earliest + tol
+                })
+                .map(|c| c.t)
+                .fold(earliest, f64::max);
+            Ok(Some(cut))
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Reports the observe-kind crossings located before `until`, in time order.
+    fn report_observes(&mut self, until: f64) {
+        let mut found: Vec<Crossing> = self
+            .crossings
+            .iter()
+            .copied()
+            .filter(|c| self.active[c.active].kind == GuardKind::Observe && c.t <= until)
+            .collect();
+        if found.is_empty() {
+            return;
+        }
+        found.sort_by(|a, b| a.t.total_cmp(&b.t));
+        let mut xe = vec![0.0; self.n];
+        let mode = self.mode.clone();
+        for c in found {
+            let a = self.active[c.active];
+            if let Slot::Model(i) = a.slot {
+                self.dense.eval(c.t, &mut xe);
+                self.before.copy_from_slice(&xe);
+                self.stats.events += 1;
+                self.report(
+                    c.t,
+                    EventKind::Guard {
+                        guard: i,
+                        name: a.name,
+                    },
+                    &xe,
+                    &mode,
+                );
+            }
+        }
+    }
+
+    /// Handles the cutting events at `t` (state `x` already set), in a fixed order: model
+    /// guards by index, then sliding exits. Returns an outcome if the run ends here.
+    fn handle_group(&mut self, t: f64, x: &mut [f64]) -> Result<Option<Outcome>, SimError> {
+        let tol = self.cfg.event_tolerance(t);
+        let mut group: Vec<(Slot, GuardKind, &'static str, f64)> = self
+            .crossings
+            .iter()
+            .filter(|c| self.active[c.active].kind != GuardKind::Observe && c.t <= t + tol)
+            .map(|c| {
+                let a = self.active[c.active];
+                (a.slot, a.kind, a.name, c.g_before)
+            })
+            .collect();
+        group.sort_by_key(|g| g.0);
+        let mut restart = false;
+        for (slot, kind, name, g_before) in group {
+            match slot {
+                Slot::Model(i) => {
+                    // A guard of the group may have become inactive through an earlier jump.
+                    let Some(spec) = self.model.guard_spec(i, self.mode) else {
+                        continue;
+                    };
+                    self.stats.events += 1;
+                    match kind {
+                        GuardKind::Terminal => {
+                            let mode = self.mode.clone();
+                            self.before.copy_from_slice(x);
+                            self.report(t, EventKind::Terminal { guard: i, name }, x, &mode);
+                            return self
+                                .finish(t, x, crate::EndReason::Terminal { guard: i, name })
+                                .map(Some);
+                        }
+                        GuardKind::Kink | GuardKind::Jump => {
+                            let mode_before = self.mode.clone();
+                            self.before.copy_from_slice(x);
+                            let action = self.apply_jump(Jump::Guard(i), t, x);
+                            self.report(t, EventKind::Guard { guard: i, name }, x, &mode_before);
+                            if kind == GuardKind::Jump {
+                                self.stats.jumps += 1;
+                                self.note_jump(t, name)?;
+                                restart = true;
+                            }
+                            if action == JumpAction::Stop {
+                                return self.finish(t, x, crate::EndReason::Stopped).map(Some);
+                            }
+                            self.stepper.invalidate();
+                            if kind == GuardKind::Jump && self.sliding.is_none() {
+                                let sigma = if g_before < 0.0 { 1.0 } else { -1.0 };
+                                self.try_start_sliding(i, spec.sliding, sigma, mode_before, t, x)?;
+                            } else if self.sliding.is_some() {
+                                self.revalidate_sliding(t, x)?;
+                            }
+                        }
+                        GuardKind::Observe => unreachable!("observe guards are not in the group"),
+                    }
+                }
+                Slot::ExitPlus | Slot::ExitMinus => {
+                    if self.sliding.is_some() {
+                        self.end_sliding(t, x, slot == Slot::ExitPlus)?;
+                        restart = true;
+                    }
+                }
+            }
+        }
+        self.stepper.invalidate();
+        if restart {
+            self.ctl.restart();
+        }
+        self.refresh(t, x);
+        Ok(None)
+    }
+
+    /// Runs the reset map; during sliding, on both side modes (the state change of the
+    /// positive side's application is kept).
+    fn apply_jump(&mut self, cause: Jump, t: f64, x: &mut [f64]) -> JumpAction {
+        let action = self.model.jump(cause, t, x, self.mode);
+        if let Some(s) = self.sliding.as_mut() {
+            s.plus = self.mode.clone();
+            let mut xm = self.before.clone();
+            self.model.jump(cause, t, &mut xm, &mut s.minus);
+        }
+        action
+    }
+
+    /// A scheduled time event at `t`.
+    fn time_event(&mut self, t: f64, x: &mut [f64]) -> Result<Option<Outcome>, SimError> {
+        let mode_before = self.mode.clone();
+        self.before.copy_from_slice(x);
+        let action = self.apply_jump(Jump::Time, t, x);
+        self.stats.events += 1;
+        self.stats.jumps += 1;
+        self.report(t, EventKind::Time, x, &mode_before);
+        self.note_jump(t, "time event")?;
+        if action == JumpAction::Stop {
+            return self.finish(t, x, crate::EndReason::Stopped).map(Some);
+        }
+        if self.sliding.is_some() {
+            self.revalidate_sliding(t, x)?;
+        }
+        self.stepper.invalidate();
+        self.ctl.restart();
+        self.refresh(t, x);
+        Ok(None)
+    }
+
+    /// After a jump on guard `i` crossing in direction `sigma` (+1 rising, -1 falling): if the
+    /// new mode drives the state straight back across the surface and the old mode drove it
+    /// in, the surface is sliding.
+    fn try_start_sliding(
+        &mut self,
+        i: usize,
+        policy: SlidingPolicy,
+        sigma: f64,
+        mode_before: M::Mode,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), SimError> {
+        let Some(spec_after) = self.model.guard_spec(i, self.mode) else {
+            return Ok(());
+        };
+        if spec_after.kind != GuardKind::Jump {
+            return Ok(());
+        }
+        let g_after = self.model.guard(i, t, x, self.mode);
+        self.model.flow(t, x, self.mode, &mut self.fp);
+        let rate_after = self.model.guard_rate(i, t, x, self.mode, &self.fp);
+        self.stats.rhs_evals += 1;
+        self.stats.guard_evals += 2;
+        if !(spec_after.direction.admits_rate(rate_after) && rate_after * sigma < 0.0) {
+            return Ok(());
+        }
+        // Only where the re-crossing is imminent: the state sits on the surface.
+        let horizon = 10.0 * self.cfg.event_tolerance(t);
+        if g_after * sigma > 0.0 && g_after.abs() > rate_after.abs() * horizon {
+            return Ok(());
+        }
+        self.model.flow(t, x, &mode_before, &mut self.fm);
+        let rate_before = self.model.guard_rate(i, t, x, &mode_before, &self.fm);
+        self.stats.rhs_evals += 1;
+        self.stats.guard_evals += 1;
+        if rate_before * sigma <= 0.0 {
+            return Ok(());
+        }
+        if policy == SlidingPolicy::Error {
+            return Err(SimError::SlidingNotAllowed {
+                surface: spec_after.name.to_string(),
+                time: t,
+                rate_before,
+                rate_after,
+            });
+        }
+        let after = self.mode.clone();
+        let (plus, minus) = if sigma > 0.0 {
+            (after, mode_before)
+        } else {
+            (mode_before, after)
+        };
+        let state = SlidingState {
+            guard: i,
+            name: spec_after.name,
+            plus,
+            minus,
+        };
+        let (a, _, _) = state.rates(&*self.model, t, x, &mut self.fp, &mut self.fm);
+        self.stats.rhs_evals += 2;
+        let mode_prev = self.mode.clone();
+        *self.mode = state.plus.clone();
+        self.sliding = Some(state);
+        self.stats.sliding_modes += 1;
+        self.stats.events += 1;
+        self.before.copy_from_slice(x);
+        self.report(
+            t,
+            EventKind::SlidingStart {
+                guard: i,
+                name: spec_after.name,
+                fraction: a,
+            },
+            x,
+            &mode_prev,
+        );
+        Ok(())
+    }
+
+    /// After a jump during sliding: keep sliding if both fields still point into the surface
+    /// and the state is still on it; otherwise leave to the side the flow goes to.
+    fn revalidate_sliding(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        let Some(s) = self.sliding.as_ref() else {
+            return Ok(());
+        };
+        let (_, rp, rm) = s.rates(&*self.model, t, x, &mut self.fp, &mut self.fm);
+        let g = self.model.guard(s.guard, t, x, &s.plus);
+        self.stats.rhs_evals += 2;
+        self.stats.guard_evals += 3;
+        // "On the surface": less than a microsecond of travel away at the sides' rates.
+        let near = g.abs() <= (rp.abs() + rm.abs()) * 1e-6;
+        if near && rp < 0.0 && rm > 0.0 {
+            return Ok(());
+        }
+        let positive = if !near {
+            g > 0.0
+        } else {
+            rp >= 0.0 || rm > 0.0
+        };
+        self.end_sliding(t, x, positive)
+    }
+
+    /// Leaves the sliding mode to the positive (or negative) side.
+    fn end_sliding(&mut self, t: f64, x: &[f64], positive: bool) -> Result<(), SimError> {
+        let s = self.sliding.take().expect("end_sliding while sliding");
+        let (a, _, _) = s.rates(&*self.model, t, x, &mut self.fp, &mut self.fm);
+        self.stats.rhs_evals += 2;
+        let mode_prev = self.mode.clone();
+        *self.mode = if positive { s.plus } else { s.minus };
+        self.stats.events += 1;
+        self.stats.jumps += 1;
+        self.before.copy_from_slice(x);
+        self.report(
+            t,
+            EventKind::SlidingEnd {
+                guard: s.guard,
+                name: s.name,
+                fraction: a,
+                positive,
+            },
+            x,
+            &mode_prev,
+        );
+        self.stepper.invalidate();
+        self.note_jump(t, s.name)
+    }
+
+    /// Counts a jump for the Zeno guard.
+    fn note_jump(&mut self, t: f64, name: &str) -> Result<(), SimError> {
+        let window = self.cfg.zeno_window;
+        self.jump_times.push_back(t);
+        while self.jump_times.front().is_some_and(|&t0| t0 < t - window) {
+            self.jump_times.pop_front();
+        }
+        let count = self.jump_times.len();
+        if count > self.cfg.zeno_max_jumps {
+            return Err(SimError::Zeno {
+                surface: name.to_string(),
+                time: t,
+                count,
+                window,
+            });
+        }
+        Ok(())
+    }
+
+    /// A fresh step size (Hairer–Wanner heuristic) at `(t, x)`; also computes the first stage.
+    fn restart_step(&mut self, t: f64, x: &[f64], t_end: f64) -> Result<f64, SimError> {
+        let mut f0 = std::mem::take(&mut self.before);
+        {
+            let model = &*self.model;
+            let mode = &*self.mode;
+            let sliding = self.sliding.as_ref();
+            phase_rhs(
+                model,
+                mode,
+                sliding,
+                &mut self.fp,
+                &mut self.fm,
+                t,
+                x,
+                &mut f0,
+            );
+        }
+        self.stats.rhs_evals += self.rhs_cost();
+        if let Some(i) = f0.iter().position(|v| !v.is_finite()) {
+            let value = f0[i];
+            self.before = f0;
+            return Err(SimError::NonFiniteState {
+                time: t,
+                component: i,
+                value,
+            });
+        }
+        self.stepper.set_first_stage(&f0);
+        let remaining = (t_end - t).max(f64::MIN_POSITIVE);
+        let h = match self.cfg.h_init {
+            Some(h) => h.min(self.cfg.h_max).min(remaining),
+            None => {
+                let mut work = std::mem::take(&mut self.xs);
+                let mut y1 = vec![0.0; self.n];
+                let h = {
+                    let model = &*self.model;
+                    let mode = &*self.mode;
+                    let sliding = self.sliding.as_ref();
+                    let (fp, fm) = (&mut self.fp, &mut self.fm);
+                    initial_step(
+                        x,
+                        &f0,
+                        Self::scale(self.cfg),
+                        self.cfg.h_max,
+                        remaining,
+                        |h, out| {
+                            for i in 0..x.len() {
+                                y1[i] = x[i] + h * f0[i];
+                            }
+                            phase_rhs(model, mode, sliding, fp, fm, t + h, &y1, out);
+                        },
+                        &mut work,
+                    )
+                };
+                self.xs = work;
+                self.stats.rhs_evals += self.rhs_cost();
+                h
+            }
+        };
+        self.before = f0;
+        Ok(h.max(16.0 * f64::EPSILON * t.abs().max(1.0)))
+    }
+
+    fn step_report(&mut self, t0: f64, t1: f64) {
+        if !self.wants_steps {
+            return;
+        }
+        let view = StepView {
+            model: &*self.model,
+            dense: &self.dense,
+            t0,
+            t1,
+            mode: &*self.mode,
+            sliding: self.sliding.as_ref(),
+        };
+        self.obs.on_step(&view);
+    }
+
+    /// Reports an event: the state before is `self.before` (callers set it), the mode before
+    /// is `mode_before`, the sides after are `x_after` and the current mode.
+    fn report(&mut self, t: f64, kind: EventKind, x_after: &[f64], mode_before: &M::Mode) {
+        let record = EventRecord {
+            t,
+            kind,
+            x_before: &self.before,
+            x_after,
+            mode_before,
+            mode_after: &*self.mode,
+            model: &*self.model,
+        };
+        self.obs.on_event(&record);
+    }
+
+    fn finish(&mut self, t: f64, x: &[f64], reason: crate::EndReason) -> Result<Outcome, SimError> {
+        let outcome = Outcome {
+            t,
+            reason,
+            stats: self.stats,
+        };
+        self.obs.on_end(&outcome, x, self.mode);
+        Ok(outcome)
+    }
+}

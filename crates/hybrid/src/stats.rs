@@ -1,0 +1,25 @@
+//! Work counters of a run.
+
+use serde::Serialize;
+
+/// What a run cost. Counters only grow; [`crate::Simulator`] returns them in the outcome.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Stats {
+    /// Accepted steps (a step cut short at an event counts once).
+    pub steps: u64,
+    /// Rejected step attempts.
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations (calls of [`crate::HybridModel::flow`]; a Filippov sliding
+    /// evaluation calls it twice and counts two).
+    pub rhs_evals: u64,
+    /// Guard evaluations (calls of [`crate::HybridModel::guard`] and guard rates).
+    pub guard_evals: u64,
+    /// Located guard events of every kind, plus time events, sliding starts and ends.
+    pub events: u64,
+    /// Jumps (reset-map calls for guards of kind jump and time events).
+    pub jumps: u64,
+    /// Root-finder iterations spent locating events.
+    pub root_iterations: u64,
+    /// Sliding modes entered.
+    pub sliding_modes: u64,
+}

@@ -1,0 +1,4 @@
+//! `oosim`: the command-line program.
+fn main() {
+    println!("oosim {}", env!("CARGO_PKG_VERSION"));
+}
