@@ -23,14 +23,14 @@ impl Tolerance {
     }
 
     /// Number of components the tolerance is for, or `None` for a scalar.
-    pub fn len(&self) -> Option<usize> {
+    pub fn components(&self) -> Option<usize> {
         match self {
             Tolerance::Scalar(_) => None,
             Tolerance::PerComponent(v) => Some(v.len()),
         }
     }
 
-    /// Whether every value is finite and strictly positive (rtol may be zero only if atol is not).
+    /// The values: one for a scalar tolerance, one per component otherwise.
     pub fn values(&self) -> &[f64] {
         match self {
             Tolerance::Scalar(v) => std::slice::from_ref(v),
@@ -121,7 +121,7 @@ impl SolverConfig {
         let bad =
             |what: &'static str, value: f64| Err(crate::SimError::InvalidConfig { what, value });
         for (name, tol) in [("rtol", &self.rtol), ("atol", &self.atol)] {
-            if let Some(n) = tol.len() {
+            if let Some(n) = tol.components() {
                 if n != dim {
                     return bad(
                         if name == "rtol" {
@@ -149,7 +149,7 @@ impl SolverConfig {
                 return bad("h_init", h);
             }
         }
-        if !(self.h_max > 0.0) {
+        if self.h_max.is_nan() || self.h_max <= 0.0 {
             return bad("h_max", self.h_max);
         }
         if !(self.safety > 0.0 && self.safety <= 1.0) {

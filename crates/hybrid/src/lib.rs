@@ -46,6 +46,7 @@ pub mod dense;
 pub mod dopri;
 pub mod error;
 mod events;
+pub mod known;
 pub mod model;
 pub mod observer;
 pub mod root;
