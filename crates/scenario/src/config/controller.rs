@@ -1,0 +1,99 @@
+//! `[controller]`: the control law.
+
+use serde::{Deserialize, Serialize};
+
+/// The control law, chosen by `kind`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ControllerConfig {
+    /// Backstepping on the body held by free-flyers (paper eq. 7-9); needs `plant.kind =
+    /// "free_flyers"`.
+    Backstepping(BacksteppingConfig),
+    /// On-off PD thruster control of a rigid assembly (paper eq. 2-4); needs `plant.kind =
+    /// "rigid_body"`.
+    PdOnOff(PdOnOffConfig),
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        ControllerConfig::Backstepping(BacksteppingConfig::default())
+    }
+}
+
+impl ControllerConfig {
+    /// The `kind` string of this controller, as written in TOML.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ControllerConfig::Backstepping(_) => "backstepping",
+            ControllerConfig::PdOnOff(_) => "pd_on_off",
+        }
+    }
+
+    /// The controller's sample period in s (`0` = continuous-time).
+    pub fn sample_period(&self) -> f64 {
+        match self {
+            ControllerConfig::Backstepping(c) => c.sample_period,
+            ControllerConfig::PdOnOff(c) => c.sample_period,
+        }
+    }
+}
+
+/// Which thruster command of the backstepping controller to use (see MODEL.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ThrustLaw {
+    /// Eq. 8 as printed: reproduces the figures, but misses m1 a_d and m2 a_d in the
+    /// feed-forward (default).
+    #[default]
+    Paper,
+    /// The re-derived law for which every e_i'' = -K_i e_i' - K_i^2 e_i exactly.
+    Consistent,
+}
+
+/// `kind = "backstepping"`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BacksteppingConfig {
+    /// Gains [K0, K1, K2], in 1/s (default: `[1.5, 0.8, 0.8]`; > 0).
+    pub gains: [f64; 3],
+    /// Thruster command law (default: `"paper"`).
+    pub thrust_law: ThrustLaw,
+    /// Sample period of the controller in s, `0` = continuous-time (default: `0.0`; >= 0).
+    pub sample_period: f64,
+    /// Relative errors of the mass estimates [body, left, right]: estimate = true x (1 + error)
+    /// (default: `[0.0, 0.0, 0.0]`; > -1).
+    pub mass_errors: [f64; 3],
+    /// Fraction of the commanded force each manipulator [left, right] delivers
+    /// (default: `[1.0, 1.0]`; in (0, 1]).
+    pub manipulator_efficiency: [f64; 2],
+    /// Saturation of each manipulator force, in N (default: none, unlimited; > 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub manipulator_force_limit: Option<f64>,
+}
+
+impl Default for BacksteppingConfig {
+    fn default() -> Self {
+        Self {
+            gains: [1.5, 0.8, 0.8],
+            thrust_law: ThrustLaw::Paper,
+            sample_period: 0.0,
+            mass_errors: [0.0; 3],
+            manipulator_efficiency: [1.0, 1.0],
+            manipulator_force_limit: None,
+        }
+    }
+}
+
+/// `kind = "pd_on_off"`: s = kp e + kd e' with e = x_d - x; thruster1 on iff s >= f_t,
+/// thruster2 on iff s <= -f_t (paper eq. 3-4). `kp` and `kd` are required.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PdOnOffConfig {
+    /// Proportional gain, in N/m (required; > 0).
+    pub kp: f64,
+    /// Derivative gain, in N s/m (required; >= 0).
+    pub kd: f64,
+    /// Sample period of the controller in s, `0` = continuous-time (default: `0.0`; >= 0).
+    #[serde(default)]
+    pub sample_period: f64,
+}

@@ -1,0 +1,86 @@
+//! `[reference]`: the desired body trajectory x_d(t).
+
+use serde::{Deserialize, Serialize};
+
+/// The desired body position x_d(t), chosen by `kind` (required section).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum ReferenceConfig {
+    /// Trapezoidal velocity: accelerate, cruise, decelerate, hold.
+    Trapezoid(TrapezoidConfig),
+    /// x_d = offset + amplitude sin(omega t + phase).
+    Sine(SineConfig),
+    /// x_d = position for all t.
+    Hold(HoldConfig),
+}
+
+impl ReferenceConfig {
+    /// The `kind` string of this reference, as written in TOML.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ReferenceConfig::Trapezoid(_) => "trapezoid",
+            ReferenceConfig::Sine(_) => "sine",
+            ReferenceConfig::Hold(_) => "hold",
+        }
+    }
+
+    /// Largest |x_d''| over all time, in m/s^2.
+    pub fn peak_acceleration(&self) -> f64 {
+        match self {
+            ReferenceConfig::Trapezoid(r) => r.accel.abs(),
+            ReferenceConfig::Sine(r) => r.amplitude.abs() * r.omega * r.omega,
+            ReferenceConfig::Hold(_) => 0.0,
+        }
+    }
+
+    /// Largest |x_d'| over all time, in m/s.
+    pub fn peak_speed(&self) -> f64 {
+        match self {
+            ReferenceConfig::Trapezoid(r) => (r.accel * r.ramp_time).abs(),
+            ReferenceConfig::Sine(r) => (r.amplitude * r.omega).abs(),
+            ReferenceConfig::Hold(_) => 0.0,
+        }
+    }
+}
+
+/// `kind = "trapezoid"`: x_d = 0 until `start`, then accelerate at `accel` for `ramp_time`,
+/// cruise at `accel * ramp_time` for `cruise_time`, decelerate at `-accel` for `ramp_time`,
+/// hold. `accel`, `ramp_time` and `cruise_time` are required.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrapezoidConfig {
+    /// Acceleration of the ramps, in m/s^2; negative moves towards -x (required; != 0).
+    pub accel: f64,
+    /// Duration of each ramp, in s (required; > 0).
+    pub ramp_time: f64,
+    /// Duration of the cruise, in s (required; >= 0).
+    pub cruise_time: f64,
+    /// Time the first ramp starts, in s (default: `0.0`; >= 0).
+    #[serde(default)]
+    pub start: f64,
+}
+
+/// `kind = "sine"`: x_d = offset + amplitude sin(omega t + phase). `amplitude` and `omega`
+/// are required.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineConfig {
+    /// Amplitude, in m (required).
+    pub amplitude: f64,
+    /// Angular frequency, in rad/s (required; > 0).
+    pub omega: f64,
+    /// Phase at t = 0, in rad (default: `0.0`).
+    #[serde(default)]
+    pub phase: f64,
+    /// Centre of the oscillation, in m (default: `0.0`).
+    #[serde(default)]
+    pub offset: f64,
+}
+
+/// `kind = "hold"`: a constant set point. `position` is required.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HoldConfig {
+    /// Desired body position, in m (required).
+    pub position: f64,
+}
