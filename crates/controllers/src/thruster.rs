@@ -205,7 +205,7 @@ impl PendingQueue {
 }
 
 /// One thruster valve: the commanded state, the delivered state and what is pending between
-/// them. `Copy`, about 300 bytes, no heap.
+/// them. `Copy`, under 400 bytes (tested), no heap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Thruster {
     config: ThrusterConfig,
