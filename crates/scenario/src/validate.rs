@@ -302,7 +302,8 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
             for (what, d, path) in sides {
                 if !(d > 0.0 && d < p.reach) {
                     let message = format!(
-                        "initial distance {what} = {} m is outside (0, reach) = (0, {}) m: the manipulator cannot hold the body",
+                        "`{path}`: initial distance {what} = {} m is outside (0, reach) = (0, {}) m: the manipulator \
+                         cannot hold the body",
                         num(d),
                         num(p.reach)
                     );
