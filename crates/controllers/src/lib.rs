@@ -14,6 +14,29 @@
 //!
 //! Units are SI: m, s, kg, N. Every parameter struct has a validating constructor and a
 //! `validate` method; failures are a [`ControllerError`] carrying the offending value.
+//!
+//! One right-hand-side evaluation of the backstepping loop, as a closed-loop model does it:
+//!
+//! ```
+//! use oosim_controllers::{Backstepping, Manipulator, Reference, Side, ThrustLaw, Thruster, ThrusterConfig};
+//! use oosim_plants::{Forces, FreeFlyers};
+//!
+//! let plant = FreeFlyers::paper();
+//! let law = Backstepping::new([1.5, 0.8, 0.8], ThrustLaw::Paper).unwrap();
+//! let reference = Reference::paper_trapezoid();
+//! let mut thr1 = Thruster::new(ThrusterConfig::paper(), Side::Left).unwrap();
+//! let manip = Manipulator::default();
+//!
+//! let (t, x) = (0.0, plant.initial_state());
+//! let d = reference.desired(t);
+//! let out = law.output(&plant.masses(), &plant.errors(&x, &d), d.acceleration);
+//! thr1.reevaluate(t, out.c1).unwrap(); // at t = 0: c1 = m0/2 ad = 10 N < ft, stays off
+//! let forces = Forces { u1: thr1.delivered_force(), u2: 0.0, u10: manip.delivered(out.u10), u02: manip.delivered(out.u02) };
+//! let mut dx = [0.0; 6];
+//! plant.flow(&x, &forces, &mut dx);
+//! assert!(!thr1.is_firing());
+//! assert!((dx[1] - 0.05).abs() < 1e-12); // the body starts with the reference's acceleration
+//! ```
 #![warn(missing_docs)]
 
 pub mod backstepping;
