@@ -67,6 +67,11 @@ pub enum SlidingPolicy {
     Filippov,
     /// Stop with [`crate::SimError::SlidingNotAllowed`] naming the surface and time.
     Error,
+    /// Never treat the surface as sliding: an immediate re-crossing is an ordinary event.
+    /// For guards whose jump does not switch the flow back at once (a valve with a minimum
+    /// on-time holds its force whatever the command does), so there is no chattering to
+    /// regularise; the Zeno guard still applies.
+    Never,
 }
 
 /// How one guard behaves in the current mode.

@@ -656,6 +656,9 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         t: f64,
         x: &[f64],
     ) -> Result<(), SimError> {
+        if policy == SlidingPolicy::Never {
+            return Ok(());
+        }
         let Some(spec_after) = self.model.guard_spec(i, self.mode) else {
             return Ok(());
         };
