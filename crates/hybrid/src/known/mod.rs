@@ -11,8 +11,64 @@ pub use oscillator::Oscillator;
 pub use sliding_block::SlidingBlock;
 pub use thermostat::Thermostat;
 
-/// Prints one event per line as `event t=<time> <name>` in full precision (`{:?}` of `f64`
-/// round-trips), the format the examples share.
+/// The line the examples print for an event, `event t=<time> <name>` with the time in full
+/// precision (`{:?}` of `f64` round-trips), or `None` for the initial instant (not printed).
+pub fn event_line<M: crate::HybridModel + ?Sized>(e: &crate::EventRecord<'_, M>) -> Option<String> {
+    let name = match e.kind {
+        crate::EventKind::Initial => return None,
+        crate::EventKind::Guard { name, .. } | crate::EventKind::Terminal { name, .. } => {
+            name.to_string()
+        }
+        crate::EventKind::Time => "time".to_string(),
+        crate::EventKind::SlidingStart { name, fraction, .. } => {
+            format!("sliding_start {name} fraction={fraction:?}")
+        }
+        crate::EventKind::SlidingEnd { name, fraction, .. } => {
+            format!("sliding_end {name} fraction={fraction:?}")
+        }
+    };
+    Some(format!("event t={:?} {}", e.t, name))
+}
+
+/// Writes one event per line ([`event_line`]) to any [`std::io::Write`]; the examples use it
+/// through [`EventPrinter`] (standard output), the tests with a `Vec<u8>`.
+#[derive(Debug, Default)]
+pub struct EventWriter<W: std::io::Write> {
+    /// Where the lines go.
+    pub out: W,
+    /// Events written so far.
+    pub count: usize,
+    /// The first write error, if any (the observer cannot fail the run).
+    pub error: Option<std::io::ErrorKind>,
+}
+
+impl<W: std::io::Write> EventWriter<W> {
+    /// A writer to `out`.
+    pub fn new(out: W) -> Self {
+        Self {
+            out,
+            count: 0,
+            error: None,
+        }
+    }
+}
+
+impl<M: crate::HybridModel + ?Sized, W: std::io::Write> crate::Observer<M> for EventWriter<W> {
+    fn wants_steps(&self) -> bool {
+        false
+    }
+    fn on_event(&mut self, e: &crate::EventRecord<'_, M>) {
+        if let Some(line) = event_line(e) {
+            self.count += 1;
+            if let Err(err) = writeln!(self.out, "{line}") {
+                self.error.get_or_insert(err.kind());
+            }
+        }
+    }
+}
+
+/// Prints one event per line as `event t=<time> <name>` in full precision ([`event_line`]) to
+/// standard output, the format the examples share.
 #[derive(Debug, Default)]
 pub struct EventPrinter {
     /// Events printed so far.
@@ -24,21 +80,10 @@ impl<M: crate::HybridModel + ?Sized> crate::Observer<M> for EventPrinter {
         false
     }
     fn on_event(&mut self, e: &crate::EventRecord<'_, M>) {
-        let name = match e.kind {
-            crate::EventKind::Initial => return,
-            crate::EventKind::Guard { name, .. } | crate::EventKind::Terminal { name, .. } => {
-                name.to_string()
-            }
-            crate::EventKind::Time => "time".to_string(),
-            crate::EventKind::SlidingStart { name, fraction, .. } => {
-                format!("sliding_start {name} fraction={fraction:?}")
-            }
-            crate::EventKind::SlidingEnd { name, fraction, .. } => {
-                format!("sliding_end {name} fraction={fraction:?}")
-            }
-        };
-        self.count += 1;
-        println!("event t={:?} {}", e.t, name);
+        if let Some(line) = event_line(e) {
+            self.count += 1;
+            println!("{line}");
+        }
     }
 }
 

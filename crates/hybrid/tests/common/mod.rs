@@ -1,0 +1,59 @@
+//! Observers shared by the integration tests.
+#![allow(dead_code)]
+
+use oosim_hybrid::{EventKind, EventRecord, HybridModel, Observer, StepView};
+
+/// Records every step's ends and interpolant samples, and every event with both sides.
+#[derive(Debug, Default)]
+pub struct Recorder {
+    /// `(t0, x(t0), t1, x(t1))` of every accepted step, from its interpolant.
+    pub steps: Vec<(f64, Vec<f64>, f64, Vec<f64>)>,
+    /// `(t, x)` at `samples` interior points of every step, plus both ends.
+    pub points: Vec<(f64, Vec<f64>)>,
+    /// Events except the initial one: `(t, kind, x_before, x_after)`.
+    pub events: Vec<(f64, EventKind, Vec<f64>, Vec<f64>)>,
+    /// Interior sample points per step.
+    pub samples: usize,
+}
+
+impl Recorder {
+    pub fn with_samples(samples: usize) -> Self {
+        Self {
+            samples,
+            ..Self::default()
+        }
+    }
+
+    /// Times of guard events (of kind jump, kink or observe) named `name`.
+    pub fn guard_times(&self, name: &str) -> Vec<f64> {
+        self.events
+            .iter()
+            .filter(|e| matches!(e.1, EventKind::Guard { name: n, .. } if n == name))
+            .map(|e| e.0)
+            .collect()
+    }
+}
+
+impl<M: HybridModel + ?Sized> Observer<M> for Recorder {
+    fn on_step(&mut self, step: &StepView<'_, M>) {
+        let n = step.dense().dim();
+        let (t0, t1) = (step.t0(), step.t1());
+        let mut a = vec![0.0; n];
+        let mut b = vec![0.0; n];
+        step.state_at(t0, &mut a);
+        step.state_at(t1, &mut b);
+        for k in 0..=self.samples + 1 {
+            let t = t0 + (t1 - t0) * k as f64 / (self.samples + 1) as f64;
+            let mut x = vec![0.0; n];
+            step.state_at(t, &mut x);
+            self.points.push((t, x));
+        }
+        self.steps.push((t0, a, t1, b));
+    }
+    fn on_event(&mut self, e: &EventRecord<'_, M>) {
+        if e.kind != EventKind::Initial {
+            self.events
+                .push((e.t, e.kind, e.x_before.to_vec(), e.x_after.to_vec()));
+        }
+    }
+}
