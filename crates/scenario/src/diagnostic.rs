@@ -112,7 +112,12 @@ impl Location {
         let start = floor_char_boundary(src, span.start.min(src.len()));
         let end = floor_char_boundary(src, span.end.clamp(start, src.len()));
         let (line, column) = line_column(src, start);
-        Self { path: path.into(), span: start..end, line, column }
+        Self {
+            path: path.into(),
+            span: start..end,
+            line,
+            column,
+        }
     }
 }
 
@@ -226,7 +231,9 @@ impl Diagnostic for InvalidScenario {
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let span = SourceSpan::from(self.location.span.clone());
-        Some(Box::new(std::iter::once(LabeledSpan::new_primary_with_span(Some(self.label()), span))))
+        Some(Box::new(std::iter::once(
+            LabeledSpan::new_primary_with_span(Some(self.label()), span),
+        )))
     }
 
     fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn Diagnostic> + 'a>> {
@@ -323,7 +330,13 @@ pub struct Warning {
 
 impl Warning {
     /// A warning of `class` at `location` in the file `file` whose text is `src`.
-    pub fn new(class: WarningClass, file: &str, src: &Arc<str>, location: Location, message: String) -> Self {
+    pub fn new(
+        class: WarningClass,
+        file: &str,
+        src: &Arc<str>,
+        location: Location,
+        message: String,
+    ) -> Self {
         Self {
             class,
             file: file.to_owned(),
@@ -336,7 +349,10 @@ impl Warning {
 
 impl Diagnostic for Warning {
     fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        Some(Box::new(format!("oosim::scenario::warning::{}", self.class.name())))
+        Some(Box::new(format!(
+            "oosim::scenario::warning::{}",
+            self.class.name()
+        )))
     }
 
     fn severity(&self) -> Option<Severity> {
@@ -349,7 +365,9 @@ impl Diagnostic for Warning {
 
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let span = SourceSpan::from(self.location.span.clone());
-        Some(Box::new(std::iter::once(LabeledSpan::new_primary_with_span(Some("here".to_owned()), span))))
+        Some(Box::new(std::iter::once(
+            LabeledSpan::new_primary_with_span(Some("here".to_owned()), span),
+        )))
     }
 }
 
@@ -362,13 +380,15 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            d[i][j] = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
             }
@@ -405,7 +425,14 @@ mod tests {
 
     #[test]
     fn closest_picks_typos_and_rejects_strangers() {
-        let keys = ["force", "trigger", "hysteresis", "min_on_time", "lag", "isp"];
+        let keys = [
+            "force",
+            "trigger",
+            "hysteresis",
+            "min_on_time",
+            "lag",
+            "isp",
+        ];
         assert_eq!(closest("trigerr", keys), Some("trigger"));
         assert_eq!(closest("forec", keys), Some("force"));
         assert_eq!(closest("colour", keys), None);

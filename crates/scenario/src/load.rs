@@ -13,8 +13,8 @@ use toml::de::{DeTable, DeValue, ValueDeserializer};
 use toml::Spanned;
 
 use crate::config::{
-    BacksteppingConfig, FreeFlyersConfig, HoldConfig, PdOnOffConfig, RigidBodyConfig, Scenario, SineConfig,
-    TrapezoidConfig,
+    BacksteppingConfig, FreeFlyersConfig, HoldConfig, PdOnOffConfig, RigidBodyConfig, Scenario,
+    SineConfig, TrapezoidConfig,
 };
 use crate::diagnostic::{closest, ErrorClass, InvalidScenario, Location, ScenarioError, Warning};
 use crate::validate::{self, Finding, WarningFinding};
@@ -31,8 +31,10 @@ pub struct Loaded {
 impl Scenario {
     /// Reads, parses and validates the scenario file at `path`.
     pub fn from_path(path: &Path) -> Result<Loaded, ScenarioError> {
-        let src = std::fs::read_to_string(path)
-            .map_err(|source| ScenarioError::Read { path: path.to_owned(), source })?;
+        let src = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            path: path.to_owned(),
+            source,
+        })?;
         Self::from_toml_str(&src, &path.display().to_string())
     }
 
@@ -43,7 +45,12 @@ impl Scenario {
             Ok(root) => root,
             Err(e) => return Err(syntax_error(src, &arc, file_name, &e).into()),
         };
-        let doc = Document { src, arc: Arc::clone(&arc), file: file_name, root };
+        let doc = Document {
+            src,
+            arc: Arc::clone(&arc),
+            file: file_name,
+            root,
+        };
         let scenario = match Scenario::deserialize(doc.deserializer()) {
             Ok(s) => s,
             Err(e) => return Err(doc.serde_error(&e).into()),
@@ -53,7 +60,11 @@ impl Scenario {
         if let Some(first) = errors.next() {
             return Err(first.with_related(errors.collect()).into());
         }
-        let warnings = report.warnings.into_iter().map(|f| doc.finding_warning(f)).collect();
+        let warnings = report
+            .warnings
+            .into_iter()
+            .map(|f| doc.finding_warning(f))
+            .collect();
         Ok(Loaded { scenario, warnings })
     }
 }
@@ -116,22 +127,38 @@ struct Node<'d, 'a> {
 impl<'a> Document<'a> {
     fn deserializer(&self) -> ValueDeserializer<'a> {
         let span = self.root.span();
-        ValueDeserializer::from(Spanned::new(span, DeValue::Table(self.root.get_ref().clone())))
+        ValueDeserializer::from(Spanned::new(
+            span,
+            DeValue::Table(self.root.get_ref().clone()),
+        ))
     }
 
     /// The node at `path`, if the file has it.
     fn node<'d>(&'d self, path: &[Seg]) -> Option<Node<'d, 'a>> {
         let (first, rest) = path.split_first()?;
         let Seg::Key(k) = first else { return None };
-        let (key, value) = self.root.get_ref().iter().find(|(key, _)| key.get_ref() == k)?;
-        let mut node = Node { key_span: Some(key.span()), value };
+        let (key, value) = self
+            .root
+            .get_ref()
+            .iter()
+            .find(|(key, _)| key.get_ref() == k)?;
+        let mut node = Node {
+            key_span: Some(key.span()),
+            value,
+        };
         for seg in rest {
             node = match (seg, node.value.get_ref()) {
                 (Seg::Key(k), DeValue::Table(t)) => {
                     let (key, value) = t.iter().find(|(key, _)| key.get_ref() == k)?;
-                    Node { key_span: Some(key.span()), value }
+                    Node {
+                        key_span: Some(key.span()),
+                        value,
+                    }
                 }
-                (Seg::Index(i), DeValue::Array(a)) => Node { key_span: None, value: a.get(*i)? },
+                (Seg::Index(i), DeValue::Array(a)) => Node {
+                    key_span: None,
+                    value: a.get(*i)?,
+                },
                 _ => return None,
             };
         }
@@ -170,18 +197,34 @@ impl<'a> Document<'a> {
     }
 
     fn is_table(&self, segs: &[Seg]) -> bool {
-        segs.is_empty() || self.node(segs).is_some_and(|n| matches!(n.value.get_ref(), DeValue::Table(_)))
+        segs.is_empty()
+            || self
+                .node(segs)
+                .is_some_and(|n| matches!(n.value.get_ref(), DeValue::Table(_)))
     }
 
     /// Re-deserializes a tagged section (`plant`, `controller`, `reference`) as the struct of
     /// its `kind`: serde buffers internally tagged enums, which loses the spans inside them.
     fn refine_tagged(&self, section: &[Seg]) -> Option<toml::de::Error> {
-        let [Seg::Key(name)] = section else { return None };
+        let [Seg::Key(name)] = section else {
+            return None;
+        };
         let node = self.node(section)?;
-        let DeValue::Table(table) = node.value.get_ref() else { return None };
-        let kind = table.iter().find(|(k, _)| k.get_ref() == "kind")?.1.get_ref().as_str()?.to_owned();
-        let rest: DeTable<'a> =
-            table.iter().filter(|(k, _)| k.get_ref() != "kind").map(|(k, v)| (k.clone(), v.clone())).collect();
+        let DeValue::Table(table) = node.value.get_ref() else {
+            return None;
+        };
+        let kind = table
+            .iter()
+            .find(|(k, _)| k.get_ref() == "kind")?
+            .1
+            .get_ref()
+            .as_str()?
+            .to_owned();
+        let rest: DeTable<'a> = table
+            .iter()
+            .filter(|(k, _)| k.get_ref() != "kind")
+            .map(|(k, v)| (k.clone(), v.clone()))
+            .collect();
         let de = ValueDeserializer::from(Spanned::new(node.value.span(), DeValue::Table(rest)));
         fn probe<'de, T: Deserialize<'de>>(de: ValueDeserializer<'de>) -> Option<toml::de::Error> {
             T::deserialize(de).err()
@@ -201,12 +244,22 @@ impl<'a> Document<'a> {
     /// The first array with `len` elements directly in the table at `table`.
     fn array_of_len(&self, table: &[Seg], len: usize) -> Option<Vec<Seg>> {
         let entries: Vec<(String, &Spanned<DeValue<'a>>)> = if table.is_empty() {
-            self.root.get_ref().iter().map(|(k, v)| (k.get_ref().to_string(), v)).collect()
+            self.root
+                .get_ref()
+                .iter()
+                .map(|(k, v)| (k.get_ref().to_string(), v))
+                .collect()
         } else {
-            let DeValue::Table(t) = self.node(table)?.value.get_ref() else { return None };
-            t.iter().map(|(k, v)| (k.get_ref().to_string(), v)).collect()
+            let DeValue::Table(t) = self.node(table)?.value.get_ref() else {
+                return None;
+            };
+            t.iter()
+                .map(|(k, v)| (k.get_ref().to_string(), v))
+                .collect()
         };
-        let (key, _) = entries.into_iter().find(|(_, v)| v.get_ref().as_array().is_some_and(|a| a.len() == len))?;
+        let (key, _) = entries
+            .into_iter()
+            .find(|(_, v)| v.get_ref().as_array().is_some_and(|a| a.len() == len))?;
         let mut path = table.to_vec();
         path.push(Seg::Key(key));
         Some(path)
@@ -214,12 +267,30 @@ impl<'a> Document<'a> {
 
     fn kind_of(&self, section: &[Seg]) -> Option<String> {
         let [Seg::Key(_)] = section else { return None };
-        let DeValue::Table(t) = self.node(section)?.value.get_ref() else { return None };
-        Some(t.iter().find(|(k, _)| k.get_ref() == "kind")?.1.get_ref().as_str()?.to_owned())
+        let DeValue::Table(t) = self.node(section)?.value.get_ref() else {
+            return None;
+        };
+        Some(
+            t.iter()
+                .find(|(k, _)| k.get_ref() == "kind")?
+                .1
+                .get_ref()
+                .as_str()?
+                .to_owned(),
+        )
     }
 
-    fn error(&self, class: ErrorClass, location: Location, message: String, found: String, allowed: String) -> InvalidScenario {
-        InvalidScenario::new(class, self.file, &self.arc, location, message, found, allowed)
+    fn error(
+        &self,
+        class: ErrorClass,
+        location: Location,
+        message: String,
+        found: String,
+        allowed: String,
+    ) -> InvalidScenario {
+        InvalidScenario::new(
+            class, self.file, &self.arc, location, message, found, allowed,
+        )
     }
 
     /// Translates a serde error into an error at the key it is about.
@@ -234,8 +305,17 @@ impl<'a> Document<'a> {
                 at = self.path_at(&span);
             }
         }
-        let kind_note = self.kind_of(&at[..at.len().min(1)]).map(|k| format!(" for kind = \"{k}\"")).unwrap_or_default();
-        let section = |segs: &[Seg]| if segs.is_empty() { "the top level of the file".to_owned() } else { format!("[{}]", format_path(segs)) };
+        let kind_note = self
+            .kind_of(&at[..at.len().min(1)])
+            .map(|k| format!(" for kind = \"{k}\""))
+            .unwrap_or_default();
+        let section = |segs: &[Seg]| {
+            if segs.is_empty() {
+                "the top level of the file".to_owned()
+            } else {
+                format!("[{}]", format_path(segs))
+            }
+        };
 
         if let Some(rest) = message.strip_prefix("unknown field ") {
             let (word, expected) = split_quoted(rest);
@@ -243,23 +323,39 @@ impl<'a> Document<'a> {
             if path.last() != Some(&Seg::Key(word.clone())) {
                 path.push(Seg::Key(word.clone()));
             }
-            let location = self.key_location(&path).unwrap_or_else(|| Location::new(self.src, format_path(&path), span));
+            let location = self
+                .key_location(&path)
+                .unwrap_or_else(|| Location::new(self.src, format_path(&path), span));
             let candidates = quoted_words(&expected);
-            let suggestion = closest(&word, candidates.iter().map(String::as_str)).map(str::to_owned);
+            let suggestion =
+                closest(&word, candidates.iter().map(String::as_str)).map(str::to_owned);
             let container = section(&path[..path.len() - 1]);
             let msg = format!("unknown key `{}` in {container}{kind_note}", location.path);
             return self
-                .error(ErrorClass::UnknownKey, location, msg, format!("`{word}`"), one_of(&candidates))
+                .error(
+                    ErrorClass::UnknownKey,
+                    location,
+                    msg,
+                    format!("`{word}`"),
+                    one_of(&candidates),
+                )
                 .with_suggestion(suggestion);
         }
         if let Some(rest) = message.strip_prefix("unknown variant ") {
             let (word, expected) = split_quoted(rest);
             let location = Location::new(self.src, format_path(&at), span);
             let candidates = quoted_words(&expected);
-            let suggestion = closest(&word, candidates.iter().map(String::as_str)).map(str::to_owned);
+            let suggestion =
+                closest(&word, candidates.iter().map(String::as_str)).map(str::to_owned);
             let msg = format!("unknown value \"{word}\" for `{}`", location.path);
             return self
-                .error(ErrorClass::UnknownVariant, location, msg, format!("\"{word}\""), one_of(&candidates))
+                .error(
+                    ErrorClass::UnknownVariant,
+                    location,
+                    msg,
+                    format!("\"{word}\""),
+                    one_of(&candidates),
+                )
                 .with_suggestion(suggestion);
         }
         if let Some(rest) = message.strip_prefix("missing field ") {
@@ -271,29 +367,84 @@ impl<'a> Document<'a> {
             let mut path = container.clone();
             path.push(Seg::Key(word.clone()));
             let location = Location::new(self.src, format_path(&path), span);
-            let msg = format!("missing required key `{}` in {}{kind_note}", location.path, section(&container));
+            let msg = format!(
+                "missing required key `{}` in {}{kind_note}",
+                location.path,
+                section(&container)
+            );
             let allowed = format!("add `{word} = ...` to {}", section(&container));
-            return self.error(ErrorClass::MissingKey, location, msg, "nothing".to_owned(), allowed);
+            return self.error(
+                ErrorClass::MissingKey,
+                location,
+                msg,
+                "nothing".to_owned(),
+                allowed,
+            );
         }
         if let Some(rest) = message.strip_prefix("invalid length ") {
             let found: usize = leading_number(rest).unwrap_or(0);
-            let expected = rest.split_once("expected ").and_then(|(_, e)| leading_number(e.trim_start_matches("an array of length ")));
+            let expected = rest
+                .split_once("expected ")
+                .and_then(|(_, e)| leading_number(e.trim_start_matches("an array of length ")));
             // Serde reports a too-long array at the enclosing table: find the array there.
-            let at = if self.is_table(&at) { self.array_of_len(&at, found).unwrap_or(at) } else { at };
-            let location = Location::new(self.src, format_path(&at), self.node(&at).map_or(span, |n| n.value.span()));
-            let expected = expected.map_or_else(|| "a different number of elements".to_owned(), |m| format!("exactly {m}"));
-            let msg = format!("`{}` has {}, expected {expected}", location.path, elements(found));
-            return self.error(ErrorClass::WrongLength, location, msg, elements(found), format!("{expected} elements"));
+            let at = if self.is_table(&at) {
+                self.array_of_len(&at, found).unwrap_or(at)
+            } else {
+                at
+            };
+            let location = Location::new(
+                self.src,
+                format_path(&at),
+                self.node(&at).map_or(span, |n| n.value.span()),
+            );
+            let expected = expected.map_or_else(
+                || "a different number of elements".to_owned(),
+                |m| format!("exactly {m}"),
+            );
+            let msg = format!(
+                "`{}` has {}, expected {expected}",
+                location.path,
+                elements(found)
+            );
+            return self.error(
+                ErrorClass::WrongLength,
+                location,
+                msg,
+                elements(found),
+                format!("{expected} elements"),
+            );
         }
         let location = Location::new(self.src, format_path(&at), span);
-        if let Some(rest) = message.strip_prefix("invalid type: ").or_else(|| message.strip_prefix("invalid value: ")) {
+        if let Some(rest) = message
+            .strip_prefix("invalid type: ")
+            .or_else(|| message.strip_prefix("invalid value: "))
+        {
             let (found, expected) = rest.split_once(", expected ").unwrap_or((rest, ""));
             let expected = humanize_expected(expected);
-            let msg = format!("`{}` has the wrong type: expected {expected}, found {found}", location.path);
-            return self.error(ErrorClass::WrongType, location, msg, found.to_owned(), expected);
+            let msg = format!(
+                "`{}` has the wrong type: expected {expected}, found {found}",
+                location.path
+            );
+            return self.error(
+                ErrorClass::WrongType,
+                location,
+                msg,
+                found.to_owned(),
+                expected,
+            );
         }
-        let msg = if location.path.is_empty() { message.clone() } else { format!("`{}`: {message}", location.path) };
-        self.error(ErrorClass::WrongType, location, msg, String::new(), String::new())
+        let msg = if location.path.is_empty() {
+            message.clone()
+        } else {
+            format!("`{}`: {message}", location.path)
+        };
+        self.error(
+            ErrorClass::WrongType,
+            location,
+            msg,
+            String::new(),
+            String::new(),
+        )
     }
 
     fn finding_error(&self, f: Finding) -> InvalidScenario {
@@ -307,7 +458,12 @@ impl<'a> Document<'a> {
     }
 }
 
-fn walk_table(t: &DeTable<'_>, span: &Range<usize>, path: &mut Vec<Seg>, best: &mut Option<(usize, Vec<Seg>)>) {
+fn walk_table(
+    t: &DeTable<'_>,
+    span: &Range<usize>,
+    path: &mut Vec<Seg>,
+    best: &mut Option<(usize, Vec<Seg>)>,
+) {
     for (k, v) in t.iter() {
         path.push(Seg::Key(k.get_ref().to_string()));
         consider(&k.span(), span, path, best);
@@ -316,7 +472,12 @@ fn walk_table(t: &DeTable<'_>, span: &Range<usize>, path: &mut Vec<Seg>, best: &
     }
 }
 
-fn walk_value(v: &Spanned<DeValue<'_>>, span: &Range<usize>, path: &mut Vec<Seg>, best: &mut Option<(usize, Vec<Seg>)>) {
+fn walk_value(
+    v: &Spanned<DeValue<'_>>,
+    span: &Range<usize>,
+    path: &mut Vec<Seg>,
+    best: &mut Option<(usize, Vec<Seg>)>,
+) {
     consider(&v.span(), span, path, best);
     match v.get_ref() {
         DeValue::Table(t) => walk_table(t, span, path, best),
@@ -331,21 +492,37 @@ fn walk_value(v: &Spanned<DeValue<'_>>, span: &Range<usize>, path: &mut Vec<Seg>
     }
 }
 
-fn consider(candidate: &Range<usize>, span: &Range<usize>, path: &[Seg], best: &mut Option<(usize, Vec<Seg>)>) {
+fn consider(
+    candidate: &Range<usize>,
+    span: &Range<usize>,
+    path: &[Seg],
+    best: &mut Option<(usize, Vec<Seg>)>,
+) {
     if candidate.start <= span.start && span.end <= candidate.end {
         let len = candidate.end - candidate.start;
-        if best.as_ref().is_none_or(|(l, p)| len < *l || (len == *l && path.len() > p.len())) {
+        if best
+            .as_ref()
+            .is_none_or(|(l, p)| len < *l || (len == *l && path.len() > p.len()))
+        {
             *best = Some((len, path.to_vec()));
         }
     }
 }
 
 fn leading_number(s: &str) -> Option<usize> {
-    s.chars().take_while(char::is_ascii_digit).collect::<String>().parse().ok()
+    s.chars()
+        .take_while(char::is_ascii_digit)
+        .collect::<String>()
+        .parse()
+        .ok()
 }
 
 fn elements(n: usize) -> String {
-    if n == 1 { "1 element".to_owned() } else { format!("{n} elements") }
+    if n == 1 {
+        "1 element".to_owned()
+    } else {
+        format!("{n} elements")
+    }
 }
 
 /// Splits "`word`, rest" into the word and the rest.
@@ -365,7 +542,14 @@ fn one_of(words: &[String]) -> String {
     match words {
         [] => "no keys here".to_owned(),
         [w] => format!("`{w}`"),
-        _ => format!("one of {}", words.iter().map(|w| format!("`{w}`")).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "one of {}",
+            words
+                .iter()
+                .map(|w| format!("`{w}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
@@ -390,8 +574,20 @@ fn syntax_error(src: &str, arc: &Arc<str>, file: &str, e: &toml::de::Error) -> I
     } else {
         format!("invalid TOML at `{}`: {message}", location.path)
     };
-    let found = src.get(location.span.clone()).filter(|s| !s.is_empty()).map(|s| format!("`{s}`")).unwrap_or_default();
-    InvalidScenario::new(ErrorClass::Syntax, file, arc, location, message, found, "TOML 1.0 (https://toml.io)".to_owned())
+    let found = src
+        .get(location.span.clone())
+        .filter(|s| !s.is_empty())
+        .map(|s| format!("`{s}`"))
+        .unwrap_or_default();
+    InvalidScenario::new(
+        ErrorClass::Syntax,
+        file,
+        arc,
+        location,
+        message,
+        found,
+        "TOML 1.0 (https://toml.io)".to_owned(),
+    )
 }
 
 /// Best-effort key path of a syntax error: the last `[table]` header before it and the key
@@ -403,14 +599,21 @@ fn syntax_path(src: &str, offset: usize) -> String {
     for line in src[..line_start].lines() {
         let l = line.trim();
         if l.starts_with('[') {
-            table = l.trim_start_matches('[').split(']').next().unwrap_or("").trim().to_owned();
+            table = l
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim()
+                .to_owned();
         }
     }
     let line = src[line_start..].lines().next().unwrap_or("").trim();
-    let key = line
-        .split_once('=')
-        .map(|(k, _)| k.trim())
-        .filter(|k| !k.is_empty() && k.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c)));
+    let key = line.split_once('=').map(|(k, _)| k.trim()).filter(|k| {
+        !k.is_empty()
+            && k.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c))
+    });
     match (table.is_empty(), key) {
         (_, None) if line.starts_with('[') => String::new(),
         (true, Some(k)) => k.to_owned(),
@@ -425,23 +628,44 @@ mod tests {
 
     #[test]
     fn paths_round_trip() {
-        for p in ["name", "thrusters.trigger", "controller.gains[1]", "a.b[2][0].c"] {
+        for p in [
+            "name",
+            "thrusters.trigger",
+            "controller.gains[1]",
+            "a.b[2][0].c",
+        ] {
             assert_eq!(format_path(&parse_path(p)), p);
         }
-        assert_eq!(parse_path("controller.gains[1]"), vec![Seg::Key("controller".into()), Seg::Key("gains".into()), Seg::Index(1)]);
+        assert_eq!(
+            parse_path("controller.gains[1]"),
+            vec![
+                Seg::Key("controller".into()),
+                Seg::Key("gains".into()),
+                Seg::Index(1)
+            ]
+        );
     }
 
     #[test]
     fn serde_expected_lists_are_split() {
         assert_eq!(quoted_words("expected `a` or `b`"), vec!["a", "b"]);
-        assert_eq!(quoted_words("expected one of `x`, `y`, `z`"), vec!["x", "y", "z"]);
-        assert_eq!(split_quoted("`trigerr`, expected `a`"), ("trigerr".to_owned(), ", expected `a`".to_owned()));
+        assert_eq!(
+            quoted_words("expected one of `x`, `y`, `z`"),
+            vec!["x", "y", "z"]
+        );
+        assert_eq!(
+            split_quoted("`trigerr`, expected `a`"),
+            ("trigerr".to_owned(), ", expected `a`".to_owned())
+        );
     }
 
     #[test]
     fn syntax_path_names_table_and_key() {
         let src = "name = 1\n[thrusters]\nforce = 50.0.0\n";
-        assert_eq!(syntax_path(src, src.find("50.0.0").unwrap()), "thrusters.force");
+        assert_eq!(
+            syntax_path(src, src.find("50.0.0").unwrap()),
+            "thrusters.force"
+        );
         assert_eq!(syntax_path(src, 3), "name");
     }
 }

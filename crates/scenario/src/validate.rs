@@ -52,17 +52,42 @@ struct Checker {
 }
 
 impl Checker {
-    fn error(&mut self, class: ErrorClass, path: &str, message: String, found: String, allowed: &str) {
-        self.report.errors.push(Finding { class, path: path.to_owned(), message, found, allowed: allowed.to_owned() });
+    fn error(
+        &mut self,
+        class: ErrorClass,
+        path: &str,
+        message: String,
+        found: String,
+        allowed: &str,
+    ) {
+        self.report.errors.push(Finding {
+            class,
+            path: path.to_owned(),
+            message,
+            found,
+            allowed: allowed.to_owned(),
+        });
     }
 
     /// `value` must be finite and satisfy `ok`; `allowed` says the range, `what` the quantity.
     fn range(&mut self, path: &str, value: f64, ok: bool, allowed: &str, what: &str) {
         if !value.is_finite() {
-            let message = format!("`{path}` ({what}) is {}: numbers must be finite", num(value));
-            self.error(ErrorClass::NotFinite, path, message, num(value), &format!("a finite number, {allowed}"));
+            let message = format!(
+                "`{path}` ({what}) is {}: numbers must be finite",
+                num(value)
+            );
+            self.error(
+                ErrorClass::NotFinite,
+                path,
+                message,
+                num(value),
+                &format!("a finite number, {allowed}"),
+            );
         } else if !ok {
-            let message = format!("`{path}` ({what}) = {} is out of range: must be {allowed}", num(value));
+            let message = format!(
+                "`{path}` ({what}) = {} is out of range: must be {allowed}",
+                num(value)
+            );
             self.error(ErrorClass::OutOfRange, path, message, num(value), allowed);
         }
     }
@@ -84,7 +109,11 @@ impl Checker {
     }
 
     fn warn(&mut self, class: WarningClass, path: &str, message: String) {
-        self.report.warnings.push(WarningFinding { class, path: path.to_owned(), message });
+        self.report.warnings.push(WarningFinding {
+            class,
+            path: path.to_owned(),
+            message,
+        });
     }
 }
 
@@ -93,7 +122,13 @@ pub(crate) fn check(s: &Scenario) -> Report {
     let mut c = Checker::default();
     if s.name.trim().is_empty() || s.name.contains(['/', '\\']) {
         let message = format!("`name` = {:?} cannot name output files", s.name);
-        c.error(ErrorClass::OutOfRange, "name", message, format!("{:?}", s.name), "a non-empty name without `/` or `\\`");
+        c.error(
+            ErrorClass::OutOfRange,
+            "name",
+            message,
+            format!("{:?}", s.name),
+            "a non-empty name without `/` or `\\`",
+        );
     }
     c.positive("duration", s.duration, "run length, s");
     check_plant(&mut c, &s.plant);
@@ -119,11 +154,21 @@ fn check_plant(c: &mut Checker, plant: &PlantConfig) {
     match plant {
         PlantConfig::FreeFlyers(p) => {
             c.positive("plant.body_mass", p.body_mass, "body mass m0, kg");
-            c.positive("plant.robot_masses[0]", p.robot_masses[0], "left robot mass m1, kg");
-            c.positive("plant.robot_masses[1]", p.robot_masses[1], "right robot mass m2, kg");
+            c.positive(
+                "plant.robot_masses[0]",
+                p.robot_masses[0],
+                "left robot mass m1, kg",
+            );
+            c.positive(
+                "plant.robot_masses[1]",
+                p.robot_masses[1],
+                "right robot mass m2, kg",
+            );
             c.positive("plant.reach", p.reach, "manipulator reach, m");
         }
-        PlantConfig::RigidBody(p) => c.positive("plant.body_mass", p.body_mass, "assembly mass, kg"),
+        PlantConfig::RigidBody(p) => {
+            c.positive("plant.body_mass", p.body_mass, "assembly mass, kg")
+        }
     }
 }
 
@@ -131,7 +176,11 @@ fn check_thrusters(c: &mut Checker, s: &Scenario) {
     let t = &s.thrusters;
     c.positive("thrusters.force", t.force, "thrust f_m, N");
     c.positive("thrusters.trigger", t.trigger, "trigger level f_t, N");
-    c.non_negative("thrusters.hysteresis", t.hysteresis, "Schmitt half-width, N");
+    c.non_negative(
+        "thrusters.hysteresis",
+        t.hysteresis,
+        "Schmitt half-width, N",
+    );
     c.non_negative("thrusters.min_on_time", t.min_on_time, "minimum on-time, s");
     c.non_negative("thrusters.lag[0]", t.lag[0], "thruster1 lag, s");
     c.non_negative("thrusters.lag[1]", t.lag[1], "thruster2 lag, s");
@@ -145,7 +194,12 @@ fn check_thrusters(c: &mut Checker, s: &Scenario) {
             num(t.hysteresis),
             num(t.trigger)
         );
-        c.conflict("thrusters.hysteresis", message, num(t.hysteresis), &format!("0 <= hysteresis < trigger = {}", num(t.trigger)));
+        c.conflict(
+            "thrusters.hysteresis",
+            message,
+            num(t.hysteresis),
+            &format!("0 <= hysteresis < trigger = {}", num(t.trigger)),
+        );
     }
     if t.trigger.is_finite() && t.force > 0.0 && t.trigger > t.force {
         let message = format!(
@@ -154,7 +208,11 @@ fn check_thrusters(c: &mut Checker, s: &Scenario) {
             num(t.trigger),
             num(t.force)
         );
-        c.warn(WarningClass::TriggerAboveForce, "thrusters.trigger", message);
+        c.warn(
+            WarningClass::TriggerAboveForce,
+            "thrusters.trigger",
+            message,
+        );
     }
 }
 
@@ -163,19 +221,39 @@ fn check_controller(c: &mut Checker, s: &Scenario) {
     match &s.controller {
         ControllerConfig::Backstepping(b) => {
             for (i, name) in ["K0", "K1", "K2"].iter().enumerate() {
-                c.positive(&format!("controller.gains[{i}]"), b.gains[i], &format!("gain {name}, 1/s"));
+                c.positive(
+                    &format!("controller.gains[{i}]"),
+                    b.gains[i],
+                    &format!("gain {name}, 1/s"),
+                );
             }
             c.non_negative(period_path, b.sample_period, "sample period, s");
             for (i, who) in ["body", "left robot", "right robot"].iter().enumerate() {
                 let v = b.mass_errors[i];
-                c.range(&format!("controller.mass_errors[{i}]"), v, v > -1.0, "> -1 (an estimate above 0 kg)", &format!("relative error of the {who} mass estimate"));
+                c.range(
+                    &format!("controller.mass_errors[{i}]"),
+                    v,
+                    v > -1.0,
+                    "> -1 (an estimate above 0 kg)",
+                    &format!("relative error of the {who} mass estimate"),
+                );
             }
             for (i, who) in ["left", "right"].iter().enumerate() {
                 let v = b.manipulator_efficiency[i];
-                c.range(&format!("controller.manipulator_efficiency[{i}]"), v, v > 0.0 && v <= 1.0, "in (0, 1]", &format!("{who} manipulator efficiency"));
+                c.range(
+                    &format!("controller.manipulator_efficiency[{i}]"),
+                    v,
+                    v > 0.0 && v <= 1.0,
+                    "in (0, 1]",
+                    &format!("{who} manipulator efficiency"),
+                );
             }
             if let Some(limit) = b.manipulator_force_limit {
-                c.positive("controller.manipulator_force_limit", limit, "manipulator force limit, N");
+                c.positive(
+                    "controller.manipulator_force_limit",
+                    limit,
+                    "manipulator force limit, N",
+                );
             }
             if let PlantConfig::RigidBody(_) = s.plant {
                 c.conflict(
@@ -210,13 +288,25 @@ fn check_controller(c: &mut Checker, s: &Scenario) {
             num(period),
             num(s.duration)
         );
-        c.conflict(period_path, message, num(period), &format!("0 (continuous) or 0 < sample_period < duration = {}", num(s.duration)));
+        c.conflict(
+            period_path,
+            message,
+            num(period),
+            &format!(
+                "0 (continuous) or 0 < sample_period < duration = {}",
+                num(s.duration)
+            ),
+        );
     }
 }
 
 fn check_sensor(c: &mut Checker, s: &Scenario) {
     let var = s.sensor.velocity_noise_variance;
-    c.non_negative("sensor.velocity_noise_variance", var, "velocity noise variance, m^2/s^2");
+    c.non_negative(
+        "sensor.velocity_noise_variance",
+        var,
+        "velocity noise variance, m^2/s^2",
+    );
     if var.is_finite() && var > 0.0 && s.controller.sample_period() == 0.0 {
         let message = format!(
             "`sensor.velocity_noise_variance` = {} m^2/s^2 needs a sampled controller: with \
@@ -224,7 +314,12 @@ fn check_sensor(c: &mut Checker, s: &Scenario) {
              `controller.sample_period` > 0 (e.g. 0.01 s), and noise is drawn once per sample",
             num(var)
         );
-        c.conflict("sensor.velocity_noise_variance", message, num(var), "0 with continuous-time control, or set controller.sample_period > 0");
+        c.conflict(
+            "sensor.velocity_noise_variance",
+            message,
+            num(var),
+            "0 with continuous-time control, or set controller.sample_period > 0",
+        );
     }
 }
 
@@ -274,10 +369,25 @@ fn reference_start_speed(r: &ReferenceConfig) -> f64 {
 
 fn check_initial(c: &mut Checker, s: &Scenario) {
     let i = &s.initial;
-    let keys = [("x0", i.x0), ("v0", i.v0), ("x1", i.x1), ("v1", i.v1), ("x2", i.x2), ("v2", i.v2)];
+    let keys = [
+        ("x0", i.x0),
+        ("v0", i.v0),
+        ("x1", i.x1),
+        ("v1", i.v1),
+        ("x2", i.x2),
+        ("v2", i.v2),
+    ];
     for (key, value) in keys {
         if let Some(v) = value {
-            c.finite(&format!("initial.{key}"), v, if key.starts_with('x') { "position, m" } else { "velocity, m/s" });
+            c.finite(
+                &format!("initial.{key}"),
+                v,
+                if key.starts_with('x') {
+                    "position, m"
+                } else {
+                    "velocity, m/s"
+                },
+            );
         }
     }
     match &s.plant {
@@ -286,7 +396,12 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
                 if let Some(v) = value {
                     let path = format!("initial.{key}");
                     let message = format!("`{path}` describes a robot, but `plant.kind` = \"rigid_body\" has only x0 and v0");
-                    c.conflict(&path, message, num(*v), "only `x0` and `v0` for plant.kind = \"rigid_body\"");
+                    c.conflict(
+                        &path,
+                        message,
+                        num(*v),
+                        "only `x0` and `v0` for plant.kind = \"rigid_body\"",
+                    );
                 }
             }
         }
@@ -296,8 +411,24 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
                 return;
             }
             let sides = [
-                ("d1 = x0 - x1", st.x0 - st.x1, if i.x1.is_some() { "initial.x1" } else { "initial.x0" }),
-                ("d2 = x2 - x0", st.x2 - st.x0, if i.x2.is_some() { "initial.x2" } else { "initial.x0" }),
+                (
+                    "d1 = x0 - x1",
+                    st.x0 - st.x1,
+                    if i.x1.is_some() {
+                        "initial.x1"
+                    } else {
+                        "initial.x0"
+                    },
+                ),
+                (
+                    "d2 = x2 - x0",
+                    st.x2 - st.x0,
+                    if i.x2.is_some() {
+                        "initial.x2"
+                    } else {
+                        "initial.x0"
+                    },
+                ),
             ];
             for (what, d, path) in sides {
                 if !(d > 0.0 && d < p.reach) {
@@ -307,7 +438,12 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
                         num(d),
                         num(p.reach)
                     );
-                    c.conflict(path, message, format!("{what} = {} m", num(d)), &format!("0 < {what} < {}", num(p.reach)));
+                    c.conflict(
+                        path,
+                        message,
+                        format!("{what} = {} m", num(d)),
+                        &format!("0 < {what} < {}", num(p.reach)),
+                    );
                 }
             }
             // A reference that starts moving while the assembly is at rest must be caught up
@@ -335,9 +471,21 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
 fn check_solver(c: &mut Checker, s: &Scenario) {
     let (lo, hi) = RTOL_RANGE;
     let rtol = s.solver.rtol;
-    c.range("solver.rtol", rtol, (lo..=hi).contains(&rtol), &format!("in [{}, {}]", num(lo), num(hi)), "relative tolerance");
+    c.range(
+        "solver.rtol",
+        rtol,
+        (lo..=hi).contains(&rtol),
+        &format!("in [{}, {}]", num(lo), num(hi)),
+        "relative tolerance",
+    );
     let atol = s.solver.atol;
-    c.range("solver.atol", atol, atol > 0.0 && atol <= 1.0, "in (0, 1]", "absolute tolerance");
+    c.range(
+        "solver.atol",
+        atol,
+        atol > 0.0 && atol <= 1.0,
+        "in (0, 1]",
+        "absolute tolerance",
+    );
     if let Some(h) = s.solver.h_max {
         c.positive("solver.h_max", h, "largest step, s");
     }

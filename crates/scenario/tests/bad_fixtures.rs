@@ -9,48 +9,239 @@ use oosim_scenario::{ErrorClass, Scenario};
 use ErrorClass::*;
 
 /// (file stem, class, line, column, key path, suggestion)
-const EXPECTED: &[(&str, ErrorClass, usize, usize, &str, Option<&str>)] = &[
+type Row = (
+    &'static str,
+    ErrorClass,
+    usize,
+    usize,
+    &'static str,
+    Option<&'static str>,
+);
+
+const EXPECTED: &[Row] = &[
     ("syntax_error", Syntax, 10, 13, "thrusters.force", None),
     ("duplicate_key", Syntax, 11, 1, "thrusters.trigger", None),
-    ("unknown_key_trigerr", UnknownKey, 11, 1, "thrusters.trigerr", Some("trigger")),
-    ("unknown_top_level_key", UnknownKey, 3, 1, "duratoin", Some("duration")),
-    ("unknown_key_in_plant_kind", UnknownKey, 11, 1, "plant.robot_mases", Some("robot_masses")),
-    ("unknown_plant_kind", UnknownVariant, 10, 8, "plant.kind", Some("free_flyers")),
-    ("unknown_thrust_law", UnknownVariant, 11, 14, "controller.thrust_law", Some("paper")),
-    ("wrong_type_string", WrongType, 10, 11, "thrusters.trigger", None),
-    ("wrong_type_array_element", WrongType, 11, 15, "controller.gains[1]", None),
+    (
+        "unknown_key_trigerr",
+        UnknownKey,
+        11,
+        1,
+        "thrusters.trigerr",
+        Some("trigger"),
+    ),
+    (
+        "unknown_top_level_key",
+        UnknownKey,
+        3,
+        1,
+        "duratoin",
+        Some("duration"),
+    ),
+    (
+        "unknown_key_in_plant_kind",
+        UnknownKey,
+        11,
+        1,
+        "plant.robot_mases",
+        Some("robot_masses"),
+    ),
+    (
+        "unknown_plant_kind",
+        UnknownVariant,
+        10,
+        8,
+        "plant.kind",
+        Some("free_flyers"),
+    ),
+    (
+        "unknown_thrust_law",
+        UnknownVariant,
+        11,
+        14,
+        "controller.thrust_law",
+        Some("paper"),
+    ),
+    (
+        "wrong_type_string",
+        WrongType,
+        10,
+        11,
+        "thrusters.trigger",
+        None,
+    ),
+    (
+        "wrong_type_array_element",
+        WrongType,
+        11,
+        15,
+        "controller.gains[1]",
+        None,
+    ),
     ("wrong_type_seed", WrongType, 10, 8, "sensor.seed", None),
     ("missing_duration", MissingKey, 1, 1, "duration", None),
     ("missing_reference", MissingKey, 1, 1, "reference", None),
     ("missing_kind", MissingKey, 9, 1, "plant.kind", None),
-    ("pd_on_off_without_kd", MissingKey, 12, 1, "controller.kd", None),
-    ("robot_masses_length", WrongLength, 11, 16, "plant.robot_masses", None),
+    (
+        "pd_on_off_without_kd",
+        MissingKey,
+        12,
+        1,
+        "controller.kd",
+        None,
+    ),
+    (
+        "robot_masses_length",
+        WrongLength,
+        11,
+        16,
+        "plant.robot_masses",
+        None,
+    ),
     ("gains_length", WrongLength, 11, 9, "controller.gains", None),
-    ("negative_robot_mass", OutOfRange, 11, 23, "plant.robot_masses[1]", None),
-    ("zero_body_mass", OutOfRange, 11, 13, "plant.body_mass", None),
+    (
+        "negative_robot_mass",
+        OutOfRange,
+        11,
+        23,
+        "plant.robot_masses[1]",
+        None,
+    ),
+    (
+        "zero_body_mass",
+        OutOfRange,
+        11,
+        13,
+        "plant.body_mass",
+        None,
+    ),
     ("zero_reach", OutOfRange, 11, 9, "plant.reach", None),
     ("zero_force", OutOfRange, 10, 9, "thrusters.force", None),
     ("negative_duration", OutOfRange, 3, 12, "duration", None),
-    ("negative_sample_period", OutOfRange, 11, 17, "controller.sample_period", None),
-    ("negative_hysteresis", OutOfRange, 10, 14, "thrusters.hysteresis", None),
-    ("negative_min_on_time", OutOfRange, 10, 15, "thrusters.min_on_time", None),
+    (
+        "negative_sample_period",
+        OutOfRange,
+        11,
+        17,
+        "controller.sample_period",
+        None,
+    ),
+    (
+        "negative_hysteresis",
+        OutOfRange,
+        10,
+        14,
+        "thrusters.hysteresis",
+        None,
+    ),
+    (
+        "negative_min_on_time",
+        OutOfRange,
+        10,
+        15,
+        "thrusters.min_on_time",
+        None,
+    ),
     ("negative_lag", OutOfRange, 10, 13, "thrusters.lag[1]", None),
-    ("negative_noise_variance", OutOfRange, 14, 27, "sensor.velocity_noise_variance", None),
-    ("efficiency_above_one", OutOfRange, 11, 32, "controller.manipulator_efficiency[1]", None),
-    ("efficiency_zero", OutOfRange, 11, 27, "controller.manipulator_efficiency[0]", None),
-    ("mass_error_minus_100_percent", OutOfRange, 11, 16, "controller.mass_errors[0]", None),
+    (
+        "negative_noise_variance",
+        OutOfRange,
+        14,
+        27,
+        "sensor.velocity_noise_variance",
+        None,
+    ),
+    (
+        "efficiency_above_one",
+        OutOfRange,
+        11,
+        32,
+        "controller.manipulator_efficiency[1]",
+        None,
+    ),
+    (
+        "efficiency_zero",
+        OutOfRange,
+        11,
+        27,
+        "controller.manipulator_efficiency[0]",
+        None,
+    ),
+    (
+        "mass_error_minus_100_percent",
+        OutOfRange,
+        11,
+        16,
+        "controller.mass_errors[0]",
+        None,
+    ),
     ("infinite_force", NotFinite, 10, 9, "thrusters.force", None),
     ("nan_gain", NotFinite, 11, 15, "controller.gains[1]", None),
     ("rtol_too_small", OutOfRange, 10, 8, "solver.rtol", None),
     ("atol_zero", OutOfRange, 10, 8, "solver.atol", None),
-    ("noise_without_sampling", Conflict, 10, 27, "sensor.velocity_noise_variance", None),
-    ("hysteresis_not_below_trigger", Conflict, 11, 14, "thrusters.hysteresis", None),
-    ("rigid_body_backstepping", Conflict, 13, 8, "controller.kind", None),
-    ("pd_on_off_free_flyers", Conflict, 10, 8, "controller.kind", None),
-    ("initial_distance_beyond_reach", Conflict, 11, 6, "initial.x1", None),
-    ("initial_distance_negative", Conflict, 10, 6, "initial.x2", None),
-    ("robot_initial_on_rigid_body", Conflict, 18, 6, "initial.x1", None),
-    ("sample_period_longer_than_run", Conflict, 11, 17, "controller.sample_period", None),
+    (
+        "noise_without_sampling",
+        Conflict,
+        10,
+        27,
+        "sensor.velocity_noise_variance",
+        None,
+    ),
+    (
+        "hysteresis_not_below_trigger",
+        Conflict,
+        11,
+        14,
+        "thrusters.hysteresis",
+        None,
+    ),
+    (
+        "rigid_body_backstepping",
+        Conflict,
+        13,
+        8,
+        "controller.kind",
+        None,
+    ),
+    (
+        "pd_on_off_free_flyers",
+        Conflict,
+        10,
+        8,
+        "controller.kind",
+        None,
+    ),
+    (
+        "initial_distance_beyond_reach",
+        Conflict,
+        11,
+        6,
+        "initial.x1",
+        None,
+    ),
+    (
+        "initial_distance_negative",
+        Conflict,
+        10,
+        6,
+        "initial.x2",
+        None,
+    ),
+    (
+        "robot_initial_on_rigid_body",
+        Conflict,
+        18,
+        6,
+        "initial.x1",
+        None,
+    ),
+    (
+        "sample_period_longer_than_run",
+        Conflict,
+        11,
+        17,
+        "controller.sample_period",
+        None,
+    ),
 ];
 
 #[test]
@@ -69,7 +260,11 @@ fn every_bad_fixture_starts_with_a_comment_saying_what_is_wrong() {
     for path in common::toml_files("tests/fixtures/bad") {
         let src = std::fs::read_to_string(&path).unwrap();
         let first = src.lines().next().unwrap_or("");
-        assert!(first.starts_with("# BAD: ") && first.len() > 12, "{}: first line {first:?}", path.display());
+        assert!(
+            first.starts_with("# BAD: ") && first.len() > 12,
+            "{}: first line {first:?}",
+            path.display()
+        );
     }
 }
 
@@ -86,7 +281,13 @@ fn every_bad_fixture_is_rejected_at_the_expected_place() {
             }
             Err(e) => e,
         };
-        let got = (err.class(), err.line(), err.column(), err.path(), err.suggestion());
+        let got = (
+            err.class(),
+            err.line(),
+            err.column(),
+            err.path(),
+            err.suggestion(),
+        );
         let want = (class, Some(line), Some(column), Some(path), suggestion);
         if got != want {
             failures.push(format!("{stem}: got {got:?}, want {want:?}\n    {err}"));
@@ -97,7 +298,9 @@ fn every_bad_fixture_is_rejected_at_the_expected_place() {
         // The message names the file, the position and the key path.
         let prefix = format!("{}:{line}:{column}: ", file.display());
         if !text.starts_with(&prefix) || !invalid.message.contains(path) {
-            failures.push(format!("{stem}: message {text:?} lacks {prefix:?} or `{path}`"));
+            failures.push(format!(
+                "{stem}: message {text:?} lacks {prefix:?} or `{path}`"
+            ));
         }
         if invalid.allowed.is_empty() {
             failures.push(format!("{stem}: says nothing about what is allowed"));
@@ -116,7 +319,17 @@ fn every_bad_fixture_is_rejected_at_the_expected_place() {
 #[test]
 fn every_error_class_is_exercised_by_a_fixture() {
     let classes: BTreeSet<String> = EXPECTED.iter().map(|e| e.1.name().to_owned()).collect();
-    for class in [Syntax, UnknownKey, UnknownVariant, WrongType, MissingKey, WrongLength, NotFinite, OutOfRange, Conflict] {
+    for class in [
+        Syntax,
+        UnknownKey,
+        UnknownVariant,
+        WrongType,
+        MissingKey,
+        WrongLength,
+        NotFinite,
+        OutOfRange,
+        Conflict,
+    ] {
         assert!(classes.contains(class.name()), "no fixture for {class}");
     }
 }

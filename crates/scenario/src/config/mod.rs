@@ -66,7 +66,8 @@ impl Scenario {
     /// The integrator configuration: [`oosim_hybrid::SolverConfig::default`] with this
     /// scenario's tolerances and, when given, its largest step.
     pub fn to_solver_config(&self) -> oosim_hybrid::SolverConfig {
-        let mut config = oosim_hybrid::SolverConfig::with_tolerances(self.solver.rtol, self.solver.atol);
+        let mut config =
+            oosim_hybrid::SolverConfig::with_tolerances(self.solver.rtol, self.solver.atol);
         if let Some(h_max) = self.solver.h_max {
             config.h_max = h_max;
         }

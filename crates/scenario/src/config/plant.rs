@@ -60,7 +60,11 @@ pub struct FreeFlyersConfig {
 
 impl Default for FreeFlyersConfig {
     fn default() -> Self {
-        Self { body_mass: 400.0, robot_masses: [90.0, 90.0], reach: 3.0 }
+        Self {
+            body_mass: 400.0,
+            robot_masses: [90.0, 90.0],
+            reach: 3.0,
+        }
     }
 }
 

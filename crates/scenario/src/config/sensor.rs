@@ -16,6 +16,9 @@ pub struct SensorConfig {
 
 impl Default for SensorConfig {
     fn default() -> Self {
-        Self { velocity_noise_variance: 0.0, seed: 1 }
+        Self {
+            velocity_noise_variance: 0.0,
+            seed: 1,
+        }
     }
 }

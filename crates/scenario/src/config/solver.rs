@@ -19,6 +19,10 @@ pub struct SolverSection {
 
 impl Default for SolverSection {
     fn default() -> Self {
-        Self { rtol: 1e-9, atol: 1e-12, h_max: None }
+        Self {
+            rtol: 1e-9,
+            atol: 1e-12,
+            h_max: None,
+        }
     }
 }

@@ -29,6 +29,13 @@ pub struct ThrustersConfig {
 
 impl Default for ThrustersConfig {
     fn default() -> Self {
-        Self { force: 50.0, trigger: 40.0, hysteresis: 0.0, min_on_time: 0.0, lag: [0.0, 0.0], isp: None }
+        Self {
+            force: 50.0,
+            trigger: 40.0,
+            hysteresis: 0.0,
+            min_on_time: 0.0,
+            lag: [0.0, 0.0],
+            isp: None,
+        }
     }
 }

@@ -11,7 +11,9 @@ pub fn workspace_root() -> PathBuf {
 /// Every `.toml` file under `dir` (relative to the workspace root), recursively, sorted.
 pub fn toml_files(dir: &str) -> Vec<PathBuf> {
     fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-        for entry in std::fs::read_dir(dir).unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display())) {
+        for entry in
+            std::fs::read_dir(dir).unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
+        {
             let path = entry.unwrap().path();
             if path.is_dir() {
                 walk(&path, out);

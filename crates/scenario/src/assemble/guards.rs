@@ -1,0 +1,56 @@
+//! What each guard of the closed loop watches.
+
+/// The guards of [`super::ClosedLoop`], in index order (which is also the order in which
+/// simultaneous events are handled: thrusters first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum GuardId {
+    /// Switching surface of thruster `k` (0: thruster1, 1: thruster2), continuous-time control
+    /// only: `c_k` against the valve's threshold (eq. 9, or eq. 3/4 for PD). A jump.
+    Thruster(usize),
+    /// Sign of manipulator `k`'s power `P_k = u (v_k - v0)`: a kink of `max(P, 0)`.
+    PowerKink(usize),
+    /// Sign of the velocity under thruster `k`: a kink of `|u v|`.
+    VelocityKink(usize),
+    /// Manipulator `k` reaching its force limit: a kink of the flow.
+    Saturation(usize),
+    /// `e0' = 0`: an extremum of the body error (observe only).
+    BodyErrorExtremum,
+    /// `d_k' = 0`: an extremum of robot-body distance `k` (observe only).
+    DistanceExtremum(usize),
+    /// `d_k (xm - d_k)` crossing zero: distance `k` leaving or re-entering `(0, xm)`.
+    Reach(usize),
+}
+
+impl GuardId {
+    /// A short name for diagnostics and event records.
+    pub fn name(self) -> &'static str {
+        match self {
+            GuardId::Thruster(0) => "thruster1",
+            GuardId::Thruster(_) => "thruster2",
+            GuardId::PowerKink(0) => "power1_sign",
+            GuardId::PowerKink(_) => "power2_sign",
+            GuardId::VelocityKink(0) => "velocity1_sign",
+            GuardId::VelocityKink(_) => "velocity2_sign",
+            GuardId::Saturation(0) => "manipulator1_saturation",
+            GuardId::Saturation(_) => "manipulator2_saturation",
+            GuardId::BodyErrorExtremum => "body_error_extremum",
+            GuardId::DistanceExtremum(0) => "distance1_extremum",
+            GuardId::DistanceExtremum(_) => "distance2_extremum",
+            GuardId::Reach(0) => "reach1",
+            GuardId::Reach(_) => "reach2",
+        }
+    }
+
+    /// The actuator the guard belongs to, for output rows.
+    pub fn actuator(self) -> &'static str {
+        match self {
+            GuardId::Thruster(0) | GuardId::VelocityKink(0) => "thruster1",
+            GuardId::Thruster(_) | GuardId::VelocityKink(_) => "thruster2",
+            GuardId::PowerKink(0) | GuardId::Saturation(0) => "manipulator1",
+            GuardId::PowerKink(_) | GuardId::Saturation(_) => "manipulator2",
+            GuardId::DistanceExtremum(0) | GuardId::Reach(0) => "distance1",
+            GuardId::DistanceExtremum(_) | GuardId::Reach(_) => "distance2",
+            GuardId::BodyErrorExtremum => "body",
+        }
+    }
+}

@@ -1,0 +1,176 @@
+//! The closed loop: plant + controller + thruster valves + manipulators + sensor, assembled
+//! from a [`Scenario`] into one [`oosim_hybrid::HybridModel`].
+//!
+//! State layout (free flyers): `[x0, v0, x1, v1, x2, v2]` (m, m/s), then the quadratures of
+//! [`Quadrature`]; rigid body: `[x, v]`, then the same quadratures less the manipulator ones.
+//! The integrals ride along as state components, so fuel and energy are integrated to the
+//! solver's tolerance, and the kinks of their integrands (`|u v|`, `max(P, 0)`) are kink guards,
+//! so no step straddles one.
+
+mod build;
+mod guards;
+mod mode;
+mod model;
+
+pub use build::AssembleError;
+pub use guards::GuardId;
+pub use mode::{Held, LoopMode};
+pub use model::Signals;
+
+use oosim_controllers::{Backstepping, Manipulator, OnOffPd, Reference};
+use oosim_plants::{FreeFlyers, RigidBody};
+
+use crate::config::Scenario;
+
+/// The integrals carried as extra state components, in this order after the plant's state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quadrature {
+    /// `integral |u1| dt` (N s): thruster 1 impulse.
+    Impulse1,
+    /// `integral |u2| dt` (N s): thruster 2 impulse.
+    Impulse2,
+    /// Thruster 1 on-time (s): `integral [firing] dt` (the duty-weighted time while sliding).
+    OnTime1,
+    /// Thruster 2 on-time (s).
+    OnTime2,
+    /// Thruster work `integral |u1 v1| + |u2 v2| dt` (J) (rigid body: `|u1 v| + |u2 v|`).
+    ThrusterWork,
+    /// `integral e0^2 dt` (m^2 s), for the RMS body error.
+    BodyErrorSquared,
+    /// Manipulator energy without recuperation `integral max(P1, 0) + max(P2, 0) dt` (J).
+    ManipulatorEnergy,
+    /// Manipulator energy with recuperation `integral P1 + P2 dt` (J).
+    ManipulatorEnergyRecuperated,
+}
+
+impl Quadrature {
+    /// The quadratures of each plant kind, in state order.
+    pub const FREE_FLYERS: [Quadrature; 8] = [
+        Quadrature::Impulse1,
+        Quadrature::Impulse2,
+        Quadrature::OnTime1,
+        Quadrature::OnTime2,
+        Quadrature::ThrusterWork,
+        Quadrature::BodyErrorSquared,
+        Quadrature::ManipulatorEnergy,
+        Quadrature::ManipulatorEnergyRecuperated,
+    ];
+    /// The rigid body has no manipulators.
+    pub const RIGID_BODY: [Quadrature; 6] = [
+        Quadrature::Impulse1,
+        Quadrature::Impulse2,
+        Quadrature::OnTime1,
+        Quadrature::OnTime2,
+        Quadrature::ThrusterWork,
+        Quadrature::BodyErrorSquared,
+    ];
+}
+
+/// The mechanical system.
+#[derive(Debug, Clone, Copy)]
+pub enum Plant {
+    /// Passive body held by two free-flyers (paper eq. 5, corrected).
+    FreeFlyers(FreeFlyers),
+    /// The rigid assembly on thrusters alone (paper eq. 2).
+    Rigid(RigidBody),
+}
+
+/// The control law with what the controller believes.
+#[derive(Debug, Clone, Copy)]
+pub enum Law {
+    /// Backstepping (eq. 7, 9): gains, thrust law, the controller's mass estimates
+    /// `[m0, m1, m2]` (kg) and the manipulators that deliver its forces.
+    Backstepping {
+        /// Gains and thrust law.
+        controller: Backstepping,
+        /// Mass estimates (kg): true masses times `1 + error`.
+        estimates: [f64; 3],
+        /// Manipulator 1 (between left robot and body) and 2.
+        manipulators: [Manipulator; 2],
+    },
+    /// On-off PD (eq. 3, 4): `s = kp e + kd e'` with `e = xd - x`.
+    Pd(OnOffPd),
+}
+
+/// The assembled closed loop. Build it with [`ClosedLoop::from_scenario`].
+#[derive(Debug, Clone)]
+pub struct ClosedLoop {
+    plant: Plant,
+    law: Law,
+    reference: Reference,
+    /// Controller sample period (s); 0 for continuous-time control.
+    sample_period: f64,
+    /// Start of the run (s).
+    t0: f64,
+    guards: Vec<GuardId>,
+    /// A fault the reset map met (a lag queue overflow); the run stops and reports it.
+    fault: Option<String>,
+}
+
+impl ClosedLoop {
+    /// Assembles the scenario's closed loop. `stream` selects the noise stream (run index of
+    /// a sweep; 0 for a single run). Returns the model, its initial state (quadratures zero)
+    /// and initial mode.
+    pub fn from_scenario(scenario: &Scenario, stream: u64) -> Result<(Self, Vec<f64>, LoopMode), AssembleError> {
+        build::build(scenario, stream)
+    }
+
+    /// The plant.
+    pub fn plant(&self) -> &Plant {
+        &self.plant
+    }
+
+    /// The control law.
+    pub fn law(&self) -> &Law {
+        &self.law
+    }
+
+    /// The reference trajectory.
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// Controller sample period (s), 0 for continuous time.
+    pub fn sample_period(&self) -> f64 {
+        self.sample_period
+    }
+
+    /// Number of plant state components (6 or 2).
+    pub fn plant_dim(&self) -> usize {
+        match self.plant {
+            Plant::FreeFlyers(_) => oosim_plants::free_flyers::DIM,
+            Plant::Rigid(_) => oosim_plants::rigid_body::DIM,
+        }
+    }
+
+    /// The quadratures carried after the plant state, in order.
+    pub fn quadratures(&self) -> &'static [Quadrature] {
+        match self.plant {
+            Plant::FreeFlyers(_) => &Quadrature::FREE_FLYERS,
+            Plant::Rigid(_) => &Quadrature::RIGID_BODY,
+        }
+    }
+
+    /// The state index of quadrature `q`, if this plant carries it.
+    pub fn quadrature_index(&self, q: Quadrature) -> Option<usize> {
+        self.quadratures().iter().position(|&p| p == q).map(|i| self.plant_dim() + i)
+    }
+
+    /// What guard `i` watches.
+    pub fn guard_id(&self, i: usize) -> GuardId {
+        self.guards[i]
+    }
+
+    /// A fault the reset map met, if any.
+    pub fn fault(&self) -> Option<&str> {
+        self.fault.as_deref()
+    }
+
+    /// The reach `xm` (m) of the manipulators, if the plant has them.
+    pub fn reach(&self) -> Option<f64> {
+        match self.plant {
+            Plant::FreeFlyers(p) => Some(p.reach),
+            Plant::Rigid(_) => None,
+        }
+    }
+}

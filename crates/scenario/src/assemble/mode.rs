@@ -1,0 +1,48 @@
+//! The discrete state of the closed loop.
+
+use oosim_controllers::{Thruster, VelocityNoise};
+
+/// Commands held by a sampled controller between samples (zero-order hold).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Held {
+    /// Commanded manipulator forces `[u10, u02]` (N, before efficiency and saturation).
+    pub manipulators: [f64; 2],
+    /// Thrust commands `[c1, c2]` (N) the valves decided on (for PD both are `s`).
+    pub commands: [f64; 2],
+}
+
+/// The mode of [`super::ClosedLoop`]: valves, held commands, integrand branches, the
+/// reference piece and the noise stream.
+#[derive(Debug, Clone)]
+pub struct LoopMode {
+    /// Thruster 1 (left robot, pushes +x) and thruster 2 (right robot, pushes -x).
+    pub thrusters: [Thruster; 2],
+    /// Sampled control: the commands held since the last sample.
+    pub held: Option<Held>,
+    /// Number of controller samples taken; the next is at `t0 + samples * T`.
+    pub samples: u64,
+    /// The next reference corner (s); the reference is evaluated from the left there, so a
+    /// step ending on a corner integrates the piece it started on.
+    pub segment_end: f64,
+    /// Branch of `max(P_i, 0)`: whether manipulator `i`'s power is counted.
+    pub power_positive: [bool; 2],
+    /// Branch of `|v|` under each thruster (the velocity of the robot carrying it).
+    pub velocity_positive: [bool; 2],
+    /// Saturation branch of each manipulator: -1, 0 (linear) or +1.
+    pub saturation: [i8; 2],
+    /// The velocity-noise stream (sampled control with noise only).
+    pub noise: Option<VelocityNoise>,
+}
+
+impl LoopMode {
+    /// The delivered thruster forces `[u1, u2]` (N).
+    #[inline]
+    pub fn thrust(&self) -> [f64; 2] {
+        [self.thrusters[0].delivered_force(), self.thrusters[1].delivered_force()]
+    }
+
+    /// Total delivered turn-ons of both thrusters.
+    pub fn firings(&self) -> [u64; 2] {
+        [self.thrusters[0].firings(), self.thrusters[1].firings()]
+    }
+}
