@@ -37,12 +37,26 @@ pub const RTOL_RANGE: (f64, f64) = (1e-14, 1e-2);
 /// Standard gravity, in m/s^2, for propellant mass = impulse / (isp g0).
 pub const G0: f64 = 9.80665;
 
-/// Formats a number compactly: plain decimals for ordinary magnitudes, exponents otherwise.
+/// Formats a number compactly with at most 6 significant digits: plain decimals for ordinary
+/// magnitudes, exponents otherwise.
 pub(crate) fn num(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() || (1e-4..1e7).contains(&v.abs()) {
-        format!("{v}")
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    };
+    if (1e-4..1e7).contains(&v.abs()) {
+        let decimals = (5 - v.abs().log10().floor() as i32).max(0) as usize;
+        trim(format!("{v:.decimals$}"))
     } else {
-        format!("{v:e}")
+        let s = format!("{v:.5e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{exponent}", trim(mantissa.to_owned()))
     }
 }
 
@@ -488,5 +502,22 @@ fn check_solver(c: &mut Checker, s: &Scenario) {
     );
     if let Some(h) = s.solver.h_max {
         c.positive("solver.h_max", h, "largest step, s");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_are_short() {
+        assert_eq!(num(0.44999999999999996), "0.45");
+        assert_eq!(num(40.0), "40");
+        assert_eq!(num(-0.3), "-0.3");
+        assert_eq!(num(1e-16), "1e-16");
+        assert_eq!(num(13.05), "13.05");
+        assert_eq!(num(1305.0), "1305");
+        assert_eq!(num(2.5e9), "2.5e9");
+        assert_eq!(num(f64::NAN), "NaN");
     }
 }
