@@ -15,6 +15,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod assemble;
 pub mod config;
 mod diagnostic;
 mod load;

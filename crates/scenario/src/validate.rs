@@ -362,7 +362,7 @@ fn check_reference(c: &mut Checker, s: &Scenario) {
             _ => "reference.accel",
         };
         let message = format!(
-            "the reference's peak acceleration {} m/s^2 needs {} N on the {} kg assembly, more than one \
+            "`{path}`: the reference's peak acceleration {} m/s^2 needs {} N on the {} kg assembly, more than one \
              thruster gives (`thrusters.force` = {} N): the body will fall behind",
             num(accel),
             num(mass * accel),
@@ -468,7 +468,7 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
             let force = s.thrusters.force;
             if dv.is_finite() && force > 0.0 && mass * dv * dv / (2.0 * force) > p.reach / 2.0 {
                 let message = format!(
-                    "the reference starts at {} m/s relative to the body: catching up with {} N takes about {} s, \
+                    "`reference`: the reference starts at {} m/s relative to the body: catching up with {} N takes about {} s, \
                      during which the robots drift about {} m from the body, more than half the reach ({} m)",
                     num(dv),
                     num(force),

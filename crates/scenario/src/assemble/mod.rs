@@ -111,7 +111,10 @@ impl ClosedLoop {
     /// Assembles the scenario's closed loop. `stream` selects the noise stream (run index of
     /// a sweep; 0 for a single run). Returns the model, its initial state (quadratures zero)
     /// and initial mode.
-    pub fn from_scenario(scenario: &Scenario, stream: u64) -> Result<(Self, Vec<f64>, LoopMode), AssembleError> {
+    pub fn from_scenario(
+        scenario: &Scenario,
+        stream: u64,
+    ) -> Result<(Self, Vec<f64>, LoopMode), AssembleError> {
         build::build(scenario, stream)
     }
 
@@ -153,7 +156,10 @@ impl ClosedLoop {
 
     /// The state index of quadrature `q`, if this plant carries it.
     pub fn quadrature_index(&self, q: Quadrature) -> Option<usize> {
-        self.quadratures().iter().position(|&p| p == q).map(|i| self.plant_dim() + i)
+        self.quadratures()
+            .iter()
+            .position(|&p| p == q)
+            .map(|i| self.plant_dim() + i)
     }
 
     /// What guard `i` watches.

@@ -38,7 +38,10 @@ impl LoopMode {
     /// The delivered thruster forces `[u1, u2]` (N).
     #[inline]
     pub fn thrust(&self) -> [f64; 2] {
-        [self.thrusters[0].delivered_force(), self.thrusters[1].delivered_force()]
+        [
+            self.thrusters[0].delivered_force(),
+            self.thrusters[1].delivered_force(),
+        ]
     }
 
     /// Total delivered turn-ons of both thrusters.

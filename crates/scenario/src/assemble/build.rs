@@ -1,0 +1,157 @@
+//! From a validated [`Scenario`] to the closed loop, its initial state and mode.
+
+use oosim_controllers::{
+    Backstepping, ControllerError, Manipulator, MassErrors, OnOffPd, Reference, Side, Thruster,
+    ThrusterConfig, VelocityNoise,
+};
+use oosim_plants::{FreeFlyers, PlantError, RigidBody};
+
+use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
+use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario, ThrustLaw};
+
+/// Why a scenario could not be assembled. The loader's validation catches these first with a
+/// file position; this is the backstop for scenarios built in code.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AssembleError {
+    /// A plant parameter is out of range.
+    #[error("plant: {0}")]
+    Plant(#[from] PlantError),
+    /// A controller, valve, manipulator, reference or sensor parameter is out of range.
+    #[error("controller: {0}")]
+    Controller(#[from] ControllerError),
+    /// A combination the closed loop does not define.
+    #[error("{0}")]
+    Combination(&'static str),
+}
+
+pub(super) fn build(
+    s: &Scenario,
+    stream: u64,
+) -> Result<(ClosedLoop, Vec<f64>, LoopMode), AssembleError> {
+    let plant = match &s.plant {
+        PlantConfig::FreeFlyers(p) => {
+            Plant::FreeFlyers(FreeFlyers::new(p.body_mass, p.robot_masses, p.reach)?)
+        }
+        PlantConfig::RigidBody(p) => Plant::Rigid(RigidBody::new(p.body_mass)?),
+    };
+    let reference = match &s.reference {
+        ReferenceConfig::Trapezoid(r) => {
+            Reference::trapezoid(r.accel, r.ramp_time, r.cruise_time, r.start, 0.0)?
+        }
+        ReferenceConfig::Sine(r) => Reference::sine(r.amplitude, r.omega, r.phase, r.offset)?,
+        ReferenceConfig::Hold(r) => Reference::hold(r.position)?,
+    };
+    let (law, sample_period, limit) = match (&s.controller, &plant) {
+        (ControllerConfig::Backstepping(c), Plant::FreeFlyers(p)) => {
+            let thrust_law = match c.thrust_law {
+                ThrustLaw::Paper => oosim_controllers::ThrustLaw::Paper,
+                ThrustLaw::Consistent => oosim_controllers::ThrustLaw::Consistent,
+            };
+            let errors = MassErrors::new(c.mass_errors[0], [c.mass_errors[1], c.mass_errors[2]])?;
+            let manipulators = [
+                Manipulator::new(c.manipulator_efficiency[0], c.manipulator_force_limit)?,
+                Manipulator::new(c.manipulator_efficiency[1], c.manipulator_force_limit)?,
+            ];
+            let law = Law::Backstepping {
+                controller: Backstepping::new(c.gains, thrust_law)?,
+                estimates: errors.estimate(p.masses()),
+                manipulators,
+            };
+            (law, c.sample_period, c.manipulator_force_limit)
+        }
+        (ControllerConfig::PdOnOff(c), Plant::Rigid(_)) => (Law::Pd(OnOffPd::new(c.kp, c.kd)?), c.sample_period, None),
+        (ControllerConfig::Backstepping(_), Plant::Rigid(_)) => {
+            return Err(AssembleError::Combination(
+                "backstepping needs manipulators: use plant.kind = \"free_flyers\" (or pd_on_off for a rigid body)",
+            ))
+        }
+        (ControllerConfig::PdOnOff(_), Plant::FreeFlyers(_)) => {
+            return Err(AssembleError::Combination(
+                "pd_on_off drives a rigid assembly: use plant.kind = \"rigid_body\" (or backstepping for free flyers)",
+            ))
+        }
+    };
+    if !(sample_period.is_finite() && sample_period >= 0.0) {
+        return Err(AssembleError::Combination(
+            "sample_period must be finite and >= 0 s",
+        ));
+    }
+    let t = &s.thrusters;
+    let valve = |lag: f64| ThrusterConfig {
+        force: t.force,
+        trigger: t.trigger,
+        hysteresis: t.hysteresis,
+        min_on_time: t.min_on_time,
+        lag,
+        isp: t.isp,
+    };
+    let thrusters = [
+        Thruster::new(valve(t.lag[0]), Side::Left)?,
+        Thruster::new(valve(t.lag[1]), Side::Right)?,
+    ];
+    let variance = s.sensor.velocity_noise_variance;
+    let noise = if variance > 0.0 {
+        if sample_period == 0.0 {
+            return Err(AssembleError::Combination(
+                "velocity noise needs a sampled controller: set controller.sample_period > 0",
+            ));
+        }
+        Some(VelocityNoise::new(variance, s.sensor.seed, stream)?)
+    } else {
+        None
+    };
+
+    let continuous = sample_period == 0.0;
+    let mut guards = Vec::new();
+    if continuous {
+        guards.extend([GuardId::Thruster(0), GuardId::Thruster(1)]);
+    }
+    let init = s.initial_state();
+    let mut x = match plant {
+        Plant::FreeFlyers(_) => {
+            guards.extend([
+                GuardId::PowerKink(0),
+                GuardId::PowerKink(1),
+                GuardId::VelocityKink(0),
+                GuardId::VelocityKink(1),
+            ]);
+            if limit.is_some() {
+                guards.extend([GuardId::Saturation(0), GuardId::Saturation(1)]);
+            }
+            guards.extend([
+                GuardId::BodyErrorExtremum,
+                GuardId::DistanceExtremum(0),
+                GuardId::DistanceExtremum(1),
+                GuardId::Reach(0),
+                GuardId::Reach(1),
+            ]);
+            vec![init.x0, init.v0, init.x1, init.v1, init.x2, init.v2]
+        }
+        Plant::Rigid(_) => {
+            guards.extend([GuardId::VelocityKink(0), GuardId::BodyErrorExtremum]);
+            vec![init.x0, init.v0]
+        }
+    };
+    let model = ClosedLoop {
+        plant,
+        law,
+        reference,
+        sample_period,
+        t0: 0.0,
+        guards,
+        fault: None,
+    };
+    x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
+    let mode = LoopMode {
+        thrusters,
+        held: None,
+        samples: 0,
+        segment_end: f64::INFINITY,
+        power_positive: [true; 2],
+        velocity_positive: [true; 2],
+        saturation: [0; 2],
+        noise,
+    };
+    Ok((model, x, mode))
+}

@@ -1,0 +1,499 @@
+//! The closed loop as a hybrid system: flow, guards, reset map, time events.
+
+use oosim_controllers::GuardDirection;
+use oosim_hybrid::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
+use oosim_plants::free_flyers::{V0, V1, V2, X0, X1, X2};
+use oosim_plants::{Desired, Forces};
+
+use super::{ClosedLoop, GuardId, Held, Law, LoopMode, Plant};
+
+/// The signals a trajectory row shows at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Signals {
+    /// Desired body position `xd` (m).
+    pub x_des: f64,
+    /// Body error `e0 = x0 - xd` (m).
+    pub e0: f64,
+    /// Robot-body distances `[d1, d2]` (m); NaN for the rigid body.
+    pub distances: [f64; 2],
+    /// Delivered thruster forces `[u1, u2]` (N); during sliding, the Filippov average.
+    pub thrust: [f64; 2],
+    /// Delivered manipulator forces `[u10, u02]` (N); zero for the rigid body.
+    pub manipulators: [f64; 2],
+}
+
+const TIME_EPS: f64 = 4.0 * f64::EPSILON;
+
+impl ClosedLoop {
+    /// `[xd, xd', xd'', xd''']` for the reference piece the mode is on: at the piece's end
+    /// corner, its left limit (so a step ending on a corner integrates one smooth piece).
+    #[inline]
+    fn desired(&self, t: f64, mode: &LoopMode) -> [f64; 4] {
+        let te = if t >= mode.segment_end {
+            mode.segment_end.next_down()
+        } else {
+            t
+        };
+        self.reference.derivatives(te)
+    }
+
+    /// The controller: commanded manipulator forces `[u10, u02]` (N) and thrust commands
+    /// `[c1, c2]` (N), from the state with the velocities replaced by `measured` if given.
+    #[inline]
+    fn control(&self, x: &[f64], measured: Option<[f64; 3]>, d: &[f64; 4]) -> ([f64; 2], [f64; 2]) {
+        let desired = Desired {
+            position: d[0],
+            velocity: d[1],
+            acceleration: d[2],
+        };
+        match (&self.plant, &self.law) {
+            (
+                Plant::FreeFlyers(p),
+                Law::Backstepping {
+                    controller,
+                    estimates,
+                    ..
+                },
+            ) => {
+                let mut xs = [x[X0], x[V0], x[X1], x[V1], x[X2], x[V2]];
+                if let Some(v) = measured {
+                    (xs[V0], xs[V1], xs[V2]) = (v[0], v[1], v[2]);
+                }
+                let out = controller.output(estimates, &p.errors(&xs, &desired), d[2]);
+                ([out.u10, out.u02], [out.c1, out.c2])
+            }
+            (Plant::Rigid(_), Law::Pd(pd)) => {
+                let mut xs = [x[0], x[1]];
+                if let Some(v) = measured {
+                    xs[1] = v[0];
+                }
+                let [e, de] = oosim_controllers::OnOffPd::errors(&xs, &desired);
+                let s = pd.switching(e, de);
+                ([0.0; 2], [s, s])
+            }
+            _ => unreachable!(
+                "the builder pairs backstepping with free flyers and PD with the rigid body"
+            ),
+        }
+    }
+
+    /// Commanded manipulator forces and thrust commands in effect: held, or computed now.
+    #[inline]
+    fn commands(&self, x: &[f64], mode: &LoopMode, d: &[f64; 4]) -> ([f64; 2], [f64; 2]) {
+        match mode.held {
+            Some(h) => (h.manipulators, h.commands),
+            None => self.control(x, None, d),
+        }
+    }
+
+    /// Delivered manipulator forces (N) on the mode's saturation branches.
+    #[inline]
+    fn delivered(&self, commanded: [f64; 2], mode: &LoopMode) -> [f64; 2] {
+        match &self.law {
+            Law::Backstepping { manipulators, .. } => {
+                let mut u = [0.0; 2];
+                for k in 0..2 {
+                    let m = &manipulators[k];
+                    u[k] = match (mode.saturation[k], m.force_limit) {
+                        (1, Some(limit)) => limit,
+                        (-1, Some(limit)) => -limit,
+                        // The linear branch, continued past the limit until the kink guard fires.
+                        _ => m.efficiency * commanded[k],
+                    };
+                }
+                u
+            }
+            Law::Pd(_) => [0.0; 2],
+        }
+    }
+
+    /// All four forces (N) acting at `(t, x)` in `mode`.
+    #[inline]
+    fn forces(&self, x: &[f64], mode: &LoopMode, d: &[f64; 4]) -> Forces {
+        let [u1, u2] = mode.thrust();
+        let [u10, u02] = match self.law {
+            Law::Backstepping { .. } => self.delivered(self.commands(x, mode, d).0, mode),
+            Law::Pd(_) => [0.0; 2],
+        };
+        Forces { u1, u2, u10, u02 }
+    }
+
+    /// The time of controller sample `k` (s).
+    fn sample_time(&self, k: u64) -> f64 {
+        self.t0 + k as f64 * self.sample_period
+    }
+
+    /// Takes a controller sample at `t`: measures (with noise), computes, holds, and lets the
+    /// valves decide on the held commands.
+    fn sample(&mut self, t: f64, x: &[f64], mode: &mut LoopMode) -> JumpAction {
+        let d = self.desired(t, mode);
+        let measured = mode.noise.as_mut().map(|n| match self.plant {
+            Plant::FreeFlyers(_) => n.measure([x[V0], x[V1], x[V2]]),
+            Plant::Rigid(_) => n.measure([x[1], 0.0, 0.0]),
+        });
+        let (manipulators, commands) = self.control(x, measured, &d);
+        mode.held = Some(Held {
+            manipulators,
+            commands,
+        });
+        mode.samples += 1;
+        self.reevaluate_valves(t, commands, mode)
+    }
+
+    fn reevaluate_valves(&mut self, t: f64, c: [f64; 2], mode: &mut LoopMode) -> JumpAction {
+        for k in 0..2 {
+            if let Err(e) = mode.thrusters[k].reevaluate(t, c[k]) {
+                return self.fail(format!("thruster{} at t = {t} s: {e}", k + 1));
+            }
+        }
+        JumpAction::Continue
+    }
+
+    fn fail(&mut self, message: String) -> JumpAction {
+        self.fault = Some(message);
+        JumpAction::Stop
+    }
+
+    /// Sets the branch of every kink guard from the sign of its value, or of its rate along
+    /// the flow where the value is exactly zero (so a kink guard that starts on its surface
+    /// still integrates the right branch while it leaves it).
+    fn set_branches(&self, t: f64, x: &[f64], mode: &mut LoopMode) {
+        let mut dx = vec![0.0; x.len()];
+        // Saturation first: the power depends on the delivered force.
+        for pass in 0..2 {
+            self.flow(t, x, mode, &mut dx);
+            for i in 0..self.guards.len() {
+                let id = self.guards[i];
+                let is_kink = matches!(
+                    id,
+                    GuardId::PowerKink(_) | GuardId::VelocityKink(_) | GuardId::Saturation(_)
+                );
+                if !is_kink || (pass == 0) != matches!(id, GuardId::Saturation(_)) {
+                    continue;
+                }
+                let g = self.guard(i, t, x, mode);
+                let positive = if g != 0.0 {
+                    g > 0.0
+                } else {
+                    self.guard_rate(i, t, x, mode, &dx) > 0.0
+                };
+                self.set_branch(id, positive, t, x, mode);
+            }
+        }
+    }
+
+    fn set_branch(&self, id: GuardId, positive: bool, t: f64, x: &[f64], mode: &mut LoopMode) {
+        match id {
+            GuardId::PowerKink(k) => mode.power_positive[k] = positive,
+            GuardId::VelocityKink(k) => {
+                mode.velocity_positive[k] = positive;
+                if let Plant::Rigid(_) = self.plant {
+                    mode.velocity_positive = [positive; 2];
+                }
+            }
+            GuardId::Saturation(k) => {
+                // The guard is the margin to the limit: positive inside.
+                mode.saturation[k] = if positive {
+                    0
+                } else {
+                    let d = self.desired(t, mode);
+                    if self.commands(x, mode, &d).0[k] >= 0.0 {
+                        1
+                    } else {
+                        -1
+                    }
+                };
+            }
+            _ => {}
+        }
+    }
+
+    /// A finite-difference rate of guard `i` along `dx` (for guards whose rate only picks a
+    /// branch; the thruster surfaces have exact rates).
+    fn fd_rate(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode, dx: &[f64]) -> f64 {
+        let delta = 1e-6 * (1.0 + t.abs());
+        let xp: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a + delta * b).collect();
+        let xm: Vec<f64> = x.iter().zip(dx).map(|(a, b)| a - delta * b).collect();
+        (self.guard(i, t + delta, &xp, mode) - self.guard(i, t - delta, &xm, mode)) / (2.0 * delta)
+    }
+
+    /// The signals at `(t, x)`: reference, body error, distances, delivered forces. `sliding`
+    /// gives the Filippov fraction and the two side modes while the run slides.
+    pub fn signals(
+        &self,
+        t: f64,
+        x: &[f64],
+        mode: &LoopMode,
+        sliding: Option<(f64, &LoopMode, &LoopMode)>,
+    ) -> Signals {
+        let d = self.desired(t, mode);
+        let f = self.forces(x, mode, &d);
+        let thrust = match sliding {
+            Some((a, plus, minus)) => {
+                let (p, m) = (plus.thrust(), minus.thrust());
+                [a * p[0] + (1.0 - a) * m[0], a * p[1] + (1.0 - a) * m[1]]
+            }
+            None => [f.u1, f.u2],
+        };
+        match self.plant {
+            Plant::FreeFlyers(p) => Signals {
+                x_des: d[0],
+                e0: x[X0] - d[0],
+                distances: p.distances(x),
+                thrust,
+                manipulators: [f.u10, f.u02],
+            },
+            Plant::Rigid(_) => Signals {
+                x_des: d[0],
+                e0: x[0] - d[0],
+                distances: [f64::NAN; 2],
+                thrust,
+                manipulators: [0.0; 2],
+            },
+        }
+    }
+}
+
+fn direction(d: GuardDirection) -> Direction {
+    match d {
+        GuardDirection::Rising => Direction::Rising,
+        GuardDirection::Falling => Direction::Falling,
+    }
+}
+
+impl HybridModel for ClosedLoop {
+    type Mode = LoopMode;
+
+    fn dim(&self) -> usize {
+        self.plant_dim() + self.quadratures().len()
+    }
+
+    fn flow(&self, t: f64, x: &[f64], mode: &LoopMode, dx: &mut [f64]) {
+        let d = self.desired(t, mode);
+        let f = self.forces(x, mode, &d);
+        let (a1, a2) = (f.u1.abs(), f.u2.abs());
+        let on = [
+            f64::from(u8::from(mode.thrusters[0].is_firing())),
+            f64::from(u8::from(mode.thrusters[1].is_firing())),
+        ];
+        let signed = |v: f64, positive: bool| if positive { v } else { -v };
+        match self.plant {
+            Plant::FreeFlyers(p) => {
+                p.flow(x, &f, dx);
+                let q = oosim_plants::free_flyers::DIM;
+                let e0 = x[X0] - d[0];
+                let [p1, p2] = p.manipulator_powers(x, &f);
+                dx[q] = a1;
+                dx[q + 1] = a2;
+                dx[q + 2] = on[0];
+                dx[q + 3] = on[1];
+                dx[q + 4] = a1 * signed(x[V1], mode.velocity_positive[0])
+                    + a2 * signed(x[V2], mode.velocity_positive[1]);
+                dx[q + 5] = e0 * e0;
+                dx[q + 6] = if mode.power_positive[0] { p1 } else { 0.0 }
+                    + if mode.power_positive[1] { p2 } else { 0.0 };
+                dx[q + 7] = p1 + p2;
+            }
+            Plant::Rigid(r) => {
+                r.flow(x, f.u1, f.u2, dx);
+                let q = oosim_plants::rigid_body::DIM;
+                let e0 = x[0] - d[0];
+                let v = signed(x[1], mode.velocity_positive[0]);
+                dx[q] = a1;
+                dx[q + 1] = a2;
+                dx[q + 2] = on[0];
+                dx[q + 3] = on[1];
+                dx[q + 4] = (a1 + a2) * v;
+                dx[q + 5] = e0 * e0;
+            }
+        }
+    }
+
+    fn guard_count(&self) -> usize {
+        self.guards.len()
+    }
+
+    fn guard_spec(&self, i: usize, mode: &LoopMode) -> Option<GuardSpec> {
+        let id = self.guards[i];
+        let name = id.name();
+        Some(match id {
+            GuardId::Thruster(k) => {
+                let valve = &mode.thrusters[k];
+                let spec =
+                    GuardSpec::new(name, direction(valve.guard_direction()), GuardKind::Jump);
+                // A valve with a minimum on-time holds its force whatever the command does:
+                // an immediate re-crossing is an ordinary (deferred) event, not chattering.
+                if valve.config().min_on_time > 0.0 {
+                    spec.with_sliding(SlidingPolicy::Never)
+                } else {
+                    spec
+                }
+            }
+            GuardId::PowerKink(_) | GuardId::VelocityKink(_) => {
+                GuardSpec::new(name, Direction::Either, GuardKind::Kink)
+            }
+            GuardId::Saturation(k) => {
+                let dir = if mode.saturation[k] == 0 {
+                    Direction::Falling
+                } else {
+                    Direction::Rising
+                };
+                GuardSpec::new(name, dir, GuardKind::Kink)
+            }
+            GuardId::BodyErrorExtremum | GuardId::DistanceExtremum(_) | GuardId::Reach(_) => {
+                GuardSpec::new(name, Direction::Either, GuardKind::Observe)
+            }
+        })
+    }
+
+    fn guard(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode) -> f64 {
+        let d = self.desired(t, mode);
+        match self.guards[i] {
+            GuardId::Thruster(k) => mode.thrusters[k].guard(self.commands(x, mode, &d).1[k]),
+            GuardId::PowerKink(k) => {
+                let f = self.forces(x, mode, &d);
+                if k == 0 {
+                    f.u10 * (x[V1] - x[V0])
+                } else {
+                    f.u02 * (x[V2] - x[V0])
+                }
+            }
+            GuardId::VelocityKink(k) => match self.plant {
+                Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
+                Plant::Rigid(_) => x[1],
+            },
+            GuardId::Saturation(k) => match &self.law {
+                Law::Backstepping { manipulators, .. } => manipulators[k]
+                    .saturation_margin(self.commands(x, mode, &d).0[k])
+                    .unwrap_or(1.0),
+                Law::Pd(_) => 1.0,
+            },
+            GuardId::BodyErrorExtremum => match self.plant {
+                Plant::FreeFlyers(_) => x[V0] - d[1],
+                Plant::Rigid(_) => x[1] - d[1],
+            },
+            GuardId::DistanceExtremum(0) => x[V0] - x[V1],
+            GuardId::DistanceExtremum(_) => x[V2] - x[V0],
+            GuardId::Reach(k) => {
+                let reach = self.reach().unwrap_or(f64::INFINITY);
+                let dist = if k == 0 { x[X0] - x[X1] } else { x[X2] - x[X0] };
+                dist * (reach - dist)
+            }
+        }
+    }
+
+    fn guard_rate(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode, dx: &[f64]) -> f64 {
+        let GuardId::Thruster(k) = self.guards[i] else {
+            return self.fd_rate(i, t, x, mode, dx);
+        };
+        // Sampled control has no thruster guards; these are continuous-time commands.
+        let d = self.desired(t, mode);
+        let desired = Desired {
+            position: d[0],
+            velocity: d[1],
+            acceleration: d[2],
+        };
+        let c_rate = match (&self.plant, &self.law) {
+            (
+                Plant::FreeFlyers(p),
+                Law::Backstepping {
+                    controller,
+                    estimates,
+                    ..
+                },
+            ) => {
+                let err = p.errors(x, &desired);
+                let dde = [dx[V0] - d[2], dx[V0] - dx[V1], dx[V2] - dx[V0]];
+                let r = controller.output_rate(estimates, &err.de, &dde, d[3]);
+                [r.c1, r.c2][k]
+            }
+            (Plant::Rigid(_), Law::Pd(pd)) => pd.switching_rate(d[1] - x[1], d[2] - dx[1]),
+            _ => unreachable!(
+                "the builder pairs backstepping with free flyers and PD with the rigid body"
+            ),
+        };
+        mode.thrusters[k].guard_rate(c_rate)
+    }
+
+    fn jump(&mut self, cause: Jump, t: f64, x: &mut [f64], mode: &mut LoopMode) -> JumpAction {
+        let sampled = self.sample_period > 0.0;
+        match cause {
+            Jump::Initial => {
+                self.t0 = t;
+                mode.segment_end = self.reference.next_breakpoint(t).unwrap_or(f64::INFINITY);
+                let action = if sampled {
+                    self.sample(t, x, mode)
+                } else {
+                    let d = self.desired(t, mode);
+                    let c = self.control(x, None, &d).1;
+                    self.reevaluate_valves(t, c, mode)
+                };
+                self.set_branches(t, x, mode);
+                action
+            }
+            Jump::Guard(i) => match self.guards[i] {
+                GuardId::Thruster(k) => match mode.thrusters[k].on_crossing(t) {
+                    Ok(()) => JumpAction::Continue,
+                    Err(e) => self.fail(format!("thruster{} at t = {t} s: {e}", k + 1)),
+                },
+                id
+                @ (GuardId::PowerKink(_) | GuardId::VelocityKink(_) | GuardId::Saturation(_)) => {
+                    let mut dx = vec![0.0; x.len()];
+                    self.flow(t, x, mode, &mut dx);
+                    let g = self.guard(i, t, x, mode);
+                    let positive = if g != 0.0 {
+                        g > 0.0
+                    } else {
+                        self.guard_rate(i, t, x, mode, &dx) > 0.0
+                    };
+                    self.set_branch(id, positive, t, x, mode);
+                    JumpAction::Continue
+                }
+                _ => JumpAction::Continue,
+            },
+            Jump::Time => {
+                let tiny = TIME_EPS * t.abs().max(1.0);
+                let mut corner = false;
+                if t + tiny >= mode.segment_end {
+                    mode.segment_end = self.reference.next_breakpoint(t).unwrap_or(f64::INFINITY);
+                    corner = true;
+                }
+                if sampled && t + tiny >= self.sample_time(mode.samples) {
+                    if self.sample(t, x, mode) == JumpAction::Stop {
+                        return JumpAction::Stop;
+                    }
+                }
+                let d = self.desired(t, mode);
+                let c = self.commands(x, mode, &d).1;
+                for k in 0..2 {
+                    if let Err(e) = mode.thrusters[k].on_time(t, c[k]) {
+                        return self.fail(format!("thruster{} at t = {t} s: {e}", k + 1));
+                    }
+                }
+                // The commands jump at a corner (they hold ad): the valves decide anew.
+                if corner && !sampled && self.reevaluate_valves(t, c, mode) == JumpAction::Stop {
+                    return JumpAction::Stop;
+                }
+                self.set_branches(t, x, mode);
+                JumpAction::Continue
+            }
+        }
+    }
+
+    fn next_time_event(&self, t: f64, mode: &LoopMode) -> Option<f64> {
+        let mut next = if mode.segment_end > t {
+            mode.segment_end
+        } else {
+            f64::INFINITY
+        };
+        if self.sample_period > 0.0 {
+            next = next.min(self.sample_time(mode.samples));
+        }
+        for valve in &mode.thrusters {
+            if let Some(te) = valve.next_time_event(t) {
+                next = next.min(te);
+            }
+        }
+        (next.is_finite() && next > t).then_some(next)
+    }
+}
