@@ -135,6 +135,9 @@ struct Run<'a, M: HybridModel, O> {
     fm: Vec<f64>,
     before: Vec<f64>,
     jump_times: VecDeque<f64>,
+    /// Guards that jumped in the current group, with their value at the event just before
+    /// the jump (the right end of the root bracket: zero or just past the surface).
+    fired: Vec<(usize, f64)>,
     next_time_event: f64,
     wants_steps: bool,
 }
@@ -190,6 +193,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             fm: vec![0.0; n],
             before: vec![0.0; n],
             jump_times: VecDeque::new(),
+            fired: Vec::new(),
             next_time_event: f64::INFINITY,
             wants_steps,
         }
@@ -553,6 +557,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             })
             .collect();
         group.sort_by_key(|g| g.0);
+        self.fired.clear();
         let mut restart = false;
         for (slot, kind, name, g_before) in group {
             match slot {
@@ -574,6 +579,9 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                         GuardKind::Kink | GuardKind::Jump => {
                             let mode_before = self.mode.clone();
                             self.before.copy_from_slice(x);
+                            let g_event = self.model.guard(i, t, x, self.mode);
+                            self.stats.guard_evals += 1;
+                            self.fired.push((i, g_event));
                             let action = self.apply_jump(Jump::Guard(i), t, x);
                             self.report(t, EventKind::Guard { guard: i, name }, x, &mode_before);
                             if kind == GuardKind::Jump {
@@ -608,7 +616,23 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             self.ctl.restart();
         }
         self.refresh(t, x);
+        self.disarm_fired();
         Ok(None)
+    }
+
+    /// A guard that just jumped and is left no farther from its surface than where the root
+    /// finder placed the event (the bracket's right end is zero or just past the crossing)
+    /// counts as on the surface: zero, so it is not armed until it leaves. Without this, a
+    /// reset that reverses the motion (a reflection) sends an `Either` guard from "just past"
+    /// straight back across, and it fires again within an ulp of the first event.
+    fn disarm_fired(&mut self) {
+        for &(i, g_event) in &self.fired {
+            if let Some(j) = self.active.iter().position(|a| a.slot == Slot::Model(i)) {
+                if self.g_now[j].abs() <= g_event.abs() {
+                    self.g_now[j] = 0.0;
+                }
+            }
+        }
     }
 
     /// Runs the reset map; during sliding, on both side modes (the state change of the
