@@ -137,7 +137,7 @@ struct Run<'a, M: HybridModel, O> {
     jump_times: VecDeque<f64>,
     /// Guards that jumped in the current group, with their value at the event just before
     /// the jump (the right end of the root bracket: zero or just past the surface).
-    fired: Vec<(usize, f64)>,
+    fired: Vec<(usize, f64, f64)>,
     next_time_event: f64,
     wants_steps: bool,
 }
@@ -390,11 +390,70 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         for j in 0..na {
             self.g_now[j] = self.eval_slot(j, t, x);
         }
+        self.arm_zero_guards(t, x);
         self.next_time_event = self
             .model
             .next_time_event(t, self.mode)
             .filter(|&te| te > t)
             .unwrap_or(f64::INFINITY);
+    }
+
+    /// Decides whether a guard that sits on its surface at the start of a step is armed.
+    ///
+    /// "On the surface" means exactly zero, or, for a guard that just fired, no farther from
+    /// zero than where the root finder placed its event (the bracket's right end is zero or
+    /// just past the crossing). Such a guard is disarmed (left value zero: it fires only after
+    /// really leaving and crossing again), except a directional guard that is moving in its
+    /// firing direction and did not just fire in that same direction: it is reaching its
+    /// threshold now (a valve with a minimum on-time whose command falls right back below the
+    /// off level after turning on), so it is armed with the smallest pre-crossing value.
+    /// Without the disarming, a reset that reverses the motion (a reflection) sends an `Either`
+    /// guard from "just past" straight back across, and it fires again within an ulp.
+    fn arm_zero_guards(&mut self, t: f64, x: &[f64]) {
+        use crate::model::Direction;
+        let mut flow_done = false;
+        for j in 0..self.active.len() {
+            let a = self.active[j];
+            let Slot::Model(i) = a.slot else { continue };
+            let fired = self.fired.iter().find(|f| f.0 == i).copied();
+            let on_surface = match fired {
+                Some((_, g_event, _)) => self.g_now[j].abs() <= g_event.abs(),
+                None => self.g_now[j] == 0.0,
+            };
+            if !on_surface {
+                continue;
+            }
+            self.g_now[j] = 0.0;
+            let sense = match a.direction {
+                Direction::Rising => 1.0,
+                Direction::Falling => -1.0,
+                Direction::Either => continue,
+            };
+            if fired.is_some_and(|(_, _, fired_sense)| fired_sense == sense) {
+                continue;
+            }
+            if !flow_done {
+                let (model, mode, sliding) = (&*self.model, &*self.mode, self.sliding.as_ref());
+                phase_rhs(
+                    model,
+                    mode,
+                    sliding,
+                    &mut self.fp,
+                    &mut self.fm,
+                    t,
+                    x,
+                    &mut self.xs,
+                );
+                self.stats.rhs_evals += self.rhs_cost();
+                flow_done = true;
+            }
+            let rate = self.model.guard_rate(i, t, x, self.mode, &self.xs);
+            self.stats.guard_evals += 1;
+            if a.direction.admits_rate(rate) {
+                self.g_now[j] = -sense * f64::MIN_POSITIVE;
+            }
+        }
+        self.fired.clear();
     }
 
     /// The value of active slot `j` at `(t, x)`.
@@ -581,7 +640,8 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                             self.before.copy_from_slice(x);
                             let g_event = self.model.guard(i, t, x, self.mode);
                             self.stats.guard_evals += 1;
-                            self.fired.push((i, g_event));
+                            let sense = if g_before < 0.0 { 1.0 } else { -1.0 };
+                            self.fired.push((i, g_event, sense));
                             let action = self.apply_jump(Jump::Guard(i), t, x);
                             self.report(t, EventKind::Guard { guard: i, name }, x, &mode_before);
                             if kind == GuardKind::Jump {
@@ -616,23 +676,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             self.ctl.restart();
         }
         self.refresh(t, x);
-        self.disarm_fired();
         Ok(None)
-    }
-
-    /// A guard that just jumped and is left no farther from its surface than where the root
-    /// finder placed the event (the bracket's right end is zero or just past the crossing)
-    /// counts as on the surface: zero, so it is not armed until it leaves. Without this, a
-    /// reset that reverses the motion (a reflection) sends an `Either` guard from "just past"
-    /// straight back across, and it fires again within an ulp of the first event.
-    fn disarm_fired(&mut self) {
-        for &(i, g_event) in &self.fired {
-            if let Some(j) = self.active.iter().position(|a| a.slot == Slot::Model(i)) {
-                if self.g_now[j].abs() <= g_event.abs() {
-                    self.g_now[j] = 0.0;
-                }
-            }
-        }
     }
 
     /// Runs the reset map; during sliding, on both side modes (the state change of the
