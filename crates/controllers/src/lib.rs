@@ -30,7 +30,7 @@
 //! let (t, x) = (0.0, plant.initial_state());
 //! let d = reference.desired(t);
 //! let out = law.output(&plant.masses(), &plant.errors(&x, &d), d.acceleration);
-//! thr1.reevaluate(t, out.c1).unwrap(); // at t = 0: c1 = m0/2 ad = 10 N < ft, stays off
+//! thr1.reevaluate(t, out.c1); // at t = 0: c1 = m0/2 ad = 10 N < ft, stays off
 //! let forces = Forces { u1: thr1.delivered_force(), u2: 0.0, u10: manip.delivered(out.u10), u02: manip.delivered(out.u02) };
 //! let mut dx = [0.0; 6];
 //! plant.flow(&x, &forces, &mut dx);

@@ -26,9 +26,6 @@ use crate::error::{check, ControllerError};
 /// Standard gravity `g0` (m/s^2), for propellant mass `impulse / (Isp g0)`.
 pub const G0: f64 = 9.80665;
 
-/// How many lagged force changes a valve can hold at once (command toggles within one lag).
-pub const PENDING_CAPACITY: usize = 16;
-
 /// Parameters of one thruster valve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -155,38 +152,29 @@ struct Pending {
     on: bool,
 }
 
-/// A fixed-capacity FIFO of lagged changes, so that the valve is `Copy`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The FIFO of lagged changes. It grows as needed: a noisy sampled controller can toggle a
+/// valve at every sample, `lag / sample_period` times within one lag.
+#[derive(Debug, Clone, PartialEq, Default)]
 struct PendingQueue {
-    items: [Pending; PENDING_CAPACITY],
-    len: usize,
+    items: std::collections::VecDeque<Pending>,
 }
 
 impl PendingQueue {
-    const EMPTY: Self = Self {
-        items: [Pending {
-            time: 0.0,
-            on: false,
-        }; PENDING_CAPACITY],
-        len: 0,
-    };
-
-    fn as_slice(&self) -> &[Pending] {
-        &self.items[..self.len]
+    fn len(&self) -> usize {
+        self.items.len()
     }
 
-    fn is_full(&self) -> bool {
-        self.len == PENDING_CAPACITY
+    fn times(&self) -> impl Iterator<Item = f64> + '_ {
+        self.items.iter().map(|p| p.time)
     }
 
     fn push(&mut self, p: Pending) {
-        self.items[self.len] = p;
-        self.len += 1;
+        self.items.push_back(p);
     }
 
     fn pop_back_if_at(&mut self, time: f64) -> bool {
-        if self.len > 0 && self.items[self.len - 1].time == time {
-            self.len -= 1;
+        if self.items.back().is_some_and(|p| p.time == time) {
+            self.items.pop_back();
             true
         } else {
             false
@@ -194,19 +182,17 @@ impl PendingQueue {
     }
 
     fn pop_front_due(&mut self, t: f64) -> Option<Pending> {
-        let first = *self.as_slice().first()?;
-        if first.time > t {
+        if self.items.front()?.time > t {
             return None;
         }
-        self.items.copy_within(1..self.len, 0);
-        self.len -= 1;
-        Some(first)
+        self.items.pop_front()
     }
 }
 
 /// One thruster valve: the commanded state, the delivered state and what is pending between
-/// them. `Copy`, under 400 bytes (tested), no heap.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// them. Small and cheap to clone (the integrator clones modes at events): the lag queue is
+/// the only heap part, and it is empty without a lag.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Thruster {
     config: ThrusterConfig,
     side: Side,
@@ -229,7 +215,7 @@ impl Thruster {
             firing: false,
             commanded_on_at: f64::NEG_INFINITY,
             off_deferred_to: None,
-            pending: PendingQueue::EMPTY,
+            pending: PendingQueue::default(),
             firings: 0,
         })
     }
@@ -317,14 +303,13 @@ impl Thruster {
     /// Number of lagged force changes waiting to take effect.
     #[inline]
     pub fn pending_changes(&self) -> usize {
-        self.pending.len
+        self.pending.len()
     }
 
     /// The guard fired at time `t` (s): the command toggles. A turn-off before the minimum
     /// on-time has elapsed is deferred to its end ([`Thruster::on_time`] decides it then); the
-    /// delivered force follows at `t + lag`. Fails only if the lag queue is full (the state is
-    /// then unchanged).
-    pub fn on_crossing(&mut self, t: f64) -> Result<(), ControllerError> {
+    /// delivered force follows at `t + lag`.
+    pub fn on_crossing(&mut self, t: f64) {
         if self.commanded {
             self.request_off(t)
         } else {
@@ -335,28 +320,20 @@ impl Thruster {
     /// Sets the command at time `t` (s) from the command value `c` (N) directly, through the
     /// current threshold (so hysteresis holds) and the minimum on-time. Call it at `t = 0`, at
     /// reference corners where `c` jumps, and at controller samples.
-    pub fn reevaluate(&mut self, t: f64, c: f64) -> Result<(), ControllerError> {
+    pub fn reevaluate(&mut self, t: f64, c: f64) {
         let wants_on = self.guard(c) >= 0.0;
         match (self.commanded, wants_on) {
             (false, true) => self.turn_on(t),
             (true, false) => self.request_off(t),
-            (true, true) => {
-                self.off_deferred_to = None;
-                Ok(())
-            }
-            (false, false) => Ok(()),
+            (true, true) => self.off_deferred_to = None,
+            (false, false) => {}
         }
     }
 
     /// The earliest time (s) strictly after `t` at which the valve needs [`Thruster::on_time`]:
     /// a lagged force change or the end of a minimum on-time with a deferred turn-off.
     pub fn next_time_event(&self, t: f64) -> Option<f64> {
-        let lagged = self
-            .pending
-            .as_slice()
-            .iter()
-            .map(|p| p.time)
-            .find(|&s| s > t);
+        let lagged = self.pending.times().find(|&s| s > t);
         let deferred = self.off_deferred_to.filter(|&s| s > t);
         match (lagged, deferred) {
             (Some(a), Some(b)) => Some(a.min(b)),
@@ -367,7 +344,7 @@ impl Thruster {
     /// Processes everything due at or before `t` (s): lagged force changes take effect, then a
     /// deferred turn-off is decided against the command value `c` (N) with the on-state
     /// threshold (the valve stays on if `c` still says so).
-    pub fn on_time(&mut self, t: f64, c: f64) -> Result<(), ControllerError> {
+    pub fn on_time(&mut self, t: f64, c: f64) {
         while let Some(p) = self.pending.pop_front_due(t) {
             self.set_firing(p.on);
         }
@@ -375,57 +352,45 @@ impl Thruster {
             if due <= t {
                 self.off_deferred_to = None;
                 if self.guard(c) < 0.0 {
-                    self.turn_off(t)?;
+                    self.turn_off(t);
                 }
             }
         }
-        Ok(())
     }
 
-    fn turn_on(&mut self, t: f64) -> Result<(), ControllerError> {
-        self.schedule(t, true)?;
+    fn turn_on(&mut self, t: f64) {
+        self.schedule(t, true);
         self.commanded = true;
         self.commanded_on_at = t;
         self.off_deferred_to = None;
-        Ok(())
     }
 
-    fn request_off(&mut self, t: f64) -> Result<(), ControllerError> {
+    fn request_off(&mut self, t: f64) {
         let earliest = self.commanded_on_at + self.config.min_on_time;
         if t < earliest {
             self.off_deferred_to = Some(earliest);
-            Ok(())
         } else {
             self.turn_off(t)
         }
     }
 
-    fn turn_off(&mut self, t: f64) -> Result<(), ControllerError> {
-        self.schedule(t, false)?;
+    fn turn_off(&mut self, t: f64) {
+        self.schedule(t, false);
         self.commanded = false;
         self.off_deferred_to = None;
-        Ok(())
     }
 
     /// The delivered force becomes `on` at `t + lag`. Two changes at the same instant cancel
     /// (a zero-width command pulse delivers nothing and counts no firing).
-    fn schedule(&mut self, t: f64, on: bool) -> Result<(), ControllerError> {
+    fn schedule(&mut self, t: f64, on: bool) {
         if self.config.lag == 0.0 {
             self.set_firing(on);
-            return Ok(());
+            return;
         }
         let time = t + self.config.lag;
-        if self.pending.pop_back_if_at(time) {
-            return Ok(());
+        if !self.pending.pop_back_if_at(time) {
+            self.pending.push(Pending { time, on });
         }
-        if self.pending.is_full() {
-            return Err(ControllerError::PendingOverflow {
-                time: t,
-                capacity: PENDING_CAPACITY,
-            });
-        }
-        self.pending.push(Pending { time, on });
-        Ok(())
     }
 
     fn set_firing(&mut self, on: bool) {

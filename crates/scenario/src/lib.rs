@@ -19,6 +19,7 @@ pub mod assemble;
 pub mod config;
 mod diagnostic;
 mod load;
+pub mod run;
 mod validate;
 
 pub use config::Scenario;

@@ -28,7 +28,7 @@ fn drive(mut thr: Thruster, c: impl Fn(f64) -> f64, t_end: f64) -> (Vec<(f64, f6
             }
             _ => {}
         };
-    thr.reevaluate(0.0, c(0.0)).unwrap();
+    thr.reevaluate(0.0, c(0.0));
     record(&thr, 0.0, &mut started);
     while t < t_end {
         let te = thr.next_time_event(t);
@@ -58,11 +58,11 @@ fn drive(mut thr: Thruster, c: impl Fn(f64) -> f64, t_end: f64) -> (Vec<(f64, f6
                 }
             }
             t = hi;
-            thr.on_crossing(t).unwrap();
+            thr.on_crossing(t);
         } else {
             t = t_next;
             if lands_on_event {
-                thr.on_time(t, c(t)).unwrap();
+                thr.on_time(t, c(t));
             }
         }
         record(&thr, t, &mut started);
@@ -90,7 +90,7 @@ fn hysteresis_thresholds_and_directions() {
     assert_eq!(left.guard(42.0), 0.0);
     assert!(left.guard(41.9) < 0.0);
     assert_eq!(left.guard_rate(3.0), 3.0);
-    left.on_crossing(1.0).unwrap();
+    left.on_crossing(1.0);
     assert!(left.is_commanded_on() && left.is_firing());
     assert_eq!(left.delivered_force(), 50.0);
     assert_eq!(left.guard_direction(), GuardDirection::Falling);
@@ -101,7 +101,7 @@ fn hysteresis_thresholds_and_directions() {
     assert_eq!(right.guard(-42.0), 0.0);
     assert!(right.guard(42.0) < 0.0);
     assert_eq!(right.guard_rate(3.0), -3.0);
-    right.on_crossing(1.0).unwrap();
+    right.on_crossing(1.0);
     assert_eq!(right.delivered_force(), -50.0);
     assert_eq!(right.guard(-38.0), 0.0);
 }
@@ -109,13 +109,13 @@ fn hysteresis_thresholds_and_directions() {
 #[test]
 fn reevaluate_honours_hysteresis() {
     let mut t = Thruster::new(cfg(40.0, 2.0, 0.0, 0.0), Side::Left).unwrap();
-    t.reevaluate(0.0, 41.0).unwrap();
+    t.reevaluate(0.0, 41.0);
     assert!(!t.is_commanded_on(), "41 N is below the on level 42 N");
-    t.reevaluate(0.1, 42.0).unwrap();
+    t.reevaluate(0.1, 42.0);
     assert!(t.is_commanded_on(), "c >= ft + h turns on");
-    t.reevaluate(0.2, 39.0).unwrap();
+    t.reevaluate(0.2, 39.0);
     assert!(t.is_commanded_on(), "39 N is above the off level 38 N");
-    t.reevaluate(0.3, 37.9).unwrap();
+    t.reevaluate(0.3, 37.9);
     assert!(!t.is_commanded_on());
     assert_eq!(t.firings(), 1);
 }
@@ -123,39 +123,39 @@ fn reevaluate_honours_hysteresis() {
 #[test]
 fn turn_off_before_min_on_time_is_deferred_and_decided_then() {
     let mut t = Thruster::new(cfg(40.0, 0.0, 1.0, 0.0), Side::Left).unwrap();
-    t.reevaluate(0.5, 50.0).unwrap();
-    t.on_crossing(0.9).unwrap();
+    t.reevaluate(0.5, 50.0);
+    t.on_crossing(0.9);
     assert!(t.is_commanded_on() && t.is_firing());
     assert_eq!(t.off_deferred_to(), Some(1.5));
     assert_eq!(t.next_time_event(0.9), Some(1.5));
     assert_eq!(t.next_time_event(1.5), None);
-    let mut stays = t;
+    let mut stays = t.clone();
     // Decided against c at the expiry: still above ft, stays on.
-    stays.on_time(1.5, 45.0).unwrap();
+    stays.on_time(1.5, 45.0);
     assert!(stays.is_firing() && stays.off_deferred_to().is_none());
     // Below ft: turns off then.
-    t.on_time(1.5, 30.0).unwrap();
+    t.on_time(1.5, 30.0);
     assert!(!t.is_commanded_on() && !t.is_firing());
     // After the minimum on-time a turn-off is immediate.
     let mut late = Thruster::new(cfg(40.0, 0.0, 1.0, 0.0), Side::Left).unwrap();
-    late.reevaluate(0.0, 50.0).unwrap();
-    late.on_crossing(1.0).unwrap();
+    late.reevaluate(0.0, 50.0);
+    late.on_crossing(1.0);
     assert!(!late.is_firing() && late.off_deferred_to().is_none());
 }
 
 #[test]
 fn reevaluate_on_during_deferral_cancels_it() {
     let mut t = Thruster::new(cfg(40.0, 0.0, 1.0, 0.0), Side::Left).unwrap();
-    t.reevaluate(0.0, 50.0).unwrap();
-    t.reevaluate(0.2, 10.0).unwrap();
+    t.reevaluate(0.0, 50.0);
+    t.reevaluate(0.2, 10.0);
     assert_eq!(t.off_deferred_to(), Some(1.0));
-    t.reevaluate(0.4, 10.0).unwrap();
+    t.reevaluate(0.4, 10.0);
     assert_eq!(
         t.off_deferred_to(),
         Some(1.0),
         "a second off request keeps the expiry"
     );
-    t.reevaluate(0.6, 50.0).unwrap();
+    t.reevaluate(0.6, 50.0);
     assert_eq!(t.off_deferred_to(), None);
     assert_eq!(t.next_time_event(0.6), None);
 }
@@ -163,56 +163,65 @@ fn reevaluate_on_during_deferral_cancels_it() {
 #[test]
 fn lag_shifts_both_edges() {
     let mut t = Thruster::new(cfg(40.0, 0.0, 0.0, 0.3), Side::Right).unwrap();
-    t.reevaluate(1.0, -50.0).unwrap();
+    t.reevaluate(1.0, -50.0);
     assert!(t.is_commanded_on() && !t.is_firing());
     assert_eq!(t.next_time_event(1.0), Some(1.3));
-    t.on_time(1.3, -50.0).unwrap();
+    t.on_time(1.3, -50.0);
     assert!(t.is_firing() && t.firings() == 1);
     assert_eq!(t.delivered_force(), -50.0);
-    t.on_crossing(2.0).unwrap();
+    t.on_crossing(2.0);
     assert!(!t.is_commanded_on() && t.is_firing());
     assert_eq!(t.next_time_event(2.0), Some(2.3));
-    t.on_time(2.3, 0.0).unwrap();
+    t.on_time(2.3, 0.0);
     assert!(!t.is_firing() && t.pending_changes() == 0);
 }
 
 #[test]
 fn quick_toggles_within_one_lag_are_all_delivered() {
     let mut t = Thruster::new(cfg(40.0, 0.0, 0.0, 1.0), Side::Left).unwrap();
-    t.reevaluate(0.0, 50.0).unwrap();
-    t.on_crossing(0.25).unwrap();
-    t.on_crossing(0.5).unwrap();
+    t.reevaluate(0.0, 50.0);
+    t.on_crossing(0.25);
+    t.on_crossing(0.5);
     assert_eq!(t.pending_changes(), 3);
-    t.on_time(1.0, 50.0).unwrap();
+    t.on_time(1.0, 50.0);
     assert!(t.is_firing());
     assert_eq!(t.next_time_event(1.0), Some(1.25));
-    t.on_time(1.25, 50.0).unwrap();
+    t.on_time(1.25, 50.0);
     assert!(!t.is_firing());
-    t.on_time(1.5, 50.0).unwrap();
+    t.on_time(1.5, 50.0);
     assert!(t.is_firing() && t.firings() == 2);
     // Two toggles at one instant cancel: nothing is delivered, nothing counted.
-    t.on_crossing(2.0).unwrap();
-    t.on_crossing(2.0).unwrap();
+    t.on_crossing(2.0);
+    t.on_crossing(2.0);
     assert_eq!(t.pending_changes(), 0);
     assert!(t.is_commanded_on());
 }
 
 #[test]
-fn queue_overflow_is_a_typed_error_and_leaves_the_state() {
-    let mut t = Thruster::new(cfg(0.0, 0.0, 0.0, 10.0), Side::Left).unwrap();
-    for k in 0..PENDING_CAPACITY {
-        t.on_crossing(k as f64 * 0.01).unwrap();
+fn many_toggles_within_one_lag_are_all_delivered_in_order() {
+    // A noisy 100 Hz controller can toggle at every sample: 30 toggles within a 0.3 s lag.
+    let mut t = Thruster::new(cfg(0.0, 0.0, 0.0, 0.3), Side::Left).unwrap();
+    for k in 0..40 {
+        t.on_crossing(k as f64 * 0.01);
     }
-    let before = t;
-    let err = t.on_crossing(1.0).unwrap_err();
     assert_eq!(
-        err,
-        ControllerError::PendingOverflow {
-            time: 1.0,
-            capacity: PENDING_CAPACITY
-        }
+        t.pending_changes(),
+        40,
+        "nothing is delivered before on_time runs"
     );
-    assert_eq!(t, before);
+    let mut firing = Vec::new();
+    let mut now = 0.0;
+    while let Some(te) = t.next_time_event(now) {
+        t.on_time(te, 0.0);
+        firing.push((te, t.is_firing()));
+        now = te;
+    }
+    assert_eq!(firing.len(), 40);
+    for (k, (te, on)) in firing.iter().enumerate() {
+        assert!((te - (k as f64 * 0.01 + 0.3)).abs() < 1e-12, "{k}: {te}");
+        assert_eq!(*on, k % 2 == 0, "{k}");
+    }
+    assert_eq!(t.firings(), 20);
 }
 
 #[test]
@@ -301,9 +310,7 @@ fn config_validation_and_propellant() {
 }
 
 #[test]
-fn valve_is_small_and_copy() {
-    fn is_copy<T: Copy>() {}
-    is_copy::<Thruster>();
+fn valve_is_small() {
     assert!(
         std::mem::size_of::<Thruster>() <= 400,
         "{}",
@@ -331,7 +338,7 @@ proptest! {
         samples.sort_by(f64::total_cmp);
         let advance = |thr: &mut Thruster, now: &mut f64, until: f64| {
             while let Some(te) = thr.next_time_event(*now).filter(|&te| te <= until) {
-                thr.on_time(te, 0.0).unwrap();
+                thr.on_time(te, 0.0);
                 *now = te;
             }
             *now = now.max(until);
@@ -343,7 +350,7 @@ proptest! {
             advance(&mut thr, &mut now, time);
             if is_toggle {
                 let c = if thr.is_commanded_on() { 0.0 } else { 100.0 };
-                thr.reevaluate(time, c).unwrap();
+                thr.reevaluate(time, c);
             } else {
                 let delivered_toggles = toggles.iter().filter(|&&t| t + lag <= time).count();
                 prop_assert_eq!(thr.is_firing(), delivered_toggles % 2 == 1, "t = {}", time);

@@ -140,7 +140,6 @@ pub(super) fn build(
         sample_period,
         t0: 0.0,
         guards,
-        fault: None,
     };
     x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
     let mode = LoopMode {

@@ -103,8 +103,6 @@ pub struct ClosedLoop {
     /// Start of the run (s).
     t0: f64,
     guards: Vec<GuardId>,
-    /// A fault the reset map met (a lag queue overflow); the run stops and reports it.
-    fault: Option<String>,
 }
 
 impl ClosedLoop {
@@ -167,9 +165,13 @@ impl ClosedLoop {
         self.guards[i]
     }
 
-    /// A fault the reset map met, if any.
-    pub fn fault(&self) -> Option<&str> {
-        self.fault.as_deref()
+    /// The rates `[d1', d2']` (m/s) of the robot-body distances (zero for the rigid body).
+    pub fn distance_rates(&self, x: &[f64]) -> [f64; 2] {
+        use oosim_plants::free_flyers::{V0, V1, V2};
+        match self.plant {
+            Plant::FreeFlyers(_) => [x[V0] - x[V1], x[V2] - x[V0]],
+            Plant::Rigid(_) => [0.0; 2],
+        }
     }
 
     /// The reach `xm` (m) of the manipulators, if the plant has them.

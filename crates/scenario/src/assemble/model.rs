@@ -125,7 +125,7 @@ impl ClosedLoop {
 
     /// Takes a controller sample at `t`: measures (with noise), computes, holds, and lets the
     /// valves decide on the held commands.
-    fn sample(&mut self, t: f64, x: &[f64], mode: &mut LoopMode) -> JumpAction {
+    fn sample(&mut self, t: f64, x: &[f64], mode: &mut LoopMode) {
         let d = self.desired(t, mode);
         let measured = mode.noise.as_mut().map(|n| match self.plant {
             Plant::FreeFlyers(_) => n.measure([x[V0], x[V1], x[V2]]),
@@ -137,21 +137,13 @@ impl ClosedLoop {
             commands,
         });
         mode.samples += 1;
-        self.reevaluate_valves(t, commands, mode)
+        self.reevaluate_valves(t, commands, mode);
     }
 
-    fn reevaluate_valves(&mut self, t: f64, c: [f64; 2], mode: &mut LoopMode) -> JumpAction {
-        for k in 0..2 {
-            if let Err(e) = mode.thrusters[k].reevaluate(t, c[k]) {
-                return self.fail(format!("thruster{} at t = {t} s: {e}", k + 1));
-            }
+    fn reevaluate_valves(&mut self, t: f64, c: [f64; 2], mode: &mut LoopMode) {
+        for (valve, c) in mode.thrusters.iter_mut().zip(c) {
+            valve.reevaluate(t, c);
         }
-        JumpAction::Continue
-    }
-
-    fn fail(&mut self, message: String) -> JumpAction {
-        self.fault = Some(message);
-        JumpAction::Stop
     }
 
     /// Sets the branch of every kink guard from the sign of its value, or of its rate along
@@ -421,21 +413,21 @@ impl HybridModel for ClosedLoop {
             Jump::Initial => {
                 self.t0 = t;
                 mode.segment_end = self.reference.next_breakpoint(t).unwrap_or(f64::INFINITY);
-                let action = if sampled {
-                    self.sample(t, x, mode)
+                if sampled {
+                    self.sample(t, x, mode);
                 } else {
                     let d = self.desired(t, mode);
                     let c = self.control(x, None, &d).1;
-                    self.reevaluate_valves(t, c, mode)
-                };
+                    self.reevaluate_valves(t, c, mode);
+                }
                 self.set_branches(t, x, mode);
-                action
+                JumpAction::Continue
             }
             Jump::Guard(i) => match self.guards[i] {
-                GuardId::Thruster(k) => match mode.thrusters[k].on_crossing(t) {
-                    Ok(()) => JumpAction::Continue,
-                    Err(e) => self.fail(format!("thruster{} at t = {t} s: {e}", k + 1)),
-                },
+                GuardId::Thruster(k) => {
+                    mode.thrusters[k].on_crossing(t);
+                    JumpAction::Continue
+                }
                 id
                 @ (GuardId::PowerKink(_) | GuardId::VelocityKink(_) | GuardId::Saturation(_)) => {
                     let mut dx = vec![0.0; x.len()];
@@ -459,20 +451,16 @@ impl HybridModel for ClosedLoop {
                     corner = true;
                 }
                 if sampled && t + tiny >= self.sample_time(mode.samples) {
-                    if self.sample(t, x, mode) == JumpAction::Stop {
-                        return JumpAction::Stop;
-                    }
+                    self.sample(t, x, mode);
                 }
                 let d = self.desired(t, mode);
                 let c = self.commands(x, mode, &d).1;
-                for k in 0..2 {
-                    if let Err(e) = mode.thrusters[k].on_time(t, c[k]) {
-                        return self.fail(format!("thruster{} at t = {t} s: {e}", k + 1));
-                    }
+                for (valve, c) in mode.thrusters.iter_mut().zip(c) {
+                    valve.on_time(t, c);
                 }
                 // The commands jump at a corner (they hold ad): the valves decide anew.
-                if corner && !sampled && self.reevaluate_valves(t, c, mode) == JumpAction::Stop {
-                    return JumpAction::Stop;
+                if corner && !sampled {
+                    self.reevaluate_valves(t, c, mode);
                 }
                 self.set_branches(t, x, mode);
                 JumpAction::Continue

@@ -1,0 +1,241 @@
+//! The observer of a scenario run: classifies events, samples the trajectory on its grid and
+//! keeps the extrema, feeding a [`Sink`].
+
+use std::io;
+use std::time::{Duration, Instant};
+
+use oosim_hybrid::{EventKind, EventRecord, Observer, Outcome, StepView};
+
+use super::rows::{classify, EventRow, EventRowKind, TrajectoryRow};
+use crate::assemble::{ClosedLoop, GuardId, LoopMode};
+
+/// Where the rows of a run go.
+pub trait Sink {
+    /// A trajectory row (grid point or one side of an event).
+    fn trajectory(&mut self, row: &TrajectoryRow) -> io::Result<()>;
+    /// An event row.
+    fn event(&mut self, row: &EventRow) -> io::Result<()>;
+}
+
+/// Keeps every row in memory (for reports and tests).
+#[derive(Debug, Default, Clone)]
+pub struct MemorySink {
+    /// Trajectory rows in time order.
+    pub trajectory: Vec<TrajectoryRow>,
+    /// Event rows in time order.
+    pub events: Vec<EventRow>,
+}
+
+impl Sink for MemorySink {
+    fn trajectory(&mut self, row: &TrajectoryRow) -> io::Result<()> {
+        self.trajectory.push(row.clone());
+        Ok(())
+    }
+    fn event(&mut self, row: &EventRow) -> io::Result<()> {
+        self.events.push(row.clone());
+        Ok(())
+    }
+}
+
+/// Discards rows (sweeps keep the summary only).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NullSink;
+
+impl Sink for NullSink {
+    fn trajectory(&mut self, _row: &TrajectoryRow) -> io::Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _row: &EventRow) -> io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Extrema and counters gathered from events.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Extrema {
+    pub max_abs_e0: f64,
+    pub d_min: [f64; 2],
+    pub d_max: [f64; 2],
+    pub firings: [u64; 2],
+    pub sliding_phases: u64,
+    pub sliding_time: f64,
+    pub sliding_since: Option<f64>,
+    pub reach_violations: u64,
+    pub last_e0: f64,
+}
+
+/// The run's observer.
+pub(crate) struct Recorder<'s, S: Sink> {
+    sink: &'s mut S,
+    /// Output grid step (s); 0 for events only.
+    step: f64,
+    next_grid: u64,
+    duration: f64,
+    rows: Vec<EventRow>,
+    pub extrema: Extrema,
+    pub io_error: Option<io::Error>,
+    /// Time spent in the sink (writing), subtracted from the solver's wall time.
+    pub sink_time: Duration,
+}
+
+impl<'s, S: Sink> Recorder<'s, S> {
+    pub fn new(sink: &'s mut S, step: f64, duration: f64) -> Self {
+        Self {
+            sink,
+            step,
+            next_grid: 0,
+            duration,
+            rows: Vec::new(),
+            extrema: Extrema {
+                d_min: [f64::INFINITY; 2],
+                d_max: [f64::NEG_INFINITY; 2],
+                ..Extrema::default()
+            },
+            io_error: None,
+            sink_time: Duration::ZERO,
+        }
+    }
+
+    fn note(&mut self, r: io::Result<()>) {
+        if let Err(e) = r {
+            self.io_error.get_or_insert(e);
+        }
+    }
+
+    fn write_row(
+        &mut self,
+        model: &ClosedLoop,
+        t: f64,
+        x: &[f64],
+        mode: &LoopMode,
+        sliding: Option<(f64, &LoopMode, &LoopMode)>,
+    ) {
+        let start = Instant::now();
+        let n = model.plant_dim();
+        let row = TrajectoryRow {
+            t,
+            state: x[..n].to_vec(),
+            signals: model.signals(t, x, mode, sliding),
+        };
+        let r = self.sink.trajectory(&row);
+        self.note(r);
+        self.sink_time += start.elapsed();
+    }
+
+    /// Folds the state at an instant into the extrema.
+    fn observe_point(&mut self, model: &ClosedLoop, t: f64, x: &[f64], mode: &LoopMode) {
+        let s = model.signals(t, x, mode, None);
+        let ex = &mut self.extrema;
+        ex.max_abs_e0 = ex.max_abs_e0.max(s.e0.abs());
+        ex.last_e0 = s.e0;
+        if model.reach().is_some() {
+            for k in 0..2 {
+                ex.d_min[k] = ex.d_min[k].min(s.distances[k]);
+                ex.d_max[k] = ex.d_max[k].max(s.distances[k]);
+            }
+        }
+    }
+
+    fn grid_time(&self, k: u64) -> f64 {
+        k as f64 * self.step
+    }
+}
+
+impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
+    fn wants_steps(&self) -> bool {
+        self.step > 0.0
+    }
+
+    fn on_step(&mut self, step: &StepView<'_, ClosedLoop>) {
+        if self.step <= 0.0 {
+            return;
+        }
+        let model = step.model();
+        let mut x = vec![0.0; step.dense().dim()];
+        loop {
+            let tg = self.grid_time(self.next_grid);
+            if tg > step.t1() || tg > self.duration {
+                break;
+            }
+            if tg >= step.t0() {
+                step.state_at(tg, &mut x);
+                let sliding = step.sliding().map(|(_, plus, minus)| {
+                    (
+                        step.sliding_fraction(tg, &x).unwrap_or(f64::NAN),
+                        plus,
+                        minus,
+                    )
+                });
+                self.write_row(model, tg, &x, step.mode(), sliding);
+            }
+            self.next_grid += 1;
+        }
+    }
+
+    fn on_event(&mut self, e: &EventRecord<'_, ClosedLoop>) {
+        let model = e.model;
+        match e.kind {
+            EventKind::Guard { guard, .. } => match model.guard_id(guard) {
+                GuardId::BodyErrorExtremum | GuardId::DistanceExtremum(_) => {
+                    self.observe_point(model, e.t, e.x_after, e.mode_after);
+                    return;
+                }
+                _ => {}
+            },
+            EventKind::Initial => {
+                self.observe_point(model, e.t, e.x_after, e.mode_after);
+                if self.step > 0.0 {
+                    // The grid starts at t0 with the initial (post-Initial) state.
+                    self.write_row(model, e.t, e.x_after, e.mode_after, None);
+                    self.next_grid = 1;
+                }
+            }
+            EventKind::SlidingStart { .. } => {
+                self.extrema.sliding_phases += 1;
+                self.extrema.sliding_since = Some(e.t);
+            }
+            EventKind::SlidingEnd { .. } => {
+                if let Some(t0) = self.extrema.sliding_since.take() {
+                    self.extrema.sliding_time += e.t - t0;
+                }
+            }
+            _ => {}
+        }
+        let mut rows = std::mem::take(&mut self.rows);
+        rows.clear();
+        classify(e, &mut rows);
+        if !rows.is_empty() {
+            for r in &rows {
+                match r.kind {
+                    EventRowKind::ThrusterOn => {
+                        let k = usize::from(r.actuator == "thruster2");
+                        self.extrema.firings[k] += 1;
+                    }
+                    EventRowKind::ReachViolation => self.extrema.reach_violations += 1,
+                    _ => {}
+                }
+                let start = Instant::now();
+                let res = self.sink.event(r);
+                self.note(res);
+                self.sink_time += start.elapsed();
+            }
+            if self.step > 0.0 && e.kind != EventKind::Initial {
+                self.write_row(model, e.t, e.x_before, e.mode_before, None);
+                self.write_row(model, e.t, e.x_after, e.mode_after, None);
+            }
+        }
+        self.rows = rows;
+    }
+
+    fn on_end(&mut self, outcome: &Outcome, x: &[f64], mode: &LoopMode) {
+        // The model is not handed to on_end; the caller folds the final point in.
+        let _ = (outcome, x, mode);
+        if let Some(t0) = self.extrema.sliding_since.take() {
+            self.extrema.sliding_time += outcome.t - t0;
+        }
+    }
+
+    fn should_stop(&self) -> bool {
+        self.io_error.is_some()
+    }
+}

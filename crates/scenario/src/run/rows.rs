@@ -1,0 +1,210 @@
+//! The rows a run produces: events and trajectory samples.
+
+use oosim_hybrid::{EventKind, EventRecord};
+
+use crate::assemble::{ClosedLoop, GuardId, LoopMode};
+
+/// What an event row is about (the `kind` column of `events.csv`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventRowKind {
+    /// A thruster starts delivering force.
+    ThrusterOn,
+    /// A thruster stops delivering force.
+    ThrusterOff,
+    /// A valve is commanded on, its force following later (lag).
+    CommandOn,
+    /// A valve is commanded off, its force following later (lag or minimum on-time).
+    CommandOff,
+    /// A turn-off command deferred to the end of the minimum on-time.
+    CommandDeferred,
+    /// A sliding mode starts on a thruster's switching surface (`value`: duty fraction).
+    SlidingStart,
+    /// A sliding mode ends (`value`: duty fraction at the exit).
+    SlidingEnd,
+    /// A controller sample (sampled control).
+    Sample,
+    /// A corner of the reference (its acceleration jumps).
+    ReferenceBreakpoint,
+    /// A robot-body distance leaves `(0, reach)` (`value`: the distance, m).
+    ReachViolation,
+    /// A robot-body distance re-enters `(0, reach)`.
+    ReachRestored,
+    /// A manipulator reaches its force limit.
+    ManipulatorSaturated,
+    /// A manipulator leaves its force limit.
+    ManipulatorUnsaturated,
+}
+
+impl EventRowKind {
+    /// The name written in `events.csv`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventRowKind::ThrusterOn => "thruster_on",
+            EventRowKind::ThrusterOff => "thruster_off",
+            EventRowKind::CommandOn => "command_on",
+            EventRowKind::CommandOff => "command_off",
+            EventRowKind::CommandDeferred => "command_off_deferred",
+            EventRowKind::SlidingStart => "sliding_start",
+            EventRowKind::SlidingEnd => "sliding_end",
+            EventRowKind::Sample => "sample",
+            EventRowKind::ReferenceBreakpoint => "reference_breakpoint",
+            EventRowKind::ReachViolation => "reach_violation",
+            EventRowKind::ReachRestored => "reach_restored",
+            EventRowKind::ManipulatorSaturated => "manipulator_saturated",
+            EventRowKind::ManipulatorUnsaturated => "manipulator_unsaturated",
+        }
+    }
+}
+
+/// One row of `events.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventRow {
+    /// Time (s).
+    pub t: f64,
+    /// What happened.
+    pub kind: EventRowKind,
+    /// `thruster1`, `thruster2`, `manipulator1`, `manipulator2`, `distance1`, `distance2` or
+    /// empty.
+    pub actuator: &'static str,
+    /// Kind-specific value: the duty fraction for sliding, the distance (m) for reach events,
+    /// the delivered force (N) for thruster events; NaN where none.
+    pub value: f64,
+    /// The state just after the event (plant components only, m and m/s).
+    pub state: Vec<f64>,
+}
+
+/// One row of `trajectory.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryRow {
+    /// Time (s).
+    pub t: f64,
+    /// Plant state (`x0, v0, x1, v1, x2, v2` or `x, v`; m, m/s).
+    pub state: Vec<f64>,
+    /// The derived signals.
+    pub signals: crate::assemble::Signals,
+}
+
+const THRUSTERS: [&str; 2] = ["thruster1", "thruster2"];
+
+/// Turns one integrator event into the rows it means (none for kinks and extrema).
+pub fn classify(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>) {
+    let model = e.model;
+    let n = model.plant_dim();
+    let row = |kind, actuator, value| EventRow {
+        t: e.t,
+        kind,
+        actuator,
+        value,
+        state: e.x_after[..n].to_vec(),
+    };
+    match e.kind {
+        EventKind::Initial => {
+            valve_rows(e.mode_before, e.mode_after, &row, out, true);
+        }
+        EventKind::SlidingStart {
+            guard, fraction, ..
+        } => {
+            out.push(row(
+                EventRowKind::SlidingStart,
+                model.guard_id(guard).actuator(),
+                fraction,
+            ));
+        }
+        EventKind::SlidingEnd {
+            guard, fraction, ..
+        } => {
+            out.push(row(
+                EventRowKind::SlidingEnd,
+                model.guard_id(guard).actuator(),
+                fraction,
+            ));
+            valve_rows(e.mode_before, e.mode_after, &row, out, false);
+        }
+        EventKind::Guard { guard, .. } => match model.guard_id(guard) {
+            GuardId::Thruster(_) => valve_rows(e.mode_before, e.mode_after, &row, out, false),
+            GuardId::Reach(k) => {
+                let dist = model.signals(e.t, e.x_after, e.mode_after, None).distances[k];
+                // On the boundary the value itself is ambiguous: the motion decides.
+                let rate = model.distance_rates(e.x_after)[k];
+                let reach = model.reach().unwrap_or(f64::INFINITY);
+                let inside = if dist < 0.5 * reach {
+                    rate > 0.0
+                } else {
+                    rate < 0.0
+                };
+                let kind = if inside {
+                    EventRowKind::ReachRestored
+                } else {
+                    EventRowKind::ReachViolation
+                };
+                out.push(row(kind, model.guard_id(guard).actuator(), dist));
+            }
+            GuardId::Saturation(k) => {
+                let kind = if e.mode_after.saturation[k] == 0 {
+                    EventRowKind::ManipulatorUnsaturated
+                } else {
+                    EventRowKind::ManipulatorSaturated
+                };
+                out.push(row(kind, model.guard_id(guard).actuator(), f64::NAN));
+            }
+            _ => {}
+        },
+        EventKind::Time => {
+            if e.mode_after.samples > e.mode_before.samples {
+                out.push(row(EventRowKind::Sample, "", f64::NAN));
+            }
+            if e.mode_after.segment_end != e.mode_before.segment_end {
+                out.push(row(EventRowKind::ReferenceBreakpoint, "", f64::NAN));
+            }
+            valve_rows(e.mode_before, e.mode_after, &row, out, false);
+        }
+        EventKind::Terminal { .. } => {}
+    }
+}
+
+/// Rows for what changed in the valves between two modes.
+fn valve_rows(
+    before: &LoopMode,
+    after: &LoopMode,
+    row: &impl Fn(EventRowKind, &'static str, f64) -> EventRow,
+    out: &mut Vec<EventRow>,
+    initial: bool,
+) {
+    for (k, name) in THRUSTERS.iter().copied().enumerate() {
+        let (b, a) = (&before.thrusters[k], &after.thrusters[k]);
+        let fired = a.is_firing() && (initial || !b.is_firing());
+        let stopped = !a.is_firing() && b.is_firing() && !initial;
+        if fired {
+            out.push(row(
+                EventRowKind::ThrusterOn,
+                name,
+                a.delivered_force(),
+            ));
+        } else if stopped {
+            out.push(row(EventRowKind::ThrusterOff, name, 0.0));
+        }
+        if fired || stopped {
+            continue;
+        }
+        if a.is_commanded_on() && !b.is_commanded_on() {
+            out.push(row(
+                EventRowKind::CommandOn,
+                name,
+                a.delivered_force(),
+            ));
+        } else if !a.is_commanded_on() && b.is_commanded_on() {
+            out.push(row(
+                EventRowKind::CommandOff,
+                name,
+                a.delivered_force(),
+            ));
+        } else if a.off_deferred_to().is_some() && b.off_deferred_to().is_none() {
+            out.push(row(
+                EventRowKind::CommandDeferred,
+                name,
+                a.off_deferred_to().unwrap_or(f64::NAN),
+            ));
+        }
+    }
+}

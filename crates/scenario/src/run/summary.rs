@@ -1,0 +1,71 @@
+//! `summary.json`: the run's figures, as defined in shared/MODEL.md ("Metrics").
+
+use serde::Serialize;
+
+/// What one run measured. Integrals are quadratures carried with the state; extrema are
+/// located as events (zeros of the derivative), not sampled.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub name: String,
+    /// `"ok"` or `"failed"`.
+    pub status: &'static str,
+    /// Why the run failed, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Simulated time reached (s).
+    pub t_end: f64,
+    /// `max |e0|` over the run (m), `e0 = x0 - xd`.
+    pub max_abs_body_error: f64,
+    /// `sqrt((1/T) integral e0^2 dt)` (m).
+    pub rms_body_error: f64,
+    /// `e0` at the end (m).
+    pub final_body_error: f64,
+    /// `integral |u1| + |u2| dt` (N s): the propellant proxy.
+    pub thruster_impulse: f64,
+    /// Impulse per thruster `[thruster1, thruster2]` (N s).
+    pub thruster_impulse_each: [f64; 2],
+    /// Propellant mass `impulse / (Isp g0)` (kg), where `thrusters.isp` is given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub propellant_mass: Option<f64>,
+    /// Delivered turn-ons of both thrusters (a sliding phase counts its entry once).
+    pub firings: u64,
+    /// Turn-ons per thruster.
+    pub firings_each: [u64; 2],
+    /// Time each thruster delivered force `[s, s]` (duty-weighted while sliding).
+    pub thruster_on_time: [f64; 2],
+    /// Number of Filippov sliding phases (an ideal relay's chattering limit).
+    pub sliding_phases: u64,
+    /// Total time spent sliding (s).
+    pub sliding_time: f64,
+    /// `integral |u1 v1| + |u2 v2| dt` (J).
+    pub thruster_work: f64,
+    /// Manipulator energy without recuperation, `integral max(P1,0) + max(P2,0) dt` (J).
+    pub manipulator_energy: f64,
+    /// Manipulator energy with recuperation, `integral P1 + P2 dt` (J).
+    pub manipulator_energy_recuperated: f64,
+    /// Smallest robot-body distances `[d1, d2]` (m); absent for the rigid body.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distance_min: Option<[f64; 2]>,
+    /// Largest robot-body distances `[d1, d2]` (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distance_max: Option<[f64; 2]>,
+    /// Manipulator reach `xm` (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reach: Option<f64>,
+    /// Times a distance left `(0, reach)`.
+    pub reach_violations: u64,
+    /// Whether both distances stayed inside `(0, reach)` throughout.
+    pub within_reach: bool,
+    /// Accepted integrator steps.
+    pub steps: u64,
+    /// Rejected step attempts.
+    pub rejected_steps: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+    /// Integrator events (guards of every kind, time events, sliding starts and ends).
+    pub events: u64,
+    /// Wall time of the simulation alone (s), without reading or writing files; 0 when the
+    /// run was asked for reproducible bytes.
+    pub solver_seconds: f64,
+}

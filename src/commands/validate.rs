@@ -1,0 +1,30 @@
+//! `oosim validate`: check files without running them.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use oosim_scenario::assemble::ClosedLoop;
+
+use crate::exit;
+
+/// Validates every file; exit 2 if any is invalid.
+pub fn validate(paths: &[PathBuf]) -> ExitCode {
+    let mut ok = true;
+    for path in paths {
+        match super::load::load(path) {
+            Some(s) => match ClosedLoop::from_scenario(&s, 0) {
+                Ok(_) => println!("{}: ok ({})", path.display(), s.name),
+                Err(e) => {
+                    eprintln!("{}: {e}", path.display());
+                    ok = false;
+                }
+            },
+            None => ok = false,
+        }
+    }
+    if ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(exit::USAGE)
+    }
+}
