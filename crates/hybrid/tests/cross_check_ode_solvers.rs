@@ -48,7 +48,7 @@ fn arenstorf(y: &[f64], dy: &mut [f64]) {
 }
 
 const ARENSTORF_Y0: [f64; 4] = [0.994, 0.0, 0.0, -2.001_585_106_379_082_5];
-const ARENSTORF_PERIOD: f64 = 17.065_216_560_157_962;
+const ARENSTORF_PERIOD: f64 = 17.065_216_560_157_96;
 
 struct Run<const N: usize> {
     y: [f64; N],
@@ -75,7 +75,7 @@ fn dopri5<const N: usize>(ode: Ode<N>, y0: [f64; N], t_end: f64, tol: f64) -> Ru
     let stats = s.integrate().unwrap();
     assert_eq!(*s.x_out().last().unwrap(), t_end);
     Run {
-        y: s.y_out().last().unwrap().clone().into(),
+        y: (*s.y_out().last().unwrap()).into(),
         rhs_evals: u64::from(stats.num_eval),
     }
 }

@@ -265,6 +265,9 @@ impl HybridModel for Relay2 {
 /// Guard value and rate at a located event, given the state just before it.
 type GuardAt = dyn Fn(&EventKind, &[f64]) -> (f64, f64);
 
+/// Checks the reset's own jump, given the states just before and after an event.
+type ResetCheck = dyn Fn(&EventKind, &[f64], &[f64]) -> Result<(), TestCaseError>;
+
 /// Checks event times, guard values, monotonicity and continuity of a recorded run;
 /// `reset(kind, x_before, x_after)` checks the reset's own jump.
 fn check_run(
@@ -272,7 +275,7 @@ fn check_run(
     exact: &[f64],
     time_tol: f64,
     guard_at: &GuardAt,
-    reset: &dyn Fn(&EventKind, &[f64], &[f64]) -> Result<(), TestCaseError>,
+    reset: &ResetCheck,
 ) -> Result<(), TestCaseError> {
     let cfg = config();
     let guards: Vec<_> = rec
