@@ -157,6 +157,16 @@ pub trait HybridModel {
         0.0
     }
 
+    /// The values of the guards `which` at one point, into `out` (same length). The integrator
+    /// samples every active guard at several points of each step through this one call; the
+    /// default calls [`HybridModel::guard`] for each, so override it where the guards share
+    /// work (a controller output several guards depend on).
+    fn guards(&self, which: &[usize], t: f64, x: &[f64], mode: &Self::Mode, out: &mut [f64]) {
+        for (o, &i) in out.iter_mut().zip(which) {
+            *o = self.guard(i, t, x, mode);
+        }
+    }
+
     /// The rate of change of guard `i` along the velocity `dx` (`dg/dt = dg/dt|_x + grad g . dx`),
     /// used for sliding-mode detection and the Filippov combination.
     ///

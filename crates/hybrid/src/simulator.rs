@@ -138,6 +138,8 @@ struct Run<'a, M: HybridModel, O> {
     /// Guards that jumped in the current group, with their value at the event just before
     /// the jump (the right end of the root bracket: zero or just past the surface).
     fired: Vec<(usize, f64, f64)>,
+    /// Indices of the model's active guards (the first slots of `active`, in order).
+    model_guards: Vec<usize>,
     next_time_event: f64,
     wants_steps: bool,
 }
@@ -194,6 +196,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             before: vec![0.0; n],
             jump_times: VecDeque::new(),
             fired: Vec::new(),
+            model_guards: Vec::new(),
             next_time_event: f64::INFINITY,
             wants_steps,
         }
@@ -344,7 +347,9 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                         if let Some(o) = self.time_event(t, x)? {
                             return Ok(o);
                         }
-                        h = self.restart_step(t, x, t_end)?;
+                        // A time event keeps the step size the controller proposed: the flow
+                        // may change there (a held command), but it is still the same problem;
+                        // a step too large for the new field is rejected as usual.
                     }
                 }
             }
@@ -387,9 +392,15 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         let na = self.active.len();
         self.g_now.resize(na, 0.0);
         self.samples.resize((self.cfg.guard_samples + 2) * na, 0.0);
-        for j in 0..na {
-            self.g_now[j] = self.eval_slot(j, t, x);
-        }
+        self.model_guards.clear();
+        self.model_guards
+            .extend(self.active.iter().filter_map(|a| match a.slot {
+                Slot::Model(i) => Some(i),
+                _ => None,
+            }));
+        let mut g = std::mem::take(&mut self.g_now);
+        self.eval_all(t, x, &mut g);
+        self.g_now = g;
         self.arm_zero_guards(t, x);
         self.next_time_event = self
             .model
@@ -456,6 +467,18 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         self.fired.clear();
     }
 
+    /// The values of every active slot at `(t, x)`, into `out` (one per slot): the model's
+    /// guards in one batch call (they usually share work), then the sliding exits.
+    fn eval_all(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
+        let nm = self.model_guards.len();
+        self.model
+            .guards(&self.model_guards, t, x, self.mode, &mut out[..nm]);
+        self.stats.guard_evals += nm as u64;
+        for j in nm..self.active.len() {
+            out[j] = self.eval_slot(j, t, x);
+        }
+    }
+
     /// The value of active slot `j` at `(t, x)`.
     fn eval_slot(&mut self, j: usize, t: f64, x: &[f64]) -> f64 {
         self.stats.guard_evals += 1;
@@ -497,9 +520,9 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             } else {
                 self.dense.eval(tk, &mut xk);
             }
-            for j in 0..na {
-                self.samples[k * na + j] = self.eval_slot(j, tk, &xk);
-            }
+            let mut row = std::mem::take(&mut self.samples);
+            self.eval_all(tk, &xk, &mut row[k * na..(k + 1) * na]);
+            self.samples = row;
         }
         self.xs = xk;
         let mut changes = std::mem::take(&mut self.changes);
@@ -707,7 +730,6 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             self.revalidate_sliding(t, x)?;
         }
         self.stepper.invalidate();
-        self.ctl.restart();
         self.refresh(t, x);
         Ok(None)
     }

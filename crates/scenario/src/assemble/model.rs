@@ -339,38 +339,43 @@ impl HybridModel for ClosedLoop {
     }
 
     fn guard(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode) -> f64 {
+        let mut out = [0.0];
+        self.guards(&[i], t, x, mode, &mut out);
+        out[0]
+    }
+
+    fn guards(&self, which: &[usize], t: f64, x: &[f64], mode: &LoopMode, out: &mut [f64]) {
+        // The reference, the controller's commands and the forces, once for all guards.
         let d = self.desired(t, mode);
-        match self.guards[i] {
-            GuardId::Thruster(k) => mode.thrusters[k].guard(self.commands(x, mode, &d).1[k]),
-            GuardId::PowerKink(k) => {
-                let f = self.forces(x, mode, &d);
-                if k == 0 {
-                    f.u10 * (x[V1] - x[V0])
-                } else {
-                    f.u02 * (x[V2] - x[V0])
+        let (manipulator_cmd, thrust_cmd) = self.commands(x, mode, &d);
+        let u = self.delivered(manipulator_cmd, mode);
+        let reach = self.reach().unwrap_or(f64::INFINITY);
+        for (o, &i) in out.iter_mut().zip(which) {
+            *o = match self.guards[i] {
+                GuardId::Thruster(k) => mode.thrusters[k].guard(thrust_cmd[k]),
+                GuardId::PowerKink(0) => u[0] * (x[V1] - x[V0]),
+                GuardId::PowerKink(_) => u[1] * (x[V2] - x[V0]),
+                GuardId::VelocityKink(k) => match self.plant {
+                    Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
+                    Plant::Rigid(_) => x[1],
+                },
+                GuardId::Saturation(k) => match &self.law {
+                    Law::Backstepping { manipulators, .. } => manipulators[k]
+                        .saturation_margin(manipulator_cmd[k])
+                        .unwrap_or(1.0),
+                    Law::Pd(_) => 1.0,
+                },
+                GuardId::BodyErrorExtremum => match self.plant {
+                    Plant::FreeFlyers(_) => x[V0] - d[1],
+                    Plant::Rigid(_) => x[1] - d[1],
+                },
+                GuardId::DistanceExtremum(0) => x[V0] - x[V1],
+                GuardId::DistanceExtremum(_) => x[V2] - x[V0],
+                GuardId::Reach(k) => {
+                    let dist = if k == 0 { x[X0] - x[X1] } else { x[X2] - x[X0] };
+                    dist * (reach - dist)
                 }
-            }
-            GuardId::VelocityKink(k) => match self.plant {
-                Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
-                Plant::Rigid(_) => x[1],
-            },
-            GuardId::Saturation(k) => match &self.law {
-                Law::Backstepping { manipulators, .. } => manipulators[k]
-                    .saturation_margin(self.commands(x, mode, &d).0[k])
-                    .unwrap_or(1.0),
-                Law::Pd(_) => 1.0,
-            },
-            GuardId::BodyErrorExtremum => match self.plant {
-                Plant::FreeFlyers(_) => x[V0] - d[1],
-                Plant::Rigid(_) => x[1] - d[1],
-            },
-            GuardId::DistanceExtremum(0) => x[V0] - x[V1],
-            GuardId::DistanceExtremum(_) => x[V2] - x[V0],
-            GuardId::Reach(k) => {
-                let reach = self.reach().unwrap_or(f64::INFINITY);
-                let dist = if k == 0 { x[X0] - x[X1] } else { x[X2] - x[X0] };
-                dist * (reach - dist)
-            }
+            };
         }
     }
 

@@ -176,11 +176,7 @@ fn valve_rows(
         let fired = a.is_firing() && (initial || !b.is_firing());
         let stopped = !a.is_firing() && b.is_firing() && !initial;
         if fired {
-            out.push(row(
-                EventRowKind::ThrusterOn,
-                name,
-                a.delivered_force(),
-            ));
+            out.push(row(EventRowKind::ThrusterOn, name, a.delivered_force()));
         } else if stopped {
             out.push(row(EventRowKind::ThrusterOff, name, 0.0));
         }
@@ -188,17 +184,9 @@ fn valve_rows(
             continue;
         }
         if a.is_commanded_on() && !b.is_commanded_on() {
-            out.push(row(
-                EventRowKind::CommandOn,
-                name,
-                a.delivered_force(),
-            ));
+            out.push(row(EventRowKind::CommandOn, name, a.delivered_force()));
         } else if !a.is_commanded_on() && b.is_commanded_on() {
-            out.push(row(
-                EventRowKind::CommandOff,
-                name,
-                a.delivered_force(),
-            ));
+            out.push(row(EventRowKind::CommandOff, name, a.delivered_force()));
         } else if a.off_deferred_to().is_some() && b.off_deferred_to().is_none() {
             out.push(row(
                 EventRowKind::CommandDeferred,
