@@ -474,8 +474,8 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         self.model
             .guards(&self.model_guards, t, x, self.mode, &mut out[..nm]);
         self.stats.guard_evals += nm as u64;
-        for j in nm..self.active.len() {
-            out[j] = self.eval_slot(j, t, x);
+        for (j, o) in out.iter_mut().enumerate().skip(nm) {
+            *o = self.eval_slot(j, t, x);
         }
     }
 
