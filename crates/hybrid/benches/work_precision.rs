@@ -98,6 +98,9 @@ fn errors(found: &[f64], exact: &[f64]) -> (f64, f64) {
 /// A result row: (first-event error, max error, RHS evaluations).
 type Row = (f64, f64, u64);
 
+/// A problem's name, this integrator's run at a tolerance, RK4's run at a step size.
+type Problem = (&'static str, fn(f64) -> Row, fn(f64) -> Row);
+
 fn thermostat_exact() -> Vec<f64> {
     let th = Thermostat::default();
     (0..2 * PERIODS)
@@ -189,7 +192,7 @@ fn main() {
         "| problem | method | setting | RHS evaluations | first event-time error (s) | max event-time error (s) |\n\
          |---|---|---|---:|---:|---:|"
     );
-    let problems: [(&str, fn(f64) -> Row, fn(f64) -> Row); 2] = [
+    let problems: [Problem; 2] = [
         (
             "thermostat, 100 periods (200 switchings)",
             oosim_thermostat,
