@@ -117,33 +117,51 @@ impl Stepper {
             self.fsal = true;
         }
         let [k1, k2, k3, k4, k5, k6, k7] = &mut self.k;
-        let ys = &mut self.y_stage;
+        // Every slice cut to length n up front, so the loops below carry no bounds checks.
+        let y = &y[..n];
+        let ys = &mut self.y_stage[..n];
+        let yn = &mut self.y_new[..n];
         for i in 0..n {
             ys[i] = y[i] + h * A21 * k1[i];
         }
         f(t + C[1] * h, ys, k2);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        {
+            let (k1, k2) = (&k1[..n], &k2[..n]);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+            }
         }
         f(t + C[2] * h, ys, k3);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        {
+            let (k1, k2, k3) = (&k1[..n], &k2[..n], &k3[..n]);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+            }
         }
         f(t + C[3] * h, ys, k4);
-        for i in 0..n {
-            ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        {
+            let (k1, k2, k3, k4) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n]);
+            for i in 0..n {
+                ys[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+            }
         }
         f(t + C[4] * h, ys, k5);
-        for i in 0..n {
-            ys[i] =
-                y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        {
+            let (k1, k2, k3, k4, k5) = (&k1[..n], &k2[..n], &k3[..n], &k4[..n], &k5[..n]);
+            for i in 0..n {
+                ys[i] = y[i]
+                    + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+            }
         }
         f(t + h, ys, k6);
-        let yn = &mut self.y_new;
-        for i in 0..n {
-            yn[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+        {
+            let (k1, k3, k4, k5, k6) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n]);
+            for i in 0..n {
+                yn[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+            }
         }
         f(t + h, yn, k7);
+        let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
         let mut sum = 0.0;
         for i in 0..n {
             let e =

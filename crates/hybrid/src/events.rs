@@ -51,18 +51,28 @@ pub(crate) fn sign_changes(
     active: &[Active],
     values: &[f64],
     m: usize,
+    done: &mut Vec<bool>,
     out: &mut Vec<(usize, usize)>,
 ) {
     let na = active.len();
     out.clear();
-    for (j, a) in active.iter().enumerate() {
-        for k in 1..=m + 1 {
-            let (l, r) = (values[(k - 1) * na + j], values[k * na + j]);
-            if a.direction.crossed(l, r) {
+    done.clear();
+    done.resize(na, false);
+    // Row by row (one row per sample point), so the inner loop runs over contiguous values;
+    // a slot that is not an observe guard keeps only its first crossing.
+    for k in 1..=m + 1 {
+        let left = &values[(k - 1) * na..k * na];
+        let right = &values[k * na..(k + 1) * na];
+        for (j, (((a, &l), &r), d)) in active
+            .iter()
+            .zip(left)
+            .zip(right)
+            .zip(done.iter_mut())
+            .enumerate()
+        {
+            if !*d && a.direction.crossed(l, r) {
                 out.push((j, k));
-                if a.kind != GuardKind::Observe {
-                    break;
-                }
+                *d = a.kind != GuardKind::Observe;
             }
         }
     }
@@ -91,7 +101,8 @@ mod tests {
         // Samples 0..=3 (m = 2): both guards go + - + .
         let v = [1.0, 1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0];
         let mut out = Vec::new();
-        sign_changes(&active, &v, 2, &mut out);
+        sign_changes(&active, &v, 2, &mut Vec::new(), &mut out);
+        out.sort_unstable();
         assert_eq!(out, vec![(0, 1), (0, 2), (1, 1)]);
     }
 
@@ -104,9 +115,9 @@ mod tests {
             name: "r",
         }];
         let mut out = Vec::new();
-        sign_changes(&active, &[0.0, 1.0], 0, &mut out);
+        sign_changes(&active, &[0.0, 1.0], 0, &mut Vec::new(), &mut out);
         assert!(out.is_empty());
-        sign_changes(&active, &[0.0, -1.0, 1.0], 1, &mut out);
+        sign_changes(&active, &[0.0, -1.0, 1.0], 1, &mut Vec::new(), &mut out);
         assert_eq!(out, vec![(0, 2)]);
     }
 

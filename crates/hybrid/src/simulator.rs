@@ -140,6 +140,8 @@ struct Run<'a, M: HybridModel, O> {
     fired: Vec<(usize, f64, f64)>,
     /// Indices of the model's active guards (the first slots of `active`, in order).
     model_guards: Vec<usize>,
+    /// Scratch of the sign-change scan.
+    done: Vec<bool>,
     next_time_event: f64,
     wants_steps: bool,
 }
@@ -197,6 +199,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             jump_times: VecDeque::new(),
             fired: Vec::new(),
             model_guards: Vec::new(),
+            done: Vec::new(),
             next_time_event: f64::INFINITY,
             wants_steps,
         }
@@ -526,7 +529,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         }
         self.xs = xk;
         let mut changes = std::mem::take(&mut self.changes);
-        sign_changes(&self.active, &self.samples, m, &mut changes);
+        sign_changes(&self.active, &self.samples, m, &mut self.done, &mut changes);
         self.crossings.clear();
         for &(j, k) in &changes {
             let (ta, tb) = (sample_time(t0, t1, m, k - 1), sample_time(t0, t1, m, k));
