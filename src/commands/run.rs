@@ -32,28 +32,26 @@ pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -
                     files.summary.display()
                 );
             }
-            match result.failure {
-                None => ExitCode::SUCCESS,
-                Some(f) => {
-                    eprintln!(
-                        "error: the run failed at t = {} s: {f}",
-                        result.summary.t_end
-                    );
-                    eprintln!(
-                        "  the partial outputs are kept as {} and {}",
-                        files.events.display(),
-                        files.trajectory.display()
-                    );
-                    ExitCode::from(exit::RUN_FAILED)
-                }
+            if result.failure.is_none() {
+                return ExitCode::SUCCESS;
             }
+            let why = result.summary.error.as_deref().unwrap_or("unknown failure");
+            eprintln!("error: {}: the run failed: {why}", path.display());
+            eprintln!(
+                "  the partial outputs up to t = {} s are kept as {} and {}; {} says \"status\": \"failed\"",
+                result.summary.t_end,
+                files.events.display(),
+                files.trajectory.display(),
+                files.summary.display()
+            );
+            ExitCode::from(exit::RUN_FAILED)
         }
         Err(e @ (RunError::Assemble(_) | RunError::OutputDir { .. })) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}: {e}", path.display());
             ExitCode::from(exit::USAGE)
         }
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}: {e}", path.display());
             ExitCode::from(exit::RUN_FAILED)
         }
     }

@@ -2,7 +2,9 @@
 //! that cannot mean what they say. Findings name a key path; the loader turns them into
 //! located errors and warnings.
 
-use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
+use crate::config::{
+    ControllerConfig, PlantConfig, ReferenceConfig, Scenario, GUARD_SAMPLES_MAX,
+};
 use crate::diagnostic::{ErrorClass, WarningClass};
 
 /// An error found by [`check`], not yet located in the file.
@@ -502,6 +504,39 @@ fn check_solver(c: &mut Checker, s: &Scenario) {
     );
     if let Some(h) = s.solver.h_max {
         c.positive("solver.h_max", h, "largest step, s");
+    }
+    if s.solver.max_steps == 0 {
+        c.error(
+            ErrorClass::OutOfRange,
+            "solver.max_steps",
+            "`solver.max_steps` (largest number of step attempts) = 0 is out of range: must be >= 1".to_owned(),
+            "0".to_owned(),
+            ">= 1",
+        );
+    }
+    if s.solver.zeno_max_jumps == 0 {
+        c.error(
+            ErrorClass::OutOfRange,
+            "solver.zeno_max_jumps",
+            "`solver.zeno_max_jumps` (jumps allowed within `solver.zeno_window`) = 0 is out of range: must be >= 1".to_owned(),
+            "0".to_owned(),
+            ">= 1",
+        );
+    }
+    c.non_negative(
+        "solver.zeno_window",
+        s.solver.zeno_window,
+        "Zeno guard window, s",
+    );
+    let samples = s.solver.guard_samples;
+    if samples > GUARD_SAMPLES_MAX {
+        c.error(
+            ErrorClass::OutOfRange,
+            "solver.guard_samples",
+            format!("`solver.guard_samples` (guard samples per step) = {samples} is out of range: must be in [0, {GUARD_SAMPLES_MAX}]"),
+            samples.to_string(),
+            &format!("in [0, {GUARD_SAMPLES_MAX}]"),
+        );
     }
 }
 

@@ -19,7 +19,7 @@ pub use output::OutputConfig;
 pub use plant::{FreeFlyersConfig, PlantConfig, RigidBodyConfig};
 pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig};
 pub use sensor::SensorConfig;
-pub use solver::SolverSection;
+pub use solver::{SolverSection, GUARD_SAMPLES_MAX};
 pub use thrusters::ThrustersConfig;
 
 use serde::{Deserialize, Serialize};
@@ -64,13 +64,17 @@ pub struct Scenario {
 
 impl Scenario {
     /// The integrator configuration: [`oosim_hybrid::SolverConfig::default`] with this
-    /// scenario's tolerances and, when given, its largest step.
+    /// scenario's tolerances, limits, guard sampling and, when given, its largest step.
     pub fn to_solver_config(&self) -> oosim_hybrid::SolverConfig {
-        let mut config =
-            oosim_hybrid::SolverConfig::with_tolerances(self.solver.rtol, self.solver.atol);
-        if let Some(h_max) = self.solver.h_max {
+        let s = &self.solver;
+        let mut config = oosim_hybrid::SolverConfig::with_tolerances(s.rtol, s.atol);
+        if let Some(h_max) = s.h_max {
             config.h_max = h_max;
         }
+        config.max_steps = s.max_steps;
+        config.zeno_max_jumps = s.zeno_max_jumps;
+        config.zeno_window = s.zeno_window;
+        config.guard_samples = s.guard_samples;
         config
     }
 

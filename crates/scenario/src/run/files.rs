@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use super::rows::{EventRow, TrajectoryRow};
 use super::{simulate, RunOptions, RunResult, Sink};
-use crate::assemble::AssembleError;
+use crate::assemble::{AssembleError, ClosedLoop};
 use crate::config::{PlantConfig, Scenario};
 
 /// Why `run_to_dir` could not produce outputs at all.
@@ -19,15 +19,17 @@ pub enum RunError {
     /// The scenario does not assemble into a closed loop.
     #[error(transparent)]
     Assemble(#[from] AssembleError),
-    /// The output directory cannot be used.
-    #[error("output directory `{}`: {source}", path.display())]
+    /// The output directory cannot be used; nothing was simulated.
+    #[error("output directory `{}` {problem}: {source}; nothing was simulated", path.display())]
     OutputDir {
         /// The directory.
         path: PathBuf,
-        /// What went wrong.
+        /// What is wrong with it, e.g. `is not a directory`, `is not writable`.
+        problem: &'static str,
+        /// What the operating system said.
         source: io::Error,
     },
-    /// Writing a file failed.
+    /// Writing a file failed after the run.
     #[error("writing `{}`: {source}", path.display())]
     Write {
         /// The file.
@@ -139,15 +141,32 @@ impl Sink for CsvSink {
 }
 
 /// Checks that `dir` exists or can be made, and is writable, before anything is simulated.
+/// Writability is probed with a file of a name no other process uses, created and removed.
 pub fn prepare_dir(dir: &Path) -> Result<(), RunError> {
-    let err = |source| RunError::OutputDir {
+    let err = |problem, source| RunError::OutputDir {
         path: dir.to_path_buf(),
+        problem,
         source,
     };
-    fs::create_dir_all(dir).map_err(err)?;
-    let probe = dir.join(".oosim-write-probe");
-    File::create(&probe).map_err(err)?;
-    fs::remove_file(&probe).map_err(err)?;
+    if dir.exists() && !dir.is_dir() {
+        let source = io::Error::new(io::ErrorKind::AlreadyExists, "a file of that name exists");
+        return Err(err("is not a directory", source));
+    }
+    fs::create_dir_all(dir).map_err(|e| {
+        let problem = if e.kind() == io::ErrorKind::NotADirectory {
+            "cannot be created: a component of its path is a file, not a directory"
+        } else {
+            "cannot be created"
+        };
+        err(problem, e)
+    })?;
+    let probe = dir.join(format!(".oosim-write-probe-{}", std::process::id()));
+    fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .map_err(|e| err("is not writable", e))?;
+    fs::remove_file(&probe).map_err(|e| err("is not writable", e))?;
     Ok(())
 }
 
@@ -175,46 +194,80 @@ fn tmp_name(path: &Path) -> PathBuf {
 }
 
 /// Runs `scenario` and writes its outputs into `dir` (created if needed).
+///
+/// Order of work, so that nothing on disk ever looks finished when it is not:
+/// 1. assemble the closed loop (a scenario that cannot be assembled leaves no directory);
+/// 2. check the directory and create both CSV files under temporary names
+///    (`.events.csv.tmp`, `.trajectory.csv.tmp`): any failure here is [`RunError::OutputDir`],
+///    before anything is simulated;
+/// 3. simulate, streaming rows into the temporary files;
+/// 4. remove the outputs of an earlier run that this one contradicts (its `summary.json`,
+///    and its `events.csv`/`trajectory.csv` if this run failed, or its partial files if it
+///    did not), then rename the CSV files to their final names (`*.partial.csv` for a failed
+///    run) and write `summary.json` last, through a temporary name too.
 pub fn run_to_dir(
     scenario: &Scenario,
     dir: &Path,
     options: RunOptions,
 ) -> Result<(RunResult, OutputFiles), RunError> {
+    ClosedLoop::from_scenario(scenario, options.stream)?;
     prepare_dir(dir)?;
     let free_flyers = matches!(scenario.plant, PlantConfig::FreeFlyers(_));
     let final_events = dir.join("events.csv");
     let final_traj = dir.join("trajectory.csv");
+    let partial_events = dir.join("events.partial.csv");
+    let partial_traj = dir.join("trajectory.partial.csv");
     let (tmp_events, tmp_traj) = (tmp_name(&final_events), tmp_name(&final_traj));
+    let remove_tmp = || {
+        let _ = fs::remove_file(&tmp_events);
+        let _ = fs::remove_file(&tmp_traj);
+    };
+    let mut sink = match CsvSink::create(&tmp_events, &tmp_traj, free_flyers) {
+        Ok(sink) => sink,
+        Err(source) => {
+            remove_tmp();
+            return Err(RunError::OutputDir {
+                path: dir.to_path_buf(),
+                problem: "cannot hold the temporary output files",
+                source,
+            });
+        }
+    };
     let werr = |path: &Path| {
         let path = path.to_path_buf();
         move |source| RunError::Write { path, source }
     };
-    let mut sink =
-        CsvSink::create(&tmp_events, &tmp_traj, free_flyers).map_err(werr(&final_events))?;
     let result = match simulate(scenario, options, &mut sink) {
         Ok(r) => r,
         Err(e) => {
             drop(sink);
-            let _ = fs::remove_file(&tmp_events);
-            let _ = fs::remove_file(&tmp_traj);
+            remove_tmp();
             return Err(e.into());
         }
     };
-    sink.finish().map_err(werr(&final_traj))?;
-    let (events, trajectory) = if result.failure.is_some() {
-        (
-            dir.join("events.partial.csv"),
-            dir.join("trajectory.partial.csv"),
-        )
+    if let Err(e) = sink.finish() {
+        remove_tmp();
+        return Err(werr(&final_traj)(e));
+    }
+    let summary = dir.join("summary.json");
+    let (events, trajectory, stale) = if result.failure.is_some() {
+        (partial_events, partial_traj, [final_events, final_traj])
     } else {
-        // A stale partial output of an earlier failed run would contradict this one.
-        let _ = fs::remove_file(dir.join("events.partial.csv"));
-        let _ = fs::remove_file(dir.join("trajectory.partial.csv"));
-        (final_events, final_traj)
+        (final_events, final_traj, [partial_events, partial_traj])
     };
+    // An earlier run's files would contradict this one; its summary goes first, so that an
+    // interruption from here on leaves CSV files without a summary, never a mismatched pair.
+    for old in std::iter::once(&summary).chain(&stale) {
+        match fs::remove_file(old) {
+            Err(e) if e.kind() != io::ErrorKind::NotFound => {
+                remove_tmp();
+                return Err(werr(old)(e));
+            }
+            _ => {}
+        }
+    }
     fs::rename(&tmp_events, &events).map_err(werr(&events))?;
     fs::rename(&tmp_traj, &trajectory).map_err(werr(&trajectory))?;
-    let summary = dir.join("summary.json");
     let mut json =
         serde_json::to_string_pretty(&result.summary).expect("a summary always serialises");
     json.push('\n');

@@ -1,6 +1,7 @@
 //! Running a scenario: the closed loop through the hybrid integrator, its rows into a
 //! [`Sink`], its figures into a [`Summary`].
 
+mod fault;
 mod files;
 mod recorder;
 mod rows;
@@ -10,6 +11,7 @@ use std::time::Instant;
 
 use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
+pub use fault::component_name;
 pub use files::{run_to_dir, CsvSink, OutputFiles, RunError};
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, EventRow, EventRowKind, TrajectoryRow};
@@ -97,7 +99,9 @@ pub fn simulate<S: Sink>(
     let summary = Summary {
         name: scenario.name.clone(),
         status: if failure.is_some() { "failed" } else { "ok" },
-        error: failure.as_ref().map(|f| f.to_string()),
+        error: failure
+            .as_ref()
+            .map(|f| fault::explain(f, &model, scenario, recorder.last_event.as_ref())),
         t_end,
         max_abs_body_error: ex.max_abs_e0,
         rms_body_error: if t_end > 0.0 {

@@ -73,6 +73,8 @@ pub(crate) struct Recorder<'s, S: Sink> {
     duration: f64,
     rows: Vec<EventRow>,
     pub extrema: Extrema,
+    /// The last event row written, for the message of a run that fails after it.
+    pub last_event: Option<EventRow>,
     pub io_error: Option<io::Error>,
     /// Time spent in the sink (writing), subtracted from the solver's wall time.
     pub sink_time: Duration,
@@ -91,6 +93,7 @@ impl<'s, S: Sink> Recorder<'s, S> {
                 d_max: [f64::NEG_INFINITY; 2],
                 ..Extrema::default()
             },
+            last_event: None,
             io_error: None,
             sink_time: Duration::ZERO,
         }
@@ -218,6 +221,13 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
                 let res = self.sink.event(r);
                 self.note(res);
                 self.sink_time += start.elapsed();
+            }
+            if let Some(r) = rows.last() {
+                match &mut self.last_event {
+                    // Reuse the state buffer: no allocation per event on long runs.
+                    Some(last) => last.clone_from(r),
+                    None => self.last_event = Some(r.clone()),
+                }
             }
             if self.step > 0.0 && e.kind != EventKind::Initial {
                 self.write_row(model, e.t, e.x_before, e.mode_before, None);
