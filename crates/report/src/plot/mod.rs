@@ -1,0 +1,160 @@
+//! Line plots as SVG strings (plotters' SVG backend; no fonts needed: text stays `<text>`).
+//!
+//! A [`Panel`] holds several [`Series`] (lines or step signals), horizontal reference lines and
+//! axis labels with units. Series are decimated to a few points per pixel column
+//! ([`decimate`]) so that a 0.1 s grid over minutes stays a small SVG.
+
+mod decimate;
+mod render;
+
+pub use decimate::{decimate, drop_repeats};
+pub use render::render;
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// Straight segments between the points.
+    Line,
+    /// A piecewise-constant signal (thrust): the points hold both sides of each switching, so
+    /// it is drawn as given, after dropping repeated values.
+    Step,
+    /// A dashed line (references such as `xd`).
+    Dashed,
+}
+
+/// One curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// `(x, y)` points in x order.
+    pub points: Vec<(f64, f64)>,
+    /// Line, step or dashed.
+    pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A line series.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style: SeriesStyle::Line,
+        }
+    }
+
+    /// A step series (piecewise-constant signal).
+    pub fn step(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style: SeriesStyle::Step,
+        }
+    }
+
+    /// A dashed series.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        Self {
+            name: name.into(),
+            points,
+            style: SeriesStyle::Dashed,
+        }
+    }
+}
+
+/// One plot: series, reference lines, labels.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    /// Caption above the plot.
+    pub title: String,
+    /// x-axis label with its unit, e.g. `t (s)`.
+    pub x_label: String,
+    /// y-axis label with its unit.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Horizontal reference lines `(y, label)`, drawn dotted (reach limits 0 and `xm`).
+    pub hlines: Vec<(f64, String)>,
+}
+
+impl Panel {
+    /// An empty panel with its title and axis labels.
+    pub fn new(title: &str, x_label: &str, y_label: &str) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            ..Self::default()
+        }
+    }
+
+    /// Adds a series.
+    pub fn with(mut self, s: Series) -> Self {
+        self.series.push(s);
+        self
+    }
+
+    /// Adds a horizontal reference line.
+    pub fn hline(mut self, y: f64, label: &str) -> Self {
+        self.hlines.push((y, label.into()));
+        self
+    }
+}
+
+/// Pixel size of a panel.
+pub const WIDTH: u32 = 640;
+/// Pixel height of a panel.
+pub const HEIGHT: u32 = 300;
+
+/// Compact tick labels: `0`, `0.25`, `1.5e-10`, `2e4`.
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        let s = format!("{v:.1e}");
+        return s.replace(".0e", "e");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_compact() {
+        assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(100.0), "100");
+        assert_eq!(tick(1.5e-10), "1.5e-10");
+        assert_eq!(tick(-2e6), "-2e6");
+    }
+
+    #[test]
+    fn a_panel_renders_to_a_small_svg_with_its_labels() {
+        let pts: Vec<(f64, f64)> = (0..100_000)
+            .map(|i| (i as f64 * 0.001, (i as f64 * 0.001).sin()))
+            .collect();
+        let thrust: Vec<(f64, f64)> = (0..1000)
+            .flat_map(|i| {
+                let t = i as f64 * 0.1;
+                let u = if i % 20 < 3 { 50.0 } else { 0.0 };
+                [(t, u), (t + 0.1, u)]
+            })
+            .collect();
+        let p = Panel::new("Response", "t (s)", "x (m)")
+            .with(Series::line("x0", pts))
+            .with(Series::step("u1", thrust))
+            .hline(0.0, "0")
+            .hline(3.0, "reach");
+        let svg = render(&p);
+        assert!(svg.starts_with("<svg"), "{}", &svg[..100.min(svg.len())]);
+        assert!(svg.contains("t (s)") && svg.contains("x (m)") && svg.contains("Response"));
+        assert!(svg.contains("\nx0\n") && svg.contains("\nu1\n"), "legend");
+        assert!(svg.len() < 120_000, "{} bytes", svg.len());
+    }
+}

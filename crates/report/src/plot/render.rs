@@ -1,0 +1,147 @@
+//! Drawing a [`Panel`] with plotters.
+
+use plotters::prelude::*;
+
+use super::{decimate, drop_repeats, tick, Panel, SeriesStyle, HEIGHT, WIDTH};
+
+/// Series colours (colour-blind friendly, Okabe-Ito).
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+/// Renders `panel` as an SVG document (`<svg ...>...</svg>`).
+pub fn render(panel: &Panel) -> String {
+    let mut svg = String::new();
+    if let Err(e) = draw(panel, &mut svg) {
+        return format!(
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{WIDTH}\" height=\"40\"><text x=\"4\" y=\"20\">plot failed: {}</text></svg>",
+            crate::doc::escape(&e)
+        );
+    }
+    svg
+}
+
+fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
+    let err = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
+    let series: Vec<(usize, &super::Series, Vec<(f64, f64)>)> = panel
+        .series
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            let pts = match s.style {
+                SeriesStyle::Step => drop_repeats(&pts),
+                _ => pts,
+            };
+            (i, s, decimate(&pts, WIDTH as usize / 2))
+        })
+        .collect();
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (_, _, pts) in &series {
+        for &(x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    for &(y, _) in &panel.hlines {
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(x0 < x1) {
+        (x0, x1) = (x0.min(0.0), x0.max(0.0) + 1.0);
+    }
+    if !(y0.is_finite() && y1.is_finite()) {
+        (y0, y1) = (-1.0, 1.0);
+    }
+    let span = y1 - y0;
+    let pad = if span > 0.0 {
+        0.06 * span
+    } else {
+        y0.abs().max(1.0) * 0.5
+    };
+    let (y0, y1) = (y0 - pad, y1 + pad);
+    let root = SVGBackend::with_string(out, (WIDTH, HEIGHT)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(&panel.title, ("sans-serif", 19))
+        .margin(10)
+        .x_label_area_size(36)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc(&panel.x_label)
+        .y_desc(&panel.y_label)
+        .x_labels(8)
+        .y_labels(6)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()
+        .map_err(err)?;
+    for &(y, ref label) in &panel.hlines {
+        let grey = RGBColor(120, 120, 120);
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(x0, y), (x1, y)],
+                4,
+                4,
+                grey.stroke_width(1),
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (x0 + 0.01 * (x1 - x0), y),
+                ("sans-serif", 13).into_font().color(&grey),
+            )))
+            .map_err(err)?;
+    }
+    for (i, s, pts) in series {
+        let color = PALETTE[i % PALETTE.len()];
+        let style = color.stroke_width(if s.style == SeriesStyle::Dashed { 1 } else { 2 });
+        let drawn = match s.style {
+            SeriesStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 6, 4, style)),
+            _ => chart.draw_series(LineSeries::new(pts, style)),
+        }
+        .map_err(err)?;
+        drawn.label(s.name.clone()).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+        });
+    }
+    if !panel.series.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180))
+            .label_font(("sans-serif", 14))
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
