@@ -2,9 +2,7 @@
 //! that cannot mean what they say. Findings name a key path; the loader turns them into
 //! located errors and warnings.
 
-use crate::config::{
-    ControllerConfig, PlantConfig, ReferenceConfig, Scenario, GUARD_SAMPLES_MAX,
-};
+use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario, GUARD_SAMPLES_MAX};
 use crate::diagnostic::{ErrorClass, WarningClass};
 
 /// An error found by [`check`], not yet located in the file.

@@ -42,9 +42,7 @@ pub fn component_name(model: &ClosedLoop, i: usize) -> (&'static str, &'static s
         Some(Quadrature::OnTime2) => ("on_time2", "thruster2 on-time, s"),
         Some(Quadrature::ThrusterWork) => ("thruster_work", "integral |u v| dt, J"),
         Some(Quadrature::BodyErrorSquared) => ("body_error_squared", "integral e0^2 dt, m^2 s"),
-        Some(Quadrature::ManipulatorEnergy) => {
-            ("manipulator_energy", "integral max(P, 0) dt, J")
-        }
+        Some(Quadrature::ManipulatorEnergy) => ("manipulator_energy", "integral max(P, 0) dt, J"),
         Some(Quadrature::ManipulatorEnergyRecuperated) => {
             ("manipulator_energy_recuperated", "integral P dt, J")
         }
@@ -99,13 +97,16 @@ pub fn explain(
             let resolution = 16.0 * f64::EPSILON * time.abs().max(1.0);
             let advice = match s.h_max {
                 Some(h_max) if h_max <= resolution => format!(
-                    "`solver.h_max` = {} s is below what the time t = {time} s can resolve ({resolution:e} s): raise it or remove it",
-                    num(h_max)
+                    "`solver.h_max` = {} s is below what the time t = {time} s can resolve ({} s): raise it or remove it",
+                    num(h_max),
+                    num(resolution)
                 ),
                 _ => "the closed loop is too stiff or too violent for the tolerances: relax `solver.rtol` / `solver.atol`, or lower `controller.gains`".to_owned(),
             };
             format!(
-                "step size underflow at t = {time} s: h = {h:e} s, below the time resolution {resolution:e} s. Try: {advice}"
+                "step size underflow at t = {time} s: h = {} s, below the time resolution {} s. Try: {advice}",
+                num(*h),
+                num(resolution)
             )
         }
         SimError::Zeno {
@@ -114,7 +115,8 @@ pub fn explain(
             count,
             window,
         } => format!(
-            "Zeno accumulation at t = {time} s: {count} jumps within {window:e} s, the last on `{surface}`{last}: the thrusters switch faster than any valve can, and the run stops rather than crawl. Try: `thrusters.hysteresis` > 0 or a `thrusters.min_on_time` / `thrusters.lag` a real valve has (now {} s and [{}, {}] s); or, if the switching is genuine, raise `solver.zeno_max_jumps` (now {}) or shorten `solver.zeno_window` (now {} s)",
+            "Zeno accumulation at t = {time} s: {count} jumps within {} s, the last on `{surface}`{last}: the thrusters switch faster than any valve can, and the run stops rather than crawl. Try: `thrusters.hysteresis` > 0 or a `thrusters.min_on_time` / `thrusters.lag` a real valve has (now {} s and [{}, {}] s); or, if the switching is genuine, raise `solver.zeno_max_jumps` (now {}) or shorten `solver.zeno_window` (now {} s)",
+            num(*window),
             num(scenario.thrusters.min_on_time),
             num(scenario.thrusters.lag[0]),
             num(scenario.thrusters.lag[1]),
