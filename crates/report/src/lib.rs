@@ -32,3 +32,4 @@ pub enum ReportError {
         source: std::io::Error,
     },
 }
+pub mod sweep;

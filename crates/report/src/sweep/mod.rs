@@ -1,0 +1,27 @@
+//! Sweeps and Monte Carlo: a sweep file names base scenarios and the keys to vary; every run
+//! is the base's value tree with those keys set, loaded and validated like a hand-written
+//! scenario, and run without outputs. See `docs/sweeps.md`.
+//!
+//! Run `k` depends on the sweep file and `k` only ([`Sweep::spec`]), so results do not
+//! depend on the thread count, the order of completion or the shard.
+
+mod error;
+mod exec;
+mod merge;
+mod meta;
+mod path;
+mod plan;
+mod plot;
+mod report;
+mod rows;
+mod spec;
+
+pub use error::{InvalidSweep, SweepError};
+pub use exec::{execute, run_one, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone};
+pub use merge::{merge, MergeError};
+pub use meta::{Shard, SweepMeta};
+pub use path::{KeyPath, PathError, Segment};
+pub use plan::{format_value, RunSpec, PARAM_STREAM};
+pub use report::write_report;
+pub use rows::{header, Metric, RunsTable, Status, METRICS};
+pub use spec::{Base, Domain, Mode, Param, Sweep, Target, RESERVED};

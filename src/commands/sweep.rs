@@ -1,0 +1,241 @@
+//! `oosim sweep`: a grid or Monte Carlo over a base scenario, in parallel, into runs.csv and
+//! a report; `--shard K/N` for a slice of a cluster job array, `--resume` after an
+//! interruption, `--only K` to re-run one run with its full outputs, `--emit K` to print its
+//! scenario.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Arc;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use oosim_report::sweep::{self, ExecOptions, RunDone, Shard, Sweep};
+use oosim_scenario::run::{run_to_dir, RunOptions};
+
+use crate::exit;
+
+/// Exit status of a sweep stopped by Ctrl-C (128 + SIGINT, as shells report it).
+pub const INTERRUPTED: u8 = 130;
+
+/// What `oosim sweep` was asked to do.
+#[derive(Debug)]
+pub struct SweepArgs {
+    /// The sweep file.
+    pub sweep: PathBuf,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// `K/N`.
+    pub shard: Option<String>,
+    /// Worker threads.
+    pub jobs: Option<usize>,
+    /// Continue runs.csv.
+    pub resume: bool,
+    /// Re-run one run with full outputs.
+    pub only: Option<u64>,
+    /// Print one run's scenario.
+    pub emit: Option<u64>,
+    /// Print nothing but errors.
+    pub quiet: bool,
+}
+
+fn load(path: &Path) -> Option<Sweep> {
+    match Sweep::from_path(path) {
+        Ok(s) => Some(s),
+        Err(e) => {
+            eprintln!("{:?}", miette::Report::new(e));
+            None
+        }
+    }
+}
+
+/// Runs `oosim sweep`.
+pub fn sweep(args: SweepArgs) -> ExitCode {
+    let Some(sw) = load(&args.sweep) else {
+        return ExitCode::from(exit::USAGE);
+    };
+    let shard = match args.shard.as_deref().map(Shard::parse).transpose() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(exit::USAGE);
+        }
+    };
+    if let Some(k) = args.emit.or(args.only) {
+        if k >= sw.runs() {
+            eprintln!(
+                "error: run {k} does not exist: sweep `{}` has runs 0 to {}",
+                sw.name,
+                sw.runs().saturating_sub(1)
+            );
+            return ExitCode::from(exit::USAGE);
+        }
+    }
+    if let Some(k) = args.emit {
+        return match sw.scenario_text(&sw.spec(k), true) {
+            Ok(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: run {k}: {e}");
+                ExitCode::from(exit::USAGE)
+            }
+        };
+    }
+    let base_dir = Path::new("out").join("sweeps").join(&sw.name);
+    if let Some(k) = args.only {
+        let dir = args.out.unwrap_or_else(|| base_dir.join(format!("run_{k}")));
+        return only(&sw, k, &dir, args.quiet);
+    }
+    let dir = args.out.unwrap_or_else(|| match shard {
+        Some(s) => base_dir.join(format!("shard_{}_of_{}", s.index, s.count)),
+        None => base_dir,
+    });
+
+    let stop = Arc::new(AtomicBool::new(false));
+    {
+        let stop = Arc::clone(&stop);
+        // A second Ctrl-C ends at once; the rows written so far are complete lines or a
+        // partial last line that --resume drops.
+        let handler = ctrlc::set_handler(move || {
+            if stop.swap(true, Ordering::SeqCst) {
+                std::process::exit(i32::from(INTERRUPTED));
+            }
+            eprintln!("\ninterrupt: finishing the runs in flight (Ctrl-C again to quit at once)");
+        });
+        if let Err(e) = handler {
+            eprintln!("warning: cannot catch Ctrl-C ({e}); an interrupted sweep still keeps its rows");
+        }
+    }
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{msg} [{elapsed_precise}] {wide_bar} {pos}/{len} runs ({per_sec}, ETA {eta})",
+        )
+        .expect("a valid template"),
+    );
+    bar.set_message(sw.name.clone());
+    let started = AtomicBool::new(false);
+    let failed = AtomicU64::new(0);
+    let on_done = |d: &RunDone| {
+        if !started.swap(true, Ordering::SeqCst) {
+            bar.set_length(d.planned);
+            bar.set_position(d.finished.saturating_sub(1));
+            bar.reset_eta();
+        }
+        if d.status != sweep::Status::Ok {
+            failed.fetch_add(1, Ordering::Relaxed);
+        }
+        bar.inc(1);
+    };
+    let opts = ExecOptions {
+        jobs: args.jobs,
+        shard,
+        resume: args.resume,
+    };
+    let result = sweep::execute(&sw, &dir, &opts, &stop, &on_done);
+    bar.finish_and_clear();
+    let outcome = match result {
+        Ok(o) => o,
+        Err(e @ (sweep::ExecError::Exists { .. } | sweep::ExecError::Mismatch { .. })) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(exit::USAGE);
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(exit::RUN_FAILED);
+        }
+    };
+    let done = outcome.skipped + outcome.ran;
+    if outcome.interrupted {
+        eprintln!(
+            "interrupted: {done} of {} runs are in {}; continue with:\n  oosim sweep {} --out {}{} --resume",
+            outcome.planned,
+            dir.join("runs.csv").display(),
+            args.sweep.display(),
+            dir.display(),
+            shard.map_or(String::new(), |s| format!(" --shard {}/{}", s.index, s.count)),
+        );
+        return ExitCode::from(INTERRUPTED);
+    }
+    let report = match sweep::write_report(&dir) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("error: writing the report: {e}");
+            return ExitCode::from(exit::RUN_FAILED);
+        }
+    };
+    if !args.quiet {
+        println!(
+            "{}: {} runs ({} this time, {} resumed) on {} threads in {:.2} s ({:.1} runs/s); {} failed part-way, {} invalid",
+            sw.name,
+            done,
+            outcome.ran,
+            outcome.skipped,
+            outcome.jobs,
+            outcome.wall_seconds,
+            if outcome.wall_seconds > 0.0 { outcome.ran as f64 / outcome.wall_seconds } else { 0.0 },
+            outcome.failed,
+            outcome.invalid
+        );
+        println!(
+            "wrote {}, {}, {}",
+            dir.join("runs.csv").display(),
+            dir.join("report.md").display(),
+            report.display()
+        );
+    }
+    ExitCode::SUCCESS
+}
+
+/// `--only K`: the run alone, with events.csv, trajectory.csv, summary.json and its
+/// scenario.toml, on the same noise stream as in the sweep.
+fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
+    let spec = sw.spec(k);
+    let scenario = match sw.scenario(&spec, true) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: run {k}: {e}");
+            return ExitCode::from(exit::USAGE);
+        }
+    };
+    let options = RunOptions {
+        stream: sw.noise_stream(&spec),
+        reproducible: true,
+    };
+    match run_to_dir(&scenario, dir, options) {
+        Ok((result, files)) => {
+            if let Ok(text) = sw.scenario_text(&spec, true) {
+                let path = dir.join("scenario.toml");
+                if let Err(e) = sweep::write_atomic(&path, text.as_bytes()) {
+                    eprintln!("error: {}: {e}", path.display());
+                }
+            }
+            if !quiet {
+                super::run::print_summary(&result.summary);
+                println!(
+                    "wrote {}, {}, {}, {}",
+                    files.events.display(),
+                    files.trajectory.display(),
+                    files.summary.display(),
+                    dir.join("scenario.toml").display()
+                );
+            }
+            match result.failure {
+                None => ExitCode::SUCCESS,
+                Some(f) => {
+                    eprintln!("error: run {k} failed at t = {} s: {f}", result.summary.t_end);
+                    ExitCode::from(exit::RUN_FAILED)
+                }
+            }
+        }
+        Err(e) => {
+            eprintln!("error: run {k}: {e}");
+            ExitCode::from(exit::USAGE)
+        }
+    }
+}
