@@ -84,7 +84,9 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
     }
     let base_dir = Path::new("out").join("sweeps").join(&sw.name);
     if let Some(k) = args.only {
-        let dir = args.out.unwrap_or_else(|| base_dir.join(format!("run_{k}")));
+        let dir = args
+            .out
+            .unwrap_or_else(|| base_dir.join(format!("run_{k}")));
         return only(&sw, k, &dir, args.quiet);
     }
     let dir = args.out.unwrap_or_else(|| match shard {
@@ -104,7 +106,9 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
             eprintln!("\ninterrupt: finishing the runs in flight (Ctrl-C again to quit at once)");
         });
         if let Err(e) = handler {
-            eprintln!("warning: cannot catch Ctrl-C ({e}); an interrupted sweep still keeps its rows");
+            eprintln!(
+                "warning: cannot catch Ctrl-C ({e}); an interrupted sweep still keeps its rows"
+            );
         }
     }
     let bar = if args.quiet {
@@ -228,7 +232,10 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
             match result.failure {
                 None => ExitCode::SUCCESS,
                 Some(f) => {
-                    eprintln!("error: run {k} failed at t = {} s: {f}", result.summary.t_end);
+                    eprintln!(
+                        "error: run {k} failed at t = {} s: {f}",
+                        result.summary.t_end
+                    );
                     ExitCode::from(exit::RUN_FAILED)
                 }
             }

@@ -258,7 +258,11 @@ pub fn execute(
                 s.0 += secs;
                 s.1 = s.1.max(secs);
             }
-            let finished = skipped + counts.iter().map(|c| c.load(Ordering::Relaxed)).sum::<u64>();
+            let finished = skipped
+                + counts
+                    .iter()
+                    .map(|c| c.load(Ordering::Relaxed))
+                    .sum::<u64>();
             on_done(&RunDone {
                 run: k,
                 status,
