@@ -73,6 +73,31 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Reproduce the paper: run every scenario under scenarios/paper (and variants) into
+    /// report.md and a self-contained report.html.
+    Paper {
+        /// Output directory (default: report/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Directory of the paper's scenarios (default: scenarios/paper).
+        #[arg(long)]
+        scenarios: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Run scenarios side by side: one metrics table and overlaid plots (report.md, report.html).
+    Compare {
+        /// The scenario files (TOML).
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
+        /// Output directory (default: compare/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Check a scenario file without running it.
     Validate {
         /// The scenario files (TOML).
@@ -101,6 +126,16 @@ fn main() -> ExitCode {
             quiet,
         } => commands::run::run(&scenario, out, reproducible, quiet),
         Command::Validate { scenarios } => commands::validate::validate(&scenarios),
+        Command::Paper {
+            out,
+            scenarios,
+            quiet,
+        } => commands::paper::paper(scenarios, out, quiet),
+        Command::Compare {
+            scenarios,
+            out,
+            quiet,
+        } => commands::compare::compare(&scenarios, out, quiet),
         Command::Sweep {
             sweep,
             out,

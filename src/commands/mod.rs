@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod compare;
 pub mod load;
 pub mod merge;
+pub mod paper;
 pub mod run;
 pub mod sweep;
 pub mod validate;

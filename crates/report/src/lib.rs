@@ -4,11 +4,17 @@
 #![warn(missing_docs)]
 
 pub mod analytic;
+pub mod claims;
+pub mod compare;
 pub mod doc;
 pub mod extrema;
+pub mod figures;
+pub mod format;
 pub mod limit_cycle;
+pub mod paper;
 pub mod plot;
 pub mod runs;
+pub mod series;
 pub mod sweep;
 
 /// What can go wrong while building a report.
@@ -32,4 +38,3 @@ pub enum ReportError {
         source: std::io::Error,
     },
 }
-pub mod sweep;

@@ -1,0 +1,102 @@
+//! `oosim paper`: every scenario under `scenarios/paper/` into `report.md` and `report.html`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use oosim_scenario::Scenario;
+
+use crate::exit;
+
+/// The progress bar for `n` runs (drawn only on a terminal).
+pub fn progress(n: usize, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(n as u64);
+    if let Ok(style) = ProgressStyle::with_template("{spinner} {pos}/{len} runs {wide_bar} {elapsed} {msg}") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Loads every `*.toml` of `dir` in name order; `None` (after printing why) if any fails.
+pub fn load_dir(dir: &Path) -> Option<Vec<Scenario>> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error: reading {}: {e}", dir.display());
+            return None;
+        }
+    };
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        eprintln!("error: no scenario (*.toml) in {}", dir.display());
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut ok = true;
+    for p in &paths {
+        match super::load::load(p) {
+            Some(s) => out.push(s),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+/// Writes a report document and tells where; the exit status from its failed runs.
+pub fn finish(doc: &oosim_report::doc::Document, out: &Path, failed: &[String], quiet: bool) -> ExitCode {
+    match doc.write(out) {
+        Ok([md, html]) => {
+            if !quiet {
+                println!("wrote {} and {}", md.display(), html.display());
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(exit::RUN_FAILED);
+        }
+    }
+    if failed.is_empty() {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("error: {} run(s) failed part-way: {}", failed.len(), failed.join(", "));
+        ExitCode::from(exit::RUN_FAILED)
+    }
+}
+
+/// Runs the paper's scenarios from `scenarios` (default `scenarios/paper`) into `out`
+/// (default `report/`).
+pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> ExitCode {
+    let dir = scenarios.unwrap_or_else(|| PathBuf::from("scenarios/paper"));
+    let out = out.unwrap_or_else(|| PathBuf::from("report"));
+    let Some(loaded) = load_dir(&dir) else {
+        return ExitCode::from(exit::USAGE);
+    };
+    let start = Instant::now();
+    let bar = progress(oosim_report::paper::job_count(&loaded), quiet);
+    let result = oosim_report::paper::paper(&loaded, &|label| {
+        bar.set_message(label.to_string());
+        bar.inc(1);
+    });
+    bar.finish_and_clear();
+    match result {
+        Ok(report) => {
+            let code = finish(&report.document, &out, &report.failed, quiet);
+            if !quiet {
+                println!("{} runs in {:.2} s", report.runs.len(), start.elapsed().as_secs_f64());
+            }
+            code
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(exit::USAGE)
+        }
+    }
+}
