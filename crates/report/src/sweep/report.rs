@@ -424,7 +424,7 @@ fn comparison(d: &Data<'_>, b: &mut Vec<Block>) {
     samples.sort_unstable();
     samples.dedup();
     let mut rows = Vec::new();
-    let mut wins = vec![0usize; m.bases.len()];
+    let mut wins = vec![[0usize; 3]; m.bases.len()];
     for s in samples.iter().take(400) {
         let of = |base: &str| {
             d.t.rows
@@ -453,17 +453,17 @@ fn comparison(d: &Data<'_>, b: &mut Vec<Block>) {
             r.push(re.map_or("-".into(), sig));
             r.push(ri.map_or("-".into(), sig));
             let better = re.zip(ri).is_some_and(|(a, c)| a < 1.0 && c < 1.0);
-            if better {
-                wins[bi] += 1;
-            }
+            wins[bi][0] += usize::from(re.is_some_and(|a| a < 1.0));
+            wins[bi][1] += usize::from(ri.is_some_and(|a| a < 1.0));
+            wins[bi][2] += usize::from(better);
             r.push(if better { "yes" } else { "no" }.into());
         }
         rows.push(r);
     }
     for (bi, base) in m.bases.iter().enumerate().skip(1) {
+        let [e, i, both] = wins[bi];
         b.push(Block::P(format!(
-            "`{base}` has a smaller max body error and a smaller thruster impulse than `{first}` in {} of {} samples; the rows marked `no` are where it stops beating `{first}`.",
-            wins[bi],
+            "`{base}` against `{first}` over {} samples: smaller max body error in {e}, smaller thruster impulse in {i}, both in {both}; the rows marked `no` are where it stops beating `{first}`.",
             rows.len()
         )));
     }
