@@ -140,6 +140,7 @@ pub(super) fn build(
         sample_period,
         t0: 0.0,
         guards,
+        proportional_thrusters: false,
     };
     x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
     let mode = LoopMode {

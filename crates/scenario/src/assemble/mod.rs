@@ -103,6 +103,9 @@ pub struct ClosedLoop {
     /// Start of the run (s).
     t0: f64,
     guards: Vec<GuardId>,
+    /// Verification only: thrusters deliver the commands themselves
+    /// ([`ClosedLoop::with_proportional_thrusters`]).
+    proportional_thrusters: bool,
 }
 
 impl ClosedLoop {
@@ -114,6 +117,18 @@ impl ClosedLoop {
         stream: u64,
     ) -> Result<(Self, Vec<f64>, LoopMode), AssembleError> {
         build::build(scenario, stream)
+    }
+
+    /// Verification only: thrusters deliver exactly the commands `c1`, `c2` (eq. 8),
+    /// unbounded and bidirectional; not a physical valve. The thruster guards are dropped
+    /// (inactive in every mode), so the flow is smooth between reference corners and, with
+    /// `thrust_law = "consistent"` and exact masses, every error obeys
+    /// `e_i'' = -K_i e_i' - K_i^2 e_i`. For the PD baseline thruster 1 delivers the whole
+    /// `s` and thruster 2 nothing. The thrust quadratures (`|u|`, `|u v|`) are then not
+    /// kink-resolved and the on-time integrals stay at zero: use this for trajectories only.
+    pub fn with_proportional_thrusters(mut self) -> Self {
+        self.proportional_thrusters = true;
+        self
     }
 
     /// The plant.

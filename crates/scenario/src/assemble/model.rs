@@ -110,10 +110,21 @@ impl ClosedLoop {
     /// All four forces (N) acting at `(t, x)` in `mode`.
     #[inline]
     fn forces(&self, x: &[f64], mode: &LoopMode, d: &[f64; 4]) -> Forces {
-        let [u1, u2] = mode.thrust();
+        let [mut u1, mut u2] = mode.thrust();
         let [u10, u02] = match self.law {
-            Law::Backstepping { .. } => self.delivered(self.commands(x, mode, d).0, mode),
-            Law::Pd(_) => [0.0; 2],
+            Law::Backstepping { .. } => {
+                let (manipulators, thrust) = self.commands(x, mode, d);
+                if self.proportional_thrusters {
+                    [u1, u2] = thrust;
+                }
+                self.delivered(manipulators, mode)
+            }
+            Law::Pd(_) => {
+                if self.proportional_thrusters {
+                    [u1, u2] = [self.commands(x, mode, d).1[0], 0.0];
+                }
+                [0.0; 2]
+            }
         };
         Forces { u1, u2, u10, u02 }
     }
@@ -309,6 +320,7 @@ impl HybridModel for ClosedLoop {
         let id = self.guards[i];
         let name = id.name();
         Some(match id {
+            GuardId::Thruster(_) if self.proportional_thrusters => return None,
             GuardId::Thruster(k) => {
                 let valve = &mode.thrusters[k];
                 let spec =
