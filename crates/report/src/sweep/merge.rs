@@ -142,7 +142,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepMeta, MergeError> {
         .collect();
     if !missing.is_empty() {
         let hint = if incomplete.is_empty() {
-            format!(" (run the missing shards; a shard K/N holds the runs k with k % N == K - 1)")
+            " (run the missing shards; a shard K/N holds the runs k with k % N == K - 1)".to_owned()
         } else {
             format!(
                 " ({} did not finish: continue with `oosim sweep {} --shard K/N --out DIR --resume`)",

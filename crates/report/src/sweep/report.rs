@@ -340,6 +340,9 @@ fn reach(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
     )));
 }
 
+/// The y value of a scatter plot, from a row.
+type YOf = fn(&Data<'_>, &[String]) -> Option<f64>;
+
 fn scatters(d: &Data<'_>, b: &mut Vec<Block>) {
     let m = d.meta;
     let numeric: Vec<&String> = m
@@ -357,7 +360,7 @@ fn scatters(d: &Data<'_>, b: &mut Vec<Block>) {
     }
     b.push(Block::H(2, "Metrics against parameters".to_owned()));
     let reach = d.t.rows.iter().find_map(|r| d.num(r, "reach"));
-    let mut ys: Vec<(&str, Option<f64>, fn(&Data<'_>, &[String]) -> Option<f64>)> = vec![
+    let mut ys: Vec<(&str, Option<f64>, YOf)> = vec![
         ("max_abs_body_error", None, |d, r| {
             d.num(r, "max_abs_body_error")
         }),

@@ -200,6 +200,14 @@ pub struct Sweep {
 /// Column names that parameters may not take.
 pub const RESERVED: &[&str] = &["run", "sample", "base", "status", "error"];
 
+/// A target as written: key, base label, scale, power.
+type TargetSrc = (
+    Spanned<String>,
+    Option<Spanned<String>>,
+    Option<f64>,
+    Option<f64>,
+);
+
 struct Ctx<'a> {
     file: &'a str,
     src: Arc<str>,
@@ -370,7 +378,7 @@ impl Sweep {
             let span = p.span();
             let p = p.into_inner();
             let at = format!("param[{i}]");
-            let targets_src: Vec<(Spanned<String>, Option<Spanned<String>>, Option<f64>, Option<f64>)> =
+            let targets_src: Vec<TargetSrc> =
                 match (p.key, p.set) {
                     (Some(k), None) => vec![(k, None, None, None)],
                     (None, Some(set)) => {
@@ -546,7 +554,8 @@ impl Sweep {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
+// Errors are built once per bad file: their size does not matter.
+#[allow(clippy::too_many_arguments, clippy::result_large_err)]
 fn domain(
     cx: &Ctx<'_>,
     at: &str,
@@ -723,6 +732,7 @@ fn probes(d: &Domain) -> Vec<Value> {
 /// Applies each probe value at the target in each base it concerns and loads the result: a
 /// key the scenario does not have, a wrong type or length or an unknown variant is a mistake
 /// of the sweep file. Values out of range are left to the runs (a failed row each).
+#[allow(clippy::result_large_err)]
 fn check_target(
     cx: &Ctx<'_>,
     at: &str,
