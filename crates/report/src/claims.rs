@@ -136,7 +136,10 @@ pub fn total_energy(run: &Run, recuperate: bool) -> f64 {
 }
 
 fn error_claim(claim: &str, pd: &Run, m: &Run) -> Claim {
-    let (a, b) = (pd.summary().max_abs_body_error, m.summary().max_abs_body_error);
+    let (a, b) = (
+        pd.summary().max_abs_body_error,
+        m.summary().max_abs_body_error,
+    );
     let r = ratio(a, b);
     let (ra, _) = rms_body_error(pd);
     let (rb, from_rows) = rms_body_error(m);
@@ -185,7 +188,11 @@ fn reach_claim(run: &Run) -> Claim {
         ),
         ratio: None,
         rule: "holds if both distances stay in (0, xm) throughout".into(),
-        verdict: if s.within_reach { Verdict::Holds } else { Verdict::DoesNotHold },
+        verdict: if s.within_reach {
+            Verdict::Holds
+        } else {
+            Verdict::DoesNotHold
+        },
     }
 }
 
@@ -255,7 +262,7 @@ pub fn check(runs: &RunSet<'_>) -> Vec<Claim> {
                     ),
                     runs: format!("{FIG11AC} vs {FIG11BD}"),
                     measured: format!(
-                        "thruster work + manipulator energy {} J vs {} J ({} + {}), ratio {}",
+                        "thruster work + manipulator energy {} J vs {} J (thrusters {} J, manipulators {} J), ratio {}",
                         num(a),
                         num(b),
                         num(m.summary().thruster_work),
@@ -301,7 +308,12 @@ pub fn check(runs: &RunSet<'_>) -> Vec<Claim> {
             .iter()
             .filter(|e| e.t >= start && e.kind == oosim_scenario::run::EventRowKind::ThrusterOn)
             .count();
-        let lc = analyze(ev, &m.rows.trajectory, m.summary().t_end, &LimitCycleConfig::default());
+        let lc = analyze(
+            ev,
+            &m.rows.trajectory,
+            m.summary().t_end,
+            &LimitCycleConfig::default(),
+        );
         out.push(Claim {
             claim: "a very small limit cycle remains in the hold with manipulators".into(),
             runs: m.label.clone(),
@@ -339,7 +351,11 @@ pub fn check(runs: &RunSet<'_>) -> Vec<Claim> {
             ),
             ratio: Some(r),
             rule: "impulse-per-second ratio sine/trapezoid: holds above 1".into(),
-            verdict: if r > 1.0 { Verdict::Holds } else { Verdict::DoesNotHold },
+            verdict: if r > 1.0 {
+                Verdict::Holds
+            } else {
+                Verdict::DoesNotHold
+            },
         });
     }
     out

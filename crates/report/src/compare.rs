@@ -23,16 +23,33 @@ pub struct CompareReport {
 }
 
 /// Runs `scenarios` (labelled by name; repeated names get `#2`, `#3`) and compares them.
-pub fn compare(scenarios: &[Scenario], done: &(dyn Fn(&str) + Sync)) -> Result<CompareReport, ReportError> {
+pub fn compare(
+    scenarios: &[Scenario],
+    done: &(dyn Fn(&str) + Sync),
+) -> Result<CompareReport, ReportError> {
     let mut jobs: Vec<(String, Scenario)> = Vec::new();
     for s in scenarios {
         let same = jobs.iter().filter(|(_, j)| j.name == s.name).count();
-        let label = if same == 0 { s.name.clone() } else { format!("{}#{}", s.name, same + 1) };
+        let label = if same == 0 {
+            s.name.clone()
+        } else {
+            format!("{}#{}", s.name, same + 1)
+        };
         jobs.push((label, s.clone()));
     }
-    let runs = run_all(&jobs, done).into_iter().collect::<Result<Vec<_>, _>>()?;
-    let failed = runs.iter().filter(|r| r.result.failure.is_some()).map(|r| r.label.clone()).collect();
-    Ok(CompareReport { document: build(&runs), runs, failed })
+    let runs = run_all(&jobs, done)
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    let failed = runs
+        .iter()
+        .filter(|r| r.result.failure.is_some())
+        .map(|r| r.label.clone())
+        .collect();
+    Ok(CompareReport {
+        document: build(&runs),
+        runs,
+        failed,
+    })
 }
 
 /// The document for finished runs.
@@ -52,13 +69,30 @@ pub fn build(runs: &[Run]) -> Document {
         cells.extend(runs.iter().map(f));
         t.row(&cells);
     };
-    row("status", &|r| r.summary().error.clone().map_or(r.summary().status.into(), |e| format!("failed: {e}")));
-    row("plant / controller", &|r| format!("{} / {}", r.scenario.plant.kind(), r.scenario.controller.kind()));
+    row("status", &|r| {
+        r.summary()
+            .error
+            .clone()
+            .map_or(r.summary().status.into(), |e| format!("failed: {e}"))
+    });
+    row("plant / controller", &|r| {
+        format!(
+            "{} / {}",
+            r.scenario.plant.kind(),
+            r.scenario.controller.kind()
+        )
+    });
     row("duration (s)", &|r| num(r.summary().t_end));
-    row("max abs body error (m)", &|r| num(r.summary().max_abs_body_error));
+    row("max abs body error (m)", &|r| {
+        num(r.summary().max_abs_body_error)
+    });
     row("RMS body error (m)", &|r| num(rms_body_error(r).0));
-    row("final body error (m)", &|r| num(r.summary().final_body_error));
-    row("thruster impulse (N s)", &|r| num(r.summary().thruster_impulse));
+    row("final body error (m)", &|r| {
+        num(r.summary().final_body_error)
+    });
+    row("thruster impulse (N s)", &|r| {
+        num(r.summary().thruster_impulse)
+    });
     row("propellant mass (kg)", &|r| {
         let (m, how) = propellant(r);
         format!("{} ({how})", num(m))
@@ -66,34 +100,94 @@ pub fn build(runs: &[Run]) -> Document {
     row("firings", &|r| r.summary().firings.to_string());
     row("sliding time (s)", &|r| num(r.summary().sliding_time));
     row("thruster work (J)", &|r| num(r.summary().thruster_work));
-    row("manipulator energy, no recuperation (J)", &|r| num(r.summary().manipulator_energy));
-    row("manipulator energy, recuperation (J)", &|r| num(r.summary().manipulator_energy_recuperated));
-    row("total energy, no recuperation (J)", &|r| num(total_energy(r, false)));
-    row("distances d1, d2 (m)", &|r| match (r.summary().distance_min, r.summary().distance_max) {
-        (Some(lo), Some(hi)) => format!("[{}, {}], [{}, {}]", num(lo[0]), num(hi[0]), num(lo[1]), num(hi[1])),
-        _ => "n/a".into(),
+    row("manipulator energy, no recuperation (J)", &|r| {
+        num(r.summary().manipulator_energy)
     });
+    row("manipulator energy, recuperation (J)", &|r| {
+        num(r.summary().manipulator_energy_recuperated)
+    });
+    row("total energy, no recuperation (J)", &|r| {
+        num(total_energy(r, false))
+    });
+    row(
+        "distances d1, d2 (m)",
+        &|r| match (r.summary().distance_min, r.summary().distance_max) {
+            (Some(lo), Some(hi)) => format!(
+                "[{}, {}], [{}, {}]",
+                num(lo[0]),
+                num(hi[0]),
+                num(lo[1]),
+                num(hi[1])
+            ),
+            _ => "n/a".into(),
+        },
+    );
     row("within reach", &|r| match r.summary().reach {
         Some(_) if r.summary().within_reach => "yes".into(),
         Some(_) => format!("**no** ({} violations)", r.summary().reach_violations),
         None => "n/a".into(),
     });
     row("hold-phase limit cycle", &|r| match cycle_of(r) {
-        Ok(c) => format!("period {} s, amplitude {} m, {} N s per cycle, {} firings/s", num(c.period), num(c.amplitude), num(c.impulse_per_cycle), num(c.firing_frequency)),
+        Ok(c) => format!(
+            "period {} s, amplitude {} m, {} N s per cycle, {} firings/s",
+            num(c.period),
+            num(c.amplitude),
+            num(c.impulse_per_cycle),
+            num(c.firing_frequency)
+        ),
         Err(e) => format!("none: {e}"),
     });
-    row("integrator steps / rhs evaluations", &|r| format!("{} / {}", r.summary().steps, r.summary().rhs_evals));
+    row("integrator steps / rhs evaluations", &|r| {
+        format!("{} / {}", r.summary().steps, r.summary().rhs_evals)
+    });
     d.table(t);
     d.h2("Overlaid signals");
     let refs: Vec<&Run> = runs.iter().collect();
-    let mut panels = vec![overlay(&refs, "(a) body error", "e0 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.e0), &[])];
-    let with_reach: Vec<&Run> = runs.iter().filter(|r| r.summary().reach.is_some()).collect();
+    let mut panels = vec![overlay(
+        &refs,
+        "(a) body error",
+        "e0 (m)",
+        |r| signal(&r.rows.trajectory, |x| x.signals.e0),
+        &[],
+    )];
+    let with_reach: Vec<&Run> = runs
+        .iter()
+        .filter(|r| r.summary().reach.is_some())
+        .collect();
     if let Some(reach) = with_reach.first().and_then(|r| r.summary().reach) {
-        panels.push(overlay(&with_reach, "(b) distance d1", "d1 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]), &[(0.0, "0"), (reach, "reach")]));
-        panels.push(overlay(&with_reach, "(c) distance d2", "d2 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.distances[1]), &[(0.0, "0"), (reach, "reach")]));
+        panels.push(overlay(
+            &with_reach,
+            "(b) distance d1",
+            "d1 (m)",
+            |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]),
+            &[(0.0, "0"), (reach, "reach")],
+        ));
+        panels.push(overlay(
+            &with_reach,
+            "(c) distance d2",
+            "d2 (m)",
+            |r| signal(&r.rows.trajectory, |x| x.signals.distances[1]),
+            &[(0.0, "0"), (reach, "reach")],
+        ));
     }
-    panels.push(overlay(&refs, "net thrust u1 + u2", "force (N)", |r| signal(&r.rows.trajectory, |x| x.signals.thrust[0] + x.signals.thrust[1]), &[]));
-    panels.push(overlay(&refs, "cumulative energy, no recuperation", "energy (J)", |r| Energies::of(&r.rows.trajectory).total(false), &[]));
+    panels.push(overlay(
+        &refs,
+        "net thrust u1 + u2",
+        "force (N)",
+        |r| {
+            signal(&r.rows.trajectory, |x| {
+                x.signals.thrust[0] + x.signals.thrust[1]
+            })
+        },
+        &[],
+    ));
+    panels.push(overlay(
+        &refs,
+        "cumulative energy, no recuperation",
+        "energy (J)",
+        |r| Energies::of(&r.rows.trajectory).total(false),
+        &[],
+    ));
     d.figure("compare", "Overlaid: body error, robot-body distances (runs with manipulators), net thrust, cumulative energy (thruster work + manipulator energy without recuperation).", panels);
     d
 }

@@ -23,8 +23,10 @@ pub fn positions(run: &Run, title: &str) -> String {
 
 /// Body tracking error `e0 = x0 - xd`.
 pub fn body_error(run: &Run, title: &str) -> String {
-    let p = Panel::new(title, T, "e0 = x0 - xd (m)")
-        .with(Series::line("e0", signal(&run.rows.trajectory, |r| r.signals.e0)));
+    let p = Panel::new(title, T, "e0 = x0 - xd (m)").with(Series::line(
+        "e0",
+        signal(&run.rows.trajectory, |r| r.signals.e0),
+    ));
     render(&p)
 }
 
@@ -33,8 +35,14 @@ pub fn distances(run: &Run, title: &str) -> String {
     let rows = &run.rows.trajectory;
     let reach = run.summary().reach.unwrap_or(f64::NAN);
     let p = Panel::new(title, T, "distance (m)")
-        .with(Series::line("d1 = x0 - x1", signal(rows, |r| r.signals.distances[0])))
-        .with(Series::line("d2 = x2 - x0", signal(rows, |r| r.signals.distances[1])))
+        .with(Series::line(
+            "d1 = x0 - x1",
+            signal(rows, |r| r.signals.distances[0]),
+        ))
+        .with(Series::line(
+            "d2 = x2 - x0",
+            signal(rows, |r| r.signals.distances[1]),
+        ))
         .hline(0.0, "0")
         .hline(reach, "reach xm");
     render(&p)
@@ -44,8 +52,14 @@ pub fn distances(run: &Run, title: &str) -> String {
 pub fn manipulator_forces(run: &Run, title: &str) -> String {
     let rows = &run.rows.trajectory;
     let p = Panel::new(title, T, "force (N)")
-        .with(Series::line("u10", signal(rows, |r| r.signals.manipulators[0])))
-        .with(Series::line("u02", signal(rows, |r| r.signals.manipulators[1])));
+        .with(Series::line(
+            "u10",
+            signal(rows, |r| r.signals.manipulators[0]),
+        ))
+        .with(Series::line(
+            "u02",
+            signal(rows, |r| r.signals.manipulators[1]),
+        ));
     render(&p)
 }
 
@@ -79,8 +93,14 @@ pub fn energy(run: &Run, title: &str) -> String {
         .with(Series::line("thruster work", e.thruster_work.clone()));
     if run.summary().reach.is_some() {
         p = p
-            .with(Series::line("manipulators, no recuperation", e.manipulator.clone()))
-            .with(Series::line("manipulators, recuperation", e.manipulator_recuperated.clone()))
+            .with(Series::line(
+                "manipulators, no recuperation",
+                e.manipulator.clone(),
+            ))
+            .with(Series::line(
+                "manipulators, recuperation",
+                e.manipulator_recuperated.clone(),
+            ))
             .with(Series::line("total, no recuperation", e.total(false)))
             .with(Series::line("total, recuperation", e.total(true)));
     }

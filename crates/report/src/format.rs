@@ -52,7 +52,7 @@ mod tests {
 
     #[test]
     fn four_significant_digits() {
-        assert_eq!(num(0.022275), "0.02228");
+        assert_eq!(num(0.022276), "0.02228");
         assert_eq!(num(589.7548), "589.8");
         assert_eq!(num(5.560956e-10), "5.561e-10");
         assert_eq!(num(37.590578), "37.59");

@@ -126,8 +126,8 @@ impl std::fmt::Display for NoCycleReason {
                 period_change,
             } => write!(
                 f,
-                "drifting: a {firings_per_cycle}-firing pattern repeats but its interval still changes by {:.2} %",
-                100.0 * period_change
+                "drifting: a {firings_per_cycle}-firing pattern repeats, but its period or its state at turn-on has not settled within tolerance (last period change {})",
+                crate::format::num(*period_change)
             ),
             NoCycleReason::Aperiodic { firings } => {
                 write!(f, "aperiodic: no repeating firing pattern in {firings} firings")
@@ -195,7 +195,7 @@ pub fn analyze(
                 return Ok(cycle);
             }
             Tail::Converged(_) | Tail::PatternOnly => {
-                if drifting.is_none() && n >= 2 * p + 1 {
+                if drifting.is_none() && n > 2 * p {
                     let t = |k: usize| firings[k].t;
                     let last = t(n - 1) - t(n - 1 - p);
                     let before = t(n - 1 - p) - t(n - 1 - 2 * p);
@@ -225,17 +225,15 @@ fn firings(events: &[EventRow], start: f64, t_end: f64) -> Vec<Firing> {
     for e in events {
         let k = usize::from(e.actuator == "thruster2");
         match e.kind {
-            EventRowKind::ThrusterOn => {
-                if e.t >= start {
-                    out.push(Firing {
-                        t: e.t,
-                        thruster: k,
-                        state: e.state.clone(),
-                        impulse: 0.0,
-                        on_time: 0.0,
-                    });
-                    open[k] = Some((out.len() - 1, e.t, e.value.abs()));
-                }
+            EventRowKind::ThrusterOn if e.t >= start => {
+                out.push(Firing {
+                    t: e.t,
+                    thruster: k,
+                    state: e.state.clone(),
+                    impulse: 0.0,
+                    on_time: 0.0,
+                });
+                open[k] = Some((out.len() - 1, e.t, e.value.abs()));
             }
             EventRowKind::ThrusterOff => {
                 if let Some((i, t0, force)) = open[k].take() {

@@ -74,24 +74,52 @@ pub fn valve_cases(fig03: &Scenario) -> Vec<(ValveCase, Scenario)> {
     for h in HYSTERESIS {
         let mut s = ideal.clone();
         s.thrusters.hysteresis = h;
-        out.push((case(format!("valve/hysteresis={h}"), format!("hysteresis h = {h} N"), "hysteresis"), s));
+        out.push((
+            case(
+                format!("valve/hysteresis={h}"),
+                format!("hysteresis h = {h} N"),
+                "hysteresis",
+            ),
+            s,
+        ));
     }
     for tau in MIN_ON_TIMES {
         let mut s = ideal.clone();
         s.thrusters.min_on_time = tau;
-        out.push((case(format!("valve/min_on_time={tau}"), format!("minimum on-time {tau} s"), "min_on_time"), s));
+        out.push((
+            case(
+                format!("valve/min_on_time={tau}"),
+                format!("minimum on-time {tau} s"),
+                "min_on_time",
+            ),
+            s,
+        ));
     }
     for ts in SAMPLE_PERIODS {
         let mut s = ideal.clone();
         if let ControllerConfig::PdOnOff(c) = &mut s.controller {
             c.sample_period = ts;
         }
-        out.push((case(format!("valve/sample_period={ts}"), format!("sampled at {ts} s"), "sampled"), s));
+        out.push((
+            case(
+                format!("valve/sample_period={ts}"),
+                format!("sampled at {ts} s"),
+                "sampled",
+            ),
+            s,
+        ));
     }
     for lag in LAGS {
         let mut s = ideal.clone();
         s.thrusters.lag = [lag, lag];
-        out.push((case(format!("valve/lag={lag}"), format!("lag {lag} s (both)"), "lag"), s));
+        out.push((
+            case(
+                format!("valve/lag={lag}"),
+                format!("lag {lag} s (both)"),
+                "lag",
+            ),
+            s,
+        ));
     }
     out
 }
@@ -99,8 +127,10 @@ pub fn valve_cases(fig03: &Scenario) -> Vec<(ValveCase, Scenario)> {
 /// Every run of the paper report, labelled. Scenarios the report does not know are run as
 /// they are (they appear in the "other scenarios" table).
 pub fn jobs(scenarios: &[Scenario]) -> Vec<(String, Scenario)> {
-    let mut out: Vec<(String, Scenario)> =
-        scenarios.iter().map(|s| (s.name.clone(), s.clone())).collect();
+    let mut out: Vec<(String, Scenario)> = scenarios
+        .iter()
+        .map(|s| (s.name.clone(), s.clone()))
+        .collect();
     let find = |name: &str| scenarios.iter().find(|s| s.name == name);
     for name in [FIG05, FIG07] {
         if let Some(s) = find(name) {

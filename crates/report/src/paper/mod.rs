@@ -31,10 +31,15 @@ pub struct PaperReport {
 
 /// Runs every job of `scenarios` (in parallel; `done` is called as each finishes) and builds
 /// the report. `jobs_of` lists the jobs first so a caller can size a progress bar.
-pub fn paper(scenarios: &[Scenario], done: &(dyn Fn(&str) + Sync)) -> Result<PaperReport, ReportError> {
+pub fn paper(
+    scenarios: &[Scenario],
+    done: &(dyn Fn(&str) + Sync),
+) -> Result<PaperReport, ReportError> {
     let jobs = jobs::jobs(scenarios);
     let start = std::time::Instant::now();
-    let runs = run_all(&jobs, done).into_iter().collect::<Result<Vec<Run>, ReportError>>()?;
+    let runs = run_all(&jobs, done)
+        .into_iter()
+        .collect::<Result<Vec<Run>, ReportError>>()?;
     let elapsed = start.elapsed();
     let document = build(scenarios, &runs, elapsed);
     let failed = runs
@@ -80,8 +85,22 @@ pub fn build(scenarios: &[Scenario], runs: &[Run], elapsed: Duration) -> Documen
     }
     d.table(t);
     sections::fig03(&mut d, &set);
-    sections::backstepping(&mut d, &set, jobs::FIG05, "Figs. 5-6: trapezoidal velocity profile", "fig05", "fig06");
-    sections::backstepping(&mut d, &set, jobs::FIG07, "Figs. 7-8: sinusoidal desired position", "fig07", "fig08");
+    sections::backstepping(
+        &mut d,
+        &set,
+        jobs::FIG05,
+        "Figs. 5-6: trapezoidal velocity profile",
+        "fig05",
+        "fig06",
+    );
+    sections::backstepping(
+        &mut d,
+        &set,
+        jobs::FIG07,
+        "Figs. 7-8: sinusoidal desired position",
+        "fig07",
+        "fig08",
+    );
     sections::robust(&mut d, &set);
     sections::fig11(&mut d, &set);
     tables::comparison(&mut d, &set);

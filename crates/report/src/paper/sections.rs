@@ -38,7 +38,9 @@ pub fn fig03(d: &mut Document, set: &RunSet<'_>) {
         run.summary().t_end,
         &LimitCycleConfig::default(),
     );
-    let from = lc.as_ref().map_or(run.summary().t_end / 3.0, |c| c.converged_since);
+    let from = lc
+        .as_ref()
+        .map_or(run.summary().t_end / 3.0, |c| c.converged_since);
     d.figure(
         "fig03",
         "Fig. 3 reproduced: (a) position and set point, (b) thruster forces, (c) the hold's phase portrait from the first converged firing on: drifts at constant velocity joined by 0.1 s pulses.",
@@ -52,7 +54,14 @@ pub fn fig03(d: &mut Document, set: &RunSet<'_>) {
 }
 
 /// Figs. 5-6 or 7-8: response and forces of a backstepping run.
-pub fn backstepping(d: &mut Document, set: &RunSet<'_>, name: &str, title: &str, resp: &str, forces: &str) {
+pub fn backstepping(
+    d: &mut Document,
+    set: &RunSet<'_>,
+    name: &str,
+    title: &str,
+    resp: &str,
+    forces: &str,
+) {
     d.h2(title);
     let Some(run) = set.get(name) else {
         return missing(d, name);
@@ -93,7 +102,10 @@ fn response_and_forces(d: &mut Document, run: &Run, resp: &str, forces: &str) {
 }
 
 fn fig_name(id: &str) -> String {
-    format!("Fig. {}", id.trim_start_matches("fig").trim_start_matches('0'))
+    format!(
+        "Fig. {}",
+        id.trim_start_matches("fig").trim_start_matches('0')
+    )
 }
 
 /// Figs. 9-10 and the noise sensitivity.
@@ -121,12 +133,34 @@ pub fn robust(d: &mut Document, set: &RunSet<'_>) {
         ));
     }
     let mut variants: Vec<&Run> = vec![run];
-    variants.extend(jobs::NOISE_VARIANCES.iter().filter_map(|&v| set.get(&jobs::noise_label(v))));
+    variants.extend(
+        jobs::NOISE_VARIANCES
+            .iter()
+            .filter_map(|&v| set.get(&jobs::noise_label(v))),
+    );
     if variants.len() > 1 {
         let reach = s.reach.unwrap_or(f64::NAN);
-        let d1 = figures::overlay(&variants, "(a) d1 against noise variance", "d1 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]), &[(0.0, "0"), (reach, "reach")]);
-        let d2 = figures::overlay(&variants, "(b) d2 against noise variance", "d2 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.distances[1]), &[(0.0, "0"), (reach, "reach")]);
-        let e0 = figures::overlay(&variants, "(c) body error against noise variance", "e0 (m)", |r| signal(&r.rows.trajectory, |x| x.signals.e0), &[]);
+        let d1 = figures::overlay(
+            &variants,
+            "(a) d1 against noise variance",
+            "d1 (m)",
+            |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]),
+            &[(0.0, "0"), (reach, "reach")],
+        );
+        let d2 = figures::overlay(
+            &variants,
+            "(b) d2 against noise variance",
+            "d2 (m)",
+            |r| signal(&r.rows.trajectory, |x| x.signals.distances[1]),
+            &[(0.0, "0"), (reach, "reach")],
+        );
+        let e0 = figures::overlay(
+            &variants,
+            "(c) body error against noise variance",
+            "e0 (m)",
+            |r| signal(&r.rows.trajectory, |x| x.signals.e0),
+            &[],
+        );
         d.figure(
             "fig09_noise",
             "Sensitivity of the robustness case to the velocity-noise variance (all other inaccuracies kept): (a) d1, (b) d2, (c) body error.",

@@ -16,6 +16,15 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(240, 228, 66),
 ];
 
+/// A tick value that is zero up to rounding (relative to the axis span) prints as 0.
+fn snap(v: f64, span: f64) -> f64 {
+    if v.abs() < 1e-9 * span.abs() {
+        0.0
+    } else {
+        v
+    }
+}
+
 /// Renders `panel` as an SVG document (`<svg ...>...</svg>`).
 pub fn render(panel: &Panel) -> String {
     let mut svg = String::new();
@@ -30,7 +39,8 @@ pub fn render(panel: &Panel) -> String {
 
 fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
     let err = |e: DrawingAreaErrorKind<std::io::Error>| e.to_string();
-    let series: Vec<(usize, &super::Series, Vec<(f64, f64)>)> = panel
+    type Prepared<'a> = (usize, &'a super::Series, Vec<(f64, f64)>);
+    let series: Vec<Prepared<'_>> = panel
         .series
         .iter()
         .enumerate()
@@ -45,7 +55,7 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
                 SeriesStyle::Step => drop_repeats(&pts),
                 _ => pts,
             };
-            (i, s, decimate(&pts, WIDTH as usize / 2))
+            (i, s, decimate(&pts, WIDTH as usize / 4))
         })
         .collect();
     let (mut x0, mut x1, mut y0, mut y1) = (
@@ -66,8 +76,12 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
         y0 = y0.min(y);
         y1 = y1.max(y);
     }
-    if !(x0 < x1) {
-        (x0, x1) = (x0.min(0.0), x0.max(0.0) + 1.0);
+    if !(x0.is_finite() && x1.is_finite()) || x0 >= x1 {
+        (x0, x1) = if x0.is_finite() {
+            (x0, x0 + 1.0)
+        } else {
+            (0.0, 1.0)
+        };
     }
     if !(y0.is_finite() && y1.is_finite()) {
         (y0, y1) = (-1.0, 1.0);
@@ -94,8 +108,9 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
         .y_desc(&panel.y_label)
         .x_labels(8)
         .y_labels(6)
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .max_light_lines(2)
+        .x_label_formatter(&|v| tick(snap(*v, x1 - x0)))
+        .y_label_formatter(&|v| tick(snap(*v, y1 - y0)))
         .light_line_style(RGBColor(235, 235, 235))
         .bold_line_style(RGBColor(215, 215, 215))
         .label_style(("sans-serif", 14))
