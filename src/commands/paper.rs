@@ -15,7 +15,9 @@ pub fn progress(n: usize, quiet: bool) -> ProgressBar {
         return ProgressBar::hidden();
     }
     let bar = ProgressBar::new(n as u64);
-    if let Ok(style) = ProgressStyle::with_template("{spinner} {pos}/{len} runs {wide_bar} {elapsed} {msg}") {
+    if let Ok(style) =
+        ProgressStyle::with_template("{spinner} {pos}/{len} runs {wide_bar} {elapsed} {msg}")
+    {
         bar.set_style(style);
     }
     bar
@@ -51,7 +53,12 @@ pub fn load_dir(dir: &Path) -> Option<Vec<Scenario>> {
 }
 
 /// Writes a report document and tells where; the exit status from its failed runs.
-pub fn finish(doc: &oosim_report::doc::Document, out: &Path, failed: &[String], quiet: bool) -> ExitCode {
+pub fn finish(
+    doc: &oosim_report::doc::Document,
+    out: &Path,
+    failed: &[String],
+    quiet: bool,
+) -> ExitCode {
     match doc.write(out) {
         Ok([md, html]) => {
             if !quiet {
@@ -66,7 +73,11 @@ pub fn finish(doc: &oosim_report::doc::Document, out: &Path, failed: &[String], 
     if failed.is_empty() {
         ExitCode::SUCCESS
     } else {
-        eprintln!("error: {} run(s) failed part-way: {}", failed.len(), failed.join(", "));
+        eprintln!(
+            "error: {} run(s) failed part-way: {}",
+            failed.len(),
+            failed.join(", ")
+        );
         ExitCode::from(exit::RUN_FAILED)
     }
 }
@@ -90,7 +101,11 @@ pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> E
         Ok(report) => {
             let code = finish(&report.document, &out, &report.failed, quiet);
             if !quiet {
-                println!("{} runs in {:.2} s", report.runs.len(), start.elapsed().as_secs_f64());
+                println!(
+                    "{} runs in {:.2} s",
+                    report.runs.len(),
+                    start.elapsed().as_secs_f64()
+                );
             }
             code
         }

@@ -199,10 +199,14 @@ pub fn analyze(
                     let t = |k: usize| firings[k].t;
                     let last = t(n - 1) - t(n - 1 - p);
                     let before = t(n - 1 - p) - t(n - 1 - 2 * p);
-                    drifting = Some(NoCycleReason::Drifting {
-                        firings_per_cycle: p,
-                        period_change: ((last - before) / last).abs(),
-                    });
+                    let period_change = ((last - before) / last).abs();
+                    // Beyond 10 % the "pattern" is noise, not a cycle settling.
+                    if period_change < 0.1 {
+                        drifting = Some(NoCycleReason::Drifting {
+                            firings_per_cycle: p,
+                            period_change,
+                        });
+                    }
                 }
             }
             Tail::None => {}
