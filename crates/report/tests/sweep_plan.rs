@@ -72,7 +72,16 @@ fn monte_carlo_draws_depend_on_seed_and_index_only() {
     assert_ne!(other.spec(17), a[17]);
     // Noise stream = sample; parameter stream far from it.
     assert_eq!(s.noise_stream(&a[17]), 17);
-    assert!(PARAM_STREAM > 1 << 62);
+    // The documented derivation: parameters from stream 2^63 + j, noise from stream j.
+    let draw = |stream: u64| {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        rng.set_stream(stream);
+        -0.15 + 0.3 * rng.random::<f64>()
+    };
+    let m17 = a[17].values.as_ref().unwrap()[0].as_float().unwrap();
+    assert_eq!(m17, draw(PARAM_STREAM + 17));
+    assert_ne!(m17, draw(17), "parameter and noise streams differ");
 
     let mut laws = std::collections::BTreeSet::new();
     for spec in &a {

@@ -5,6 +5,7 @@
 //! Run `k` depends on the sweep file and `k` only ([`Sweep::spec`]), so results do not
 //! depend on the thread count, the order of completion or the shard.
 
+mod check;
 mod error;
 mod exec;
 mod merge;

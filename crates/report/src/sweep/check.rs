@@ -1,0 +1,290 @@
+//! Checks of a sweep file beyond its schema: each parameter's values or distribution, and
+//! each target key tried on each base scenario it concerns.
+
+use std::ops::Range;
+
+use oosim_scenario::{ErrorClass, Scenario};
+use toml::{Spanned, Value};
+
+use super::error::InvalidSweep;
+use super::spec::{Base, Ctx, Domain, Mode, NormalToml, RangeToml, Target, UniformToml};
+
+// Errors are built once per bad file: their size does not matter.
+#[allow(clippy::too_many_arguments, clippy::result_large_err)]
+pub(super) fn domain(
+    cx: &Ctx<'_>,
+    at: &str,
+    span: Range<usize>,
+    mode: &Mode,
+    values: Option<Spanned<Vec<Value>>>,
+    range: Option<Spanned<RangeToml>>,
+    uniform: Option<Spanned<UniformToml>>,
+    normal: Option<Spanned<NormalToml>>,
+    choice: Option<Spanned<Vec<Value>>>,
+) -> Result<Domain, InvalidSweep> {
+    let grid = matches!(mode, Mode::Grid);
+    let allowed = if grid {
+        "a grid (no `runs`) takes `values = [...]` or `range = {start, stop, count}`"
+    } else {
+        "a Monte Carlo sweep (`runs`) takes `uniform = {low, high}`, `normal = {mean, std, low, high}` or `choice = [...]`"
+    };
+    let given = [
+        values.as_ref().map(|v| ("values", v.span())),
+        range.as_ref().map(|v| ("range", v.span())),
+        uniform.as_ref().map(|v| ("uniform", v.span())),
+        normal.as_ref().map(|v| ("normal", v.span())),
+        choice.as_ref().map(|v| ("choice", v.span())),
+    ];
+    let given: Vec<_> = given.into_iter().flatten().collect();
+    match given.as_slice() {
+        [] => {
+            return Err(cx
+                .err(span, at, "the parameter has no values or distribution")
+                .allowed(allowed))
+        }
+        [_] => {}
+        [_, (k, s), ..] => {
+            return Err(cx
+                .err(
+                    s.clone(),
+                    format!("{at}.{k}"),
+                    "give one of values, range, uniform, normal, choice",
+                )
+                .allowed(allowed))
+        }
+    }
+    let (kind, kspan) = given[0].clone();
+    let key = format!("{at}.{kind}");
+    if grid != matches!(kind, "values" | "range") {
+        return Err(cx
+            .err(
+                kspan,
+                key,
+                format!(
+                    "`{kind}` does not fit a {}",
+                    if grid { "grid" } else { "Monte Carlo sweep" }
+                ),
+            )
+            .allowed(allowed));
+    }
+    let finite = |x: f64, what: &str| {
+        if x.is_finite() {
+            Ok(())
+        } else {
+            Err(cx.err(
+                kspan.clone(),
+                format!("{at}.{kind}.{what}"),
+                format!("`{what}` is not finite"),
+            ))
+        }
+    };
+    Ok(match kind {
+        "values" | "choice" => {
+            let v = values.or(choice).expect("given").into_inner();
+            if v.is_empty() {
+                return Err(cx
+                    .err(kspan, key, format!("`{kind}` is empty"))
+                    .allowed("at least one value"));
+            }
+            if kind == "values" {
+                Domain::Values(v)
+            } else {
+                Domain::Choice(v)
+            }
+        }
+        "range" => {
+            let r = range.expect("given").into_inner();
+            finite(r.start, "start")?;
+            finite(r.stop, "stop")?;
+            if r.count < 1 {
+                return Err(cx
+                    .err(
+                        kspan,
+                        format!("{key}.count"),
+                        format!("`count = {}`", r.count),
+                    )
+                    .allowed(">= 1"));
+            }
+            let n = r.count as usize;
+            Domain::Values(
+                (0..n)
+                    .map(|i| {
+                        let x = if n == 1 {
+                            r.start
+                        } else if i + 1 == n {
+                            r.stop
+                        } else {
+                            r.start + (r.stop - r.start) * i as f64 / (n - 1) as f64
+                        };
+                        Value::Float(x)
+                    })
+                    .collect(),
+            )
+        }
+        "uniform" => {
+            let u = uniform.expect("given").into_inner();
+            finite(u.low, "low")?;
+            finite(u.high, "high")?;
+            if u.low > u.high {
+                return Err(cx
+                    .err(
+                        kspan,
+                        key,
+                        format!("`low = {}` is above `high = {}`", u.low, u.high),
+                    )
+                    .allowed("low <= high"));
+            }
+            Domain::Uniform {
+                low: u.low,
+                high: u.high,
+            }
+        }
+        _ => {
+            let n = normal.expect("given").into_inner();
+            finite(n.mean, "mean")?;
+            finite(n.std, "std")?;
+            if n.std <= 0.0 {
+                return Err(cx
+                    .err(kspan, format!("{key}.std"), format!("`std = {}`", n.std))
+                    .allowed("> 0"));
+            }
+            let low = n.low.unwrap_or(f64::NEG_INFINITY);
+            let high = n.high.unwrap_or(f64::INFINITY);
+            if low.is_nan() || high.is_nan() || low >= high {
+                return Err(cx
+                    .err(kspan, key, format!("the bounds [{low}, {high}] are empty"))
+                    .allowed("low < high"));
+            }
+            // Rejection sampling must accept often enough: the interval must reach within
+            // 4 standard deviations of the mean.
+            if low > n.mean + 4.0 * n.std || high < n.mean - 4.0 * n.std {
+                return Err(cx
+                    .err(kspan, key, format!("[{low}, {high}] lies more than 4 std from the mean {}: truncation keeps almost nothing", n.mean))
+                    .allowed("bounds that overlap [mean - 4 std, mean + 4 std]"));
+            }
+            Domain::Normal {
+                mean: n.mean,
+                std: n.std,
+                low,
+                high,
+            }
+        }
+    })
+}
+
+/// Representative values to check a target with: every listed value, a bound of a
+/// distribution.
+pub(super) fn probes(d: &Domain) -> Vec<Value> {
+    match d {
+        Domain::Values(v) | Domain::Choice(v) => v.clone(),
+        Domain::Uniform { low, .. } => vec![Value::Float(*low)],
+        Domain::Normal {
+            mean, low, high, ..
+        } => vec![Value::Float(mean.clamp(*low, *high))],
+    }
+}
+
+/// Applies each probe value at the target in each base it concerns and loads the result: a
+/// key the scenario does not have, a wrong type or length or an unknown variant is a mistake
+/// of the sweep file. Values out of range are left to the runs (a failed row each).
+#[allow(clippy::result_large_err)]
+pub(super) fn check_target(
+    cx: &Ctx<'_>,
+    at: &str,
+    span: Range<usize>,
+    bases: &[Base],
+    target: &Target,
+    domain: &Domain,
+    mode: &Mode,
+) -> Result<(), InvalidSweep> {
+    let key = format!("{at}.key");
+    for (b, base) in bases.iter().enumerate() {
+        if target.base.is_some_and(|t| t != b) {
+            continue;
+        }
+        let in_base = if bases.len() > 1 {
+            format!(" (base `{}`)", base.label)
+        } else {
+            String::new()
+        };
+        for v in probes(domain) {
+            let mut tree = base.tree.clone();
+            if let Mode::MonteCarlo { seed, .. } = mode {
+                super::plan::set_noise_seed(&mut tree, *seed);
+            }
+            target.path.set(&mut tree, target.apply(&v)).map_err(|e| {
+                cx.err(span.clone(), key.clone(), format!("{}{in_base}", e.message))
+                    .allowed(e.allowed)
+                    .suggest(e.suggestion)
+            })?;
+            let text = toml::to_string(&tree).expect("a value tree serializes");
+            let Err(err) = Scenario::from_toml_str(&text, &base.label) else {
+                continue;
+            };
+            let Some(inv) = err.invalid() else { continue };
+            let path = target.path.to_string();
+            let related = inv.location.path == path
+                || inv.location.path.starts_with(&format!("{path}."))
+                || inv.location.path.starts_with(&format!("{path}["))
+                || path.starts_with(&format!("{}.", inv.location.path));
+            let structural = matches!(
+                inv.class,
+                ErrorClass::UnknownKey
+                    | ErrorClass::WrongType
+                    | ErrorClass::WrongLength
+                    | ErrorClass::UnknownVariant
+                    | ErrorClass::MissingKey
+            );
+            if related && structural {
+                let suggestion = inv.suggestion.as_ref().map(|s| {
+                    let segs = path.rsplit_once('.').map_or("", |(p, _)| p);
+                    if inv.class == ErrorClass::UnknownKey && !segs.is_empty() {
+                        format!("{segs}.{s}")
+                    } else {
+                        s.clone()
+                    }
+                });
+                let what = if inv.class == ErrorClass::UnknownKey {
+                    format!("`{path}` is not a key of the scenario{in_base}")
+                } else {
+                    format!("`{path}` = {v}{in_base}: {}", inv.message)
+                };
+                return Err(cx
+                    .err(span.clone(), key.clone(), what)
+                    .allowed(inv.allowed.clone())
+                    .suggest(suggestion));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A serde error of the sweep file, at its span, with the closest key for an unknown one.
+pub(super) fn serde_error(cx: &Ctx<'_>, e: &toml::de::Error) -> InvalidSweep {
+    let span = e.span().unwrap_or(0..0);
+    let msg = e.message().trim().to_owned();
+    let mut err = cx.err(span, "", msg.clone());
+    // "unknown field `valuse`, expected one of `name`, `key`, ..."
+    if let Some(rest) = msg.strip_prefix("unknown field `") {
+        if let Some((word, expected)) = rest.split_once('`') {
+            let candidates: Vec<&str> = expected.split('`').skip(1).step_by(2).collect();
+            err.key = word.to_owned();
+            err = err
+                .allowed(format!("one of: {}", candidates.join(", ")))
+                .suggest(
+                    oosim_scenario::closest(word, candidates.iter().copied()).map(str::to_owned),
+                );
+        }
+    }
+    err
+}
+
+/// FNV-1a, 64 bit: a stable fingerprint (not a cryptographic hash).
+pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
