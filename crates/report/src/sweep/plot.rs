@@ -31,7 +31,8 @@ fn bounds(v: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
 }
 
 fn tick(x: f64) -> String {
-    if x == 0.0 {
+    // Axis positions near zero are rounding noise of the range (1.7e-18 for 0).
+    if x.abs() < 1e-12 {
         "0".to_owned()
     } else if x.abs() >= 1e4 || x.abs() < 1e-2 {
         format!("{x:.1e}")

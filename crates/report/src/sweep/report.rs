@@ -126,7 +126,7 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
         match b {
             Block::H(l, t) => {
                 let _ = writeln!(md, "{} {t}\n", "#".repeat(usize::from(*l)));
-                let _ = writeln!(html, "<h{l}>{}</h{l}>", esc(t));
+                let _ = writeln!(html, "<h{l}>{}</h{l}>", inline_code(&esc(t)));
             }
             Block::P(t) => {
                 let _ = writeln!(md, "{t}\n");
