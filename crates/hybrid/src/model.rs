@@ -189,9 +189,12 @@ pub trait HybridModel {
     /// events, `x`.
     fn jump(&mut self, cause: Jump, t: f64, x: &mut [f64], mode: &mut Self::Mode) -> JumpAction;
 
-    /// The earliest time event strictly after `t`, given `mode`, or `None`. The stepper lands
-    /// on it exactly (no root finding) and calls [`HybridModel::jump`] with [`Jump::Time`].
-    /// Queried again after every jump, so a reset may reschedule.
+    /// The earliest pending time event at or after `t`, given `mode`, or `None`. The stepper
+    /// lands on it exactly (no root finding) and calls [`HybridModel::jump`] with
+    /// [`Jump::Time`]. Queried again after every jump, so a reset may reschedule. An event at
+    /// `t` itself is due now (a guard event can land on the very instant of a scheduled one);
+    /// after `jump(Time)` at `t` the model must return a later time (one still at `t` is
+    /// dropped, so a model that does not consume its event cannot stall the run).
     fn next_time_event(&self, _t: f64, _mode: &Self::Mode) -> Option<f64> {
         None
     }

@@ -138,10 +138,14 @@ struct Run<'a, M: HybridModel, O> {
     /// Guards that jumped in the current group, with their value at the event just before
     /// the jump (the right end of the root bracket: zero or just past the surface).
     fired: Vec<(usize, f64, f64)>,
+    /// The instant `fired` refers to (s).
+    fired_at: f64,
     /// Indices of the model's active guards (the first slots of `active`, in order).
     model_guards: Vec<usize>,
     /// Scratch of the sign-change scan.
     done: Vec<bool>,
+    /// Whether the refresh in progress follows a time event.
+    in_time_event: bool,
     next_time_event: f64,
     wants_steps: bool,
 }
@@ -198,8 +202,10 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             before: vec![0.0; n],
             jump_times: VecDeque::new(),
             fired: Vec::new(),
+            fired_at: f64::NAN,
             model_guards: Vec::new(),
             done: Vec::new(),
+            in_time_event: false,
             next_time_event: f64::INFINITY,
             wants_steps,
         }
@@ -405,11 +411,20 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         self.eval_all(t, x, &mut g);
         self.g_now = g;
         self.arm_zero_guards(t, x);
-        self.next_time_event = self
+        // A time event scheduled at `t` itself is due now: a guard event was located on the
+        // very instant the step would have landed on it, and the time event still has to run
+        // (the loop lands on it at once). Right after a time event was handled, one at `t` is
+        // the model not consuming it (against the contract of `next_time_event`): dropped, so
+        // the run cannot loop on the same instant.
+        let te = self
             .model
             .next_time_event(t, self.mode)
-            .filter(|&te| te > t)
             .unwrap_or(f64::INFINITY);
+        self.next_time_event = if te > t || (!self.in_time_event && te == t) {
+            te
+        } else {
+            f64::INFINITY
+        };
     }
 
     /// Decides whether a guard that sits on its surface at the start of a step is armed.
@@ -429,7 +444,11 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         for j in 0..self.active.len() {
             let a = self.active[j];
             let Slot::Model(i) = a.slot else { continue };
-            let fired = self.fired.iter().find(|f| f.0 == i).copied();
+            let fired = self
+                .fired
+                .iter()
+                .find(|f| f.0 == i && self.fired_at == t)
+                .copied();
             let on_surface = match fired {
                 Some((_, g_event, _)) => self.g_now[j].abs() <= g_event.abs(),
                 None => self.g_now[j] == 0.0,
@@ -467,7 +486,6 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                 self.g_now[j] = -sense * f64::MIN_POSITIVE;
             }
         }
-        self.fired.clear();
     }
 
     /// The values of every active slot at `(t, x)`, into `out` (one per slot): the model's
@@ -642,7 +660,12 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             })
             .collect();
         group.sort_by_key(|g| g.0);
-        self.fired.clear();
+        // Guards that fired at this instant stay known until time moves on (a time event at
+        // the same instant must not re-arm them).
+        if self.fired_at != t {
+            self.fired.clear();
+            self.fired_at = t;
+        }
         let mut restart = false;
         for (slot, kind, name, g_before) in group {
             match slot {
@@ -733,7 +756,9 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             self.revalidate_sliding(t, x)?;
         }
         self.stepper.invalidate();
+        self.in_time_event = true;
         self.refresh(t, x);
+        self.in_time_event = false;
         Ok(None)
     }
 

@@ -133,6 +133,14 @@ pub(super) fn build(
             vec![init.x0, init.v0]
         }
     };
+    let kinks = super::Kinks {
+        saturation: (0..guards.len())
+            .filter(|&i| matches!(guards[i], GuardId::Saturation(_)))
+            .collect(),
+        others: (0..guards.len())
+            .filter(|&i| matches!(guards[i], GuardId::PowerKink(_) | GuardId::VelocityKink(_)))
+            .collect(),
+    };
     let model = ClosedLoop {
         plant,
         law,
@@ -140,7 +148,9 @@ pub(super) fn build(
         sample_period,
         t0: 0.0,
         guards,
+        noise,
         proportional_thrusters: false,
+        kinks,
     };
     x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
     let mode = LoopMode {
@@ -151,7 +161,6 @@ pub(super) fn build(
         power_positive: [true; 2],
         velocity_positive: [true; 2],
         saturation: [0; 2],
-        noise,
     };
     Ok((model, x, mode))
 }

@@ -17,7 +17,7 @@ pub use guards::GuardId;
 pub use mode::{Held, LoopMode};
 pub use model::Signals;
 
-use oosim_controllers::{Backstepping, Manipulator, OnOffPd, Reference};
+use oosim_controllers::{Backstepping, Manipulator, OnOffPd, Reference, VelocityNoise};
 use oosim_plants::{FreeFlyers, RigidBody};
 
 use crate::config::Scenario;
@@ -103,9 +103,20 @@ pub struct ClosedLoop {
     /// Start of the run (s).
     t0: f64,
     guards: Vec<GuardId>,
+    /// The velocity-noise stream (sampled control with noise only), drawn at each sample.
+    noise: Option<VelocityNoise>,
     /// Verification only: thrusters deliver the commands themselves
     /// ([`ClosedLoop::with_proportional_thrusters`]).
     proportional_thrusters: bool,
+    /// Indices of the kink guards, saturation first (the power depends on the delivered force).
+    kinks: Kinks,
+}
+
+/// Indices of the kink guards of a closed loop (at most 6).
+#[derive(Debug, Clone, Default)]
+struct Kinks {
+    saturation: Vec<usize>,
+    others: Vec<usize>,
 }
 
 impl ClosedLoop {

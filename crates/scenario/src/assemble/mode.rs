@@ -1,6 +1,6 @@
 //! The discrete state of the closed loop.
 
-use oosim_controllers::{Thruster, VelocityNoise};
+use oosim_controllers::Thruster;
 
 /// Commands held by a sampled controller between samples (zero-order hold).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -11,8 +11,9 @@ pub struct Held {
     pub commands: [f64; 2],
 }
 
-/// The mode of [`super::ClosedLoop`]: valves, held commands, integrand branches, the
-/// reference piece and the noise stream.
+/// The mode of [`super::ClosedLoop`]: valves, held commands, integrand branches and the
+/// reference piece. (The velocity-noise stream lives in the model: it advances only at
+/// samples, and the integrator clones modes at every event.)
 #[derive(Debug, Clone)]
 pub struct LoopMode {
     /// Thruster 1 (left robot, pushes +x) and thruster 2 (right robot, pushes -x).
@@ -30,8 +31,6 @@ pub struct LoopMode {
     pub velocity_positive: [bool; 2],
     /// Saturation branch of each manipulator: -1, 0 (linear) or +1.
     pub saturation: [i8; 2],
-    /// The velocity-noise stream (sampled control with noise only).
-    pub noise: Option<VelocityNoise>,
 }
 
 impl LoopMode {

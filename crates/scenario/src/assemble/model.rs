@@ -138,7 +138,8 @@ impl ClosedLoop {
     /// valves decide on the held commands.
     fn sample(&mut self, t: f64, x: &[f64], mode: &mut LoopMode) {
         let d = self.desired(t, mode);
-        let measured = mode.noise.as_mut().map(|n| match self.plant {
+        let plant = self.plant;
+        let measured = self.noise.as_mut().map(|n| match plant {
             Plant::FreeFlyers(_) => n.measure([x[V0], x[V1], x[V2]]),
             Plant::Rigid(_) => n.measure([x[1], 0.0, 0.0]),
         });
@@ -159,28 +160,26 @@ impl ClosedLoop {
 
     /// Sets the branch of every kink guard from the sign of its value, or of its rate along
     /// the flow where the value is exactly zero (so a kink guard that starts on its surface
-    /// still integrates the right branch while it leaves it).
+    /// still integrates the right branch while it leaves it). Saturation first: the power
+    /// depends on the delivered force.
     fn set_branches(&self, t: f64, x: &[f64], mode: &mut LoopMode) {
-        let mut dx = vec![0.0; x.len()];
-        // Saturation first: the power depends on the delivered force.
-        for pass in 0..2 {
-            self.flow(t, x, mode, &mut dx);
-            for i in 0..self.guards.len() {
-                let id = self.guards[i];
-                let is_kink = matches!(
-                    id,
-                    GuardId::PowerKink(_) | GuardId::VelocityKink(_) | GuardId::Saturation(_)
-                );
-                if !is_kink || (pass == 0) != matches!(id, GuardId::Saturation(_)) {
-                    continue;
-                }
-                let g = self.guard(i, t, x, mode);
+        for which in [&self.kinks.saturation, &self.kinks.others] {
+            let mut values = [0.0; 8];
+            let values = &mut values[..which.len()];
+            self.guards(which, t, x, mode, values);
+            let mut dx: Option<Vec<f64>> = None;
+            for (&i, &g) in which.iter().zip(values.iter()) {
                 let positive = if g != 0.0 {
                     g > 0.0
                 } else {
-                    self.guard_rate(i, t, x, mode, &dx) > 0.0
+                    let dx = dx.get_or_insert_with(|| {
+                        let mut v = vec![0.0; x.len()];
+                        self.flow(t, x, mode, &mut v);
+                        v
+                    });
+                    self.guard_rate(i, t, x, mode, dx) > 0.0
                 };
-                self.set_branch(id, positive, t, x, mode);
+                self.set_branch(self.guards[i], positive, t, x, mode);
             }
         }
     }
@@ -486,7 +485,9 @@ impl HybridModel for ClosedLoop {
     }
 
     fn next_time_event(&self, t: f64, mode: &LoopMode) -> Option<f64> {
-        let mut next = if mode.segment_end > t {
+        // Pending events at `t` itself count (a guard event may land on a sample instant
+        // before the sample is taken); the reset map consumes every event it handles.
+        let mut next = if mode.segment_end >= t {
             mode.segment_end
         } else {
             f64::INFINITY
@@ -499,6 +500,6 @@ impl HybridModel for ClosedLoop {
                 next = next.min(te);
             }
         }
-        (next.is_finite() && next > t).then_some(next)
+        (next.is_finite() && next >= t).then_some(next)
     }
 }
