@@ -164,6 +164,9 @@ impl ClosedLoop {
     /// depends on the delivered force.
     fn set_branches(&self, t: f64, x: &[f64], mode: &mut LoopMode) {
         for which in [&self.kinks.saturation, &self.kinks.others] {
+            if which.is_empty() {
+                continue;
+            }
             let mut values = [0.0; 8];
             let values = &mut values[..which.len()];
             self.guards(which, t, x, mode, values);
