@@ -202,6 +202,22 @@ const EXPECTED: &[(&str, &str, usize, usize, &str, Option<&str>)] = &[
     ("rtol_too_small", "out_of_range", 10, 8, "solver.rtol", None),
     ("atol_zero", "out_of_range", 10, 8, "solver.atol", None),
     (
+        "zeno_max_jumps_zero",
+        "out_of_range",
+        10,
+        18,
+        "solver.zeno_max_jumps",
+        None,
+    ),
+    (
+        "sample_period_below_zeno_window",
+        "conflict",
+        11,
+        17,
+        "controller.sample_period",
+        None,
+    ),
+    (
         "noise_without_sampling",
         "conflict",
         10,

@@ -28,4 +28,4 @@ pub use diagnostic::{
     Warning, WarningClass,
 };
 pub use load::Loaded;
-pub use validate::{G0, RTOL_RANGE};
+pub use validate::{G0, MAX_TRAJECTORY_ROWS, RTOL_RANGE};

@@ -34,6 +34,13 @@ pub(crate) struct Report {
 /// states, looser than 1e-2 makes event times meaningless.
 pub const RTOL_RANGE: (f64, f64) = (1e-14, 1e-2);
 
+/// The most trajectory rows a run may ask for (`duration / output.step`): 1e9 rows of about
+/// [`TRAJECTORY_ROW_BYTES`] are some 200 GB, beyond any intended run.
+pub const MAX_TRAJECTORY_ROWS: f64 = 1e9;
+
+/// Rough size of one trajectory row of the free-flyers plant, in bytes (15 numbers).
+const TRAJECTORY_ROW_BYTES: usize = 200;
+
 /// Standard gravity, in m/s^2, for propellant mass = impulse / (isp g0).
 pub const G0: f64 = 9.80665;
 
@@ -153,6 +160,26 @@ pub(crate) fn check(s: &Scenario) -> Report {
     check_initial(&mut c, s);
     check_solver(&mut c, s);
     c.non_negative("output.step", s.output.step, "output grid spacing, s");
+    let rows = s.duration / s.output.step;
+    if s.output.step > 0.0 && s.duration > 0.0 && rows > MAX_TRAJECTORY_ROWS {
+        let message = format!(
+            "`output.step` = {} s over `duration` = {} s would write {} trajectory rows (about {} bytes each): no disk holds that, and it is never meant",
+            num(s.output.step),
+            num(s.duration),
+            num(rows.floor()),
+            TRAJECTORY_ROW_BYTES
+        );
+        c.conflict(
+            "output.step",
+            message,
+            num(s.output.step),
+            &format!(
+                "step >= duration / {} = {} s, or 0 for events only",
+                num(MAX_TRAJECTORY_ROWS),
+                num(s.duration / MAX_TRAJECTORY_ROWS)
+            ),
+        );
+    }
     if s.output.step.is_finite() && s.duration.is_finite() && s.output.step > s.duration {
         let message = format!(
             "`output.step` = {} s is longer than `duration` = {} s: the trajectory has only its end points",
@@ -526,6 +553,29 @@ fn check_solver(c: &mut Checker, s: &Scenario) {
         s.solver.zeno_window,
         "Zeno guard window, s",
     );
+    // Every sample is a jump for the Zeno guard: a sampling so fast that more than
+    // zeno_max_jumps samples fit into zeno_window stops every run at its start.
+    let (period, jumps, window) = (
+        s.controller.sample_period(),
+        s.solver.zeno_max_jumps,
+        s.solver.zeno_window,
+    );
+    if period > 0.0 && period.is_finite() && window.is_finite() && period * jumps as f64 <= window {
+        let message = format!(
+            "`controller.sample_period` = {} s samples more than `solver.zeno_max_jumps` = {jumps} times within `solver.zeno_window` = {} s: every sample is a jump, so the run would stop as Zeno behaviour at once",
+            num(period),
+            num(window)
+        );
+        c.conflict(
+            "controller.sample_period",
+            message,
+            num(period),
+            &format!(
+                "sample_period > zeno_window / zeno_max_jumps = {} s, or raise solver.zeno_max_jumps",
+                num(window / jumps as f64)
+            ),
+        );
+    }
     let samples = s.solver.guard_samples;
     if samples > GUARD_SAMPLES_MAX {
         c.error(

@@ -179,6 +179,22 @@ const EXPECTED: &[Row] = &[
     ("rtol_too_small", OutOfRange, 10, 8, "solver.rtol", None),
     ("atol_zero", OutOfRange, 10, 8, "solver.atol", None),
     (
+        "zeno_max_jumps_zero",
+        OutOfRange,
+        10,
+        18,
+        "solver.zeno_max_jumps",
+        None,
+    ),
+    (
+        "sample_period_below_zeno_window",
+        Conflict,
+        11,
+        17,
+        "controller.sample_period",
+        None,
+    ),
+    (
         "noise_without_sampling",
         Conflict,
         10,

@@ -1,8 +1,14 @@
-//! Mutated scenario files never make the loader panic, and every rejection is a located
-//! message naming the file.
+//! Mutated scenario files never make the loader panic, every rejection is a located
+//! message naming the file, and every accepted file assembles and runs (briefly) without
+//! panicking.
 
 mod common;
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use oosim_hybrid::HybridModel;
+use oosim_scenario::assemble::ClosedLoop;
+use oosim_scenario::run::{simulate, NullSink, RunOptions};
 use oosim_scenario::Scenario;
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -136,9 +142,49 @@ fn number_spans(src: &str) -> Vec<(usize, usize)> {
     out
 }
 
+/// Mutated files that loaded, so that the assembly and run checks are known to have run.
+static ACCEPTED: AtomicUsize = AtomicUsize::new(0);
+
+/// An accepted file assembles without panicking (or says why it cannot), and a short run of
+/// it (at most a few thousand steps) ends without panicking: with the outcome in the summary.
+fn check_accepted(scenario: &Scenario) -> Result<(), TestCaseError> {
+    ACCEPTED.fetch_add(1, Ordering::Relaxed);
+    match ClosedLoop::from_scenario(scenario, 0) {
+        Ok((model, x, _mode)) => {
+            prop_assert_eq!(x.len(), model.dim());
+            prop_assert!(x.iter().all(|v| v.is_finite()), "initial state {:?}", x);
+        }
+        Err(e) => {
+            prop_assert!(!e.to_string().trim().is_empty());
+            return Ok(());
+        }
+    }
+    // Bounded work: a few thousand steps and at most ~1e4 grid rows, whatever the mutated
+    // duration (a valid file may ask for 1e9 rows).
+    let mut short = scenario.clone();
+    short.solver.max_steps = short.solver.max_steps.min(2_000);
+    if short.output.step > 0.0 {
+        short.output.step = short.output.step.max(short.duration / 1e4);
+    }
+    let result = simulate(&short, RunOptions::default(), &mut NullSink)
+        .map_err(|e| TestCaseError::fail(format!("assembled once, not twice: {e}")))?;
+    let s = &result.summary;
+    prop_assert_eq!(s.status == "failed", result.failure.is_some());
+    prop_assert_eq!(s.error.is_some(), result.failure.is_some());
+    if let Some(e) = &s.error {
+        prop_assert!(
+            e.contains("t = ") && e.contains("Try:") || e.contains("integrator stopped"),
+            "{}",
+            e
+        );
+    }
+    Ok(())
+}
+
 fn check(file_name: &str, src: &str) -> Result<(), TestCaseError> {
-    let Err(err) = Scenario::from_toml_str(src, file_name) else {
-        return Ok(());
+    let err = match Scenario::from_toml_str(src, file_name) {
+        Ok(loaded) => return check_accepted(&loaded.scenario),
+        Err(err) => err,
     };
     let text = err.to_string();
     prop_assert!(
@@ -165,7 +211,7 @@ fn check(file_name: &str, src: &str) -> Result<(), TestCaseError> {
 
 #[test]
 fn mutated_scenarios_never_panic_and_every_rejection_is_located() {
-    let files = common::toml_files("scenarios");
+    let files = common::scenario_files();
     assert!(!files.is_empty());
     let mut rejected = 0usize;
     let mut total = 0usize;
@@ -195,6 +241,11 @@ fn mutated_scenarios_never_panic_and_every_rejection_is_located() {
         }
     }
     assert!(
+        ACCEPTED.load(Ordering::Relaxed) > 100,
+        "only {} mutated files were accepted, assembled and run",
+        ACCEPTED.load(Ordering::Relaxed)
+    );
+    assert!(
         rejected > 0 && rejected < total,
         "deleting single lines rejected {rejected} of {total}"
     );
@@ -202,7 +253,7 @@ fn mutated_scenarios_never_panic_and_every_rejection_is_located() {
 
 #[test]
 fn replacing_any_value_by_a_string_is_rejected_as_a_wrong_type() {
-    for path in common::toml_files("scenarios") {
+    for path in common::scenario_files() {
         let src = std::fs::read_to_string(&path).unwrap();
         for (k, line) in src.lines().enumerate() {
             let code = line.split('#').next().unwrap();

@@ -12,7 +12,7 @@ fn load(rel: &str) -> oosim_scenario::Loaded {
 
 #[test]
 fn every_scenario_file_loads_without_errors() {
-    let files = common::toml_files("scenarios");
+    let files = common::scenario_files();
     assert!(
         files.len() >= 9,
         "expected the paper and example files, found {files:?}"
@@ -26,7 +26,7 @@ fn every_scenario_file_loads_without_errors() {
 
 #[test]
 fn every_scenario_name_matches_its_file_and_files_start_with_comments() {
-    for path in common::toml_files("scenarios") {
+    for path in common::scenario_files() {
         let loaded = Scenario::from_path(&path).unwrap();
         assert_eq!(
             loaded.scenario.name,

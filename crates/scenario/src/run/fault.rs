@@ -114,19 +114,48 @@ pub fn explain(
             time,
             count,
             window,
-        } => format!(
-            "Zeno accumulation at t = {time} s: {count} jumps within {} s, the last on `{surface}`{last}: the thrusters switch faster than any valve can, and the run stops rather than crawl. Try: `thrusters.hysteresis` > 0 or a `thrusters.min_on_time` / `thrusters.lag` a real valve has (now {} s and [{}, {}] s); or, if the switching is genuine, raise `solver.zeno_max_jumps` (now {}) or shorten `solver.zeno_window` (now {} s)",
-            num(*window),
-            num(scenario.thrusters.min_on_time),
-            num(scenario.thrusters.lag[0]),
-            num(scenario.thrusters.lag[1]),
-            s.zeno_max_jumps,
-            num(s.zeno_window),
-        ),
+        } => zeno(surface, *time, *count, *window, scenario, &last),
         SimError::TooManySteps { time, max_steps } => format!(
             "too many steps: {max_steps} step attempts by t = {time} s of {} s. Try: raise `solver.max_steps`, relax `solver.rtol`, or raise `solver.h_max`",
             num(scenario.duration)
         ),
         other => format!("the integrator stopped: {other}"),
+    }
+}
+
+/// The Zeno message; the advice depends on what makes the jumps: controller samples when
+/// they alone would fill a good part of the window, the thruster valves otherwise.
+fn zeno(
+    surface: &str,
+    time: f64,
+    count: usize,
+    window: f64,
+    scenario: &Scenario,
+    last: &str,
+) -> String {
+    let s = &scenario.solver;
+    let t = &scenario.thrusters;
+    let period = scenario.controller.sample_period();
+    let head = format!(
+        "Zeno accumulation at t = {time} s: {count} jumps within {} s, the last on `{surface}`{last}",
+        num(window)
+    );
+    let limits = format!(
+        "raise `solver.zeno_max_jumps` (now {}) or shorten `solver.zeno_window` (now {} s)",
+        s.zeno_max_jumps,
+        num(s.zeno_window)
+    );
+    if period > 0.0 && window / period >= 0.5 * count as f64 {
+        format!(
+            "{head}: the controller samples every {} s, so samples alone nearly fill the window. Try: a longer `controller.sample_period`, or {limits}",
+            num(period)
+        )
+    } else {
+        format!(
+            "{head}: the thrusters switch faster than any valve can, and the run stops rather than crawl. Try: `thrusters.hysteresis` > 0 or a `thrusters.min_on_time` / `thrusters.lag` a real valve has (now {} s and [{}, {}] s); or, if the switching is genuine, {limits}",
+            num(t.min_on_time),
+            num(t.lag[0]),
+            num(t.lag[1]),
+        )
     }
 }

@@ -73,6 +73,8 @@ pub(crate) struct Recorder<'s, S: Sink> {
     duration: f64,
     rows: Vec<EventRow>,
     pub extrema: Extrema,
+    /// Buffer for the state at grid points, reused from step to step.
+    grid_x: Vec<f64>,
     /// The last event row written, for the message of a run that fails after it.
     pub last_event: Option<EventRow>,
     pub io_error: Option<io::Error>,
@@ -93,6 +95,7 @@ impl<'s, S: Sink> Recorder<'s, S> {
                 d_max: [f64::NEG_INFINITY; 2],
                 ..Extrema::default()
             },
+            grid_x: Vec::new(),
             last_event: None,
             io_error: None,
             sink_time: Duration::ZERO,
@@ -154,10 +157,17 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
             return;
         }
         let model = step.model();
-        let mut x = vec![0.0; step.dense().dim()];
+        let mut x = std::mem::take(&mut self.grid_x);
+        x.resize(step.dense().dim(), 0.0);
         loop {
             let tg = self.grid_time(self.next_grid);
-            if tg > step.t1() || tg > self.duration {
+            // A grid index at u64::MAX (only for unvalidated scenarios: validation bounds
+            // duration / step) or a failed write end the sampling of this step.
+            if tg > step.t1()
+                || tg > self.duration
+                || self.next_grid == u64::MAX
+                || self.io_error.is_some()
+            {
                 break;
             }
             if tg >= step.t0() {
@@ -173,6 +183,7 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
             }
             self.next_grid += 1;
         }
+        self.grid_x = x;
     }
 
     fn on_event(&mut self, e: &EventRecord<'_, ClosedLoop>) {

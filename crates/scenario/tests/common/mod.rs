@@ -27,3 +27,13 @@ pub fn toml_files(dir: &str) -> Vec<PathBuf> {
     out.sort();
     out
 }
+
+/// Every scenario file under `scenarios/`: all `.toml` files except the sweep files of
+/// `scenarios/sweeps/`, which have a schema of their own (`oosim sweep`).
+pub fn scenario_files() -> Vec<PathBuf> {
+    let sweeps = workspace_root().join("scenarios/sweeps");
+    toml_files("scenarios")
+        .into_iter()
+        .filter(|p| !p.starts_with(&sweeps))
+        .collect()
+}
