@@ -218,6 +218,14 @@ const EXPECTED: &[(&str, &str, usize, usize, &str, Option<&str>)] = &[
         None,
     ),
     (
+        "output_rows_too_many",
+        "conflict",
+        10,
+        8,
+        "output.step",
+        None,
+    ),
+    (
         "noise_without_sampling",
         "conflict",
         10,

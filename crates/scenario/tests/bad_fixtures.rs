@@ -195,6 +195,14 @@ const EXPECTED: &[Row] = &[
         None,
     ),
     (
+        "output_rows_too_many",
+        Conflict,
+        10,
+        8,
+        "output.step",
+        None,
+    ),
+    (
         "noise_without_sampling",
         Conflict,
         10,
