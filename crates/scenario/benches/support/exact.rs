@@ -15,7 +15,7 @@
 //! on the exact solution of the switching functions `c1 - ft` and `-c2 - ft` (eq. 9); the
 //! integrals by Gauss–Legendre quadrature of the exact solution, split at every kink of the
 //! integrands (`|v|` under a firing thruster, the signs of `u10`, `u02`, `v1 - v0`, `v2 - v0`).
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use nalgebra::{SMatrix, SVector};
 use oosim_scenario::config::{ControllerConfig, PlantConfig, ReferenceConfig, ThrustLaw};
@@ -320,10 +320,13 @@ fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 }
 
 /// Bisection for a sign change of `f` on `[a, b]` (`f(a)` and `f(b)` of opposite "sides" as
-/// told by `side`); returns the right end of the final bracket.
-fn bisect(mut a: f64, mut b: f64, side: impl Fn(f64) -> bool) -> f64 {
+/// told by `side`); returns the right end of the final bracket, or `None` if the exact ends
+/// show no change (a scan that saw one on the propagated solution at rounding level).
+fn bisect(mut a: f64, mut b: f64, side: impl Fn(f64) -> bool) -> Option<f64> {
     let left = side(a);
-    debug_assert!(left != side(b));
+    if left == side(b) {
+        return None;
+    }
     while b - a > ROOT_TOL * b.abs().max(1.0) {
         let m = 0.5 * (a + b);
         if m <= a || m >= b {
@@ -335,7 +338,7 @@ fn bisect(mut a: f64, mut b: f64, side: impl Fn(f64) -> bool) -> f64 {
             b = m;
         }
     }
-    b
+    Some(b)
 }
 
 /// Zeros of the functionals `rows` of `z(t) = exp(M (t - t0)) z0` in `(t0, t1)`, sorted.
@@ -360,7 +363,7 @@ fn zeros(m: &Mat, t0: f64, z0: &Vector, t1: f64, rows: &[Row]) -> Vec<f64> {
             // functional, such as e0' on a run that starts on its reference) is no kink.
             let genuine = prev[j].abs().max(g.abs()) > NOISE;
             if (prev[j] < 0.0) != (g < 0.0) && genuine {
-                out.push(bisect(ta, tb, |t| (r * at(t))[0] < 0.0));
+                out.extend(bisect(ta, tb, |t| (r * at(t))[0] < 0.0));
             }
             prev[j] = g;
         }
@@ -372,6 +375,7 @@ fn zeros(m: &Mat, t0: f64, z0: &Vector, t1: f64, rows: &[Row]) -> Vec<f64> {
 }
 
 /// Integrates the figures of one smooth segment `[ta, tb]` of `z' = M z` from `za`.
+#[allow(clippy::too_many_arguments)]
 fn integrate_segment(
     lin: &Linear<'_>,
     m: &Mat,
@@ -505,7 +509,7 @@ pub fn solve(s: &Scenario) -> Exact {
                 let value = (g[k] * zs)[0];
                 let fires = if on[k] { value < 0.0 } else { value >= 0.0 };
                 if fires {
-                    let root = bisect(ta, tb, |tt| {
+                    let found = bisect(ta, tb, |tt| {
                         let v = (g[k] * at(tt))[0];
                         if on[k] {
                             v < 0.0
@@ -513,6 +517,9 @@ pub fn solve(s: &Scenario) -> Exact {
                             v >= 0.0
                         }
                     });
+                    // The switching functions are far from rounding level: a scan that saw a
+                    // crossing on the propagated solution sees it on the exact one.
+                    let root = found.expect("a switching bracket");
                     if hit.is_none_or(|(r, _)| root < r) {
                         hit = Some((root, k));
                     }
