@@ -13,7 +13,16 @@ const BIN: &str = env!("CARGO_BIN_EXE_oosim");
 
 /// (file stem, class, line, column, key path, suggestion): independent of the loader, so a
 /// change in where an error points fails here as well as in the library's table.
-const EXPECTED: &[(&str, &str, usize, usize, &str, Option<&str>)] = &[
+type Row = (
+    &'static str,
+    &'static str,
+    usize,
+    usize,
+    &'static str,
+    Option<&'static str>,
+);
+
+const EXPECTED: &[Row] = &[
     ("syntax_error", "syntax", 10, 13, "thrusters.force", None),
     ("duplicate_key", "syntax", 11, 1, "thrusters.trigger", None),
     (
@@ -317,11 +326,7 @@ fn stderr(o: &Output) -> String {
 }
 
 /// What a rendered error must show; returns the problems found.
-fn check_message(
-    stem: &str,
-    text: &str,
-    row: &(&str, &str, usize, usize, &str, Option<&str>),
-) -> Vec<String> {
+fn check_message(stem: &str, text: &str, row: &Row) -> Vec<String> {
     let &(_, class, line, column, path, suggestion) = row;
     let file = format!("tests/fixtures/bad/{stem}.toml");
     let mut problems = Vec::new();

@@ -22,7 +22,10 @@ fuzz_target!(|data: &[u8]| {
             assert!(text.starts_with("fuzz.toml:"), "{text}");
             let loc = e.location().expect("text input is always readable");
             assert!(loc.line >= 1 && loc.column >= 1, "{text}");
-            assert!(loc.span.start <= loc.span.end && loc.span.end <= src.len(), "{text}");
+            assert!(
+                loc.span.start <= loc.span.end && loc.span.end <= src.len(),
+                "{text}"
+            );
         }
     }
 });

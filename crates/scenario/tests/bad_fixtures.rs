@@ -194,14 +194,7 @@ const EXPECTED: &[Row] = &[
         "controller.sample_period",
         None,
     ),
-    (
-        "output_rows_too_many",
-        Conflict,
-        10,
-        8,
-        "output.step",
-        None,
-    ),
+    ("output_rows_too_many", Conflict, 10, 8, "output.step", None),
     (
         "noise_without_sampling",
         Conflict,
