@@ -48,6 +48,8 @@ impl Observer<ClosedLoop> for Grid {
             }
             if t >= s.t0() {
                 s.state_at(t, &mut x);
+                // The integrator carries the state relative to the reference: back to x.
+                let x = s.model().plant_state(t, &x, s.mode());
                 self.rows.push((t, [x[0], x[1], x[2], x[3], x[4], x[5]]));
             }
             self.next += 1;

@@ -613,13 +613,25 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         }
     }
 
-    /// Reports the observe-kind crossings located before `until`, in time order.
+    /// Reports the observe-kind crossings located before `until` (the cut), in time order.
+    /// A crossing located within the event tolerance after the cut belongs to the same
+    /// instant, as in the cut group itself: it is reported at the cut (the next step starts
+    /// past it and would not see it again).
     fn report_observes(&mut self, until: f64) {
+        let tol = if until.is_finite() {
+            self.cfg.event_tolerance(until)
+        } else {
+            0.0
+        };
         let mut found: Vec<Crossing> = self
             .crossings
             .iter()
             .copied()
-            .filter(|c| self.active[c.active].kind == GuardKind::Observe && c.t <= until)
+            .filter(|c| self.active[c.active].kind == GuardKind::Observe && c.t <= until + tol)
+            .map(|c| Crossing {
+                t: c.t.min(until),
+                ..c
+            })
             .collect();
         if found.is_empty() {
             return;

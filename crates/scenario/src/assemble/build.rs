@@ -111,8 +111,10 @@ pub(super) fn build(
     let mut x = match plant {
         Plant::FreeFlyers(_) => {
             guards.extend([
-                GuardId::PowerKink(0),
-                GuardId::PowerKink(1),
+                GuardId::ForceSign(0),
+                GuardId::ForceSign(1),
+                GuardId::RelativeVelocitySign(0),
+                GuardId::RelativeVelocitySign(1),
                 GuardId::VelocityKink(0),
                 GuardId::VelocityKink(1),
             ]);
@@ -121,8 +123,6 @@ pub(super) fn build(
             }
             guards.extend([
                 GuardId::BodyErrorExtremum,
-                GuardId::DistanceExtremum(0),
-                GuardId::DistanceExtremum(1),
                 GuardId::Reach(0),
                 GuardId::Reach(1),
             ]);
@@ -138,7 +138,14 @@ pub(super) fn build(
             .filter(|&i| matches!(guards[i], GuardId::Saturation(_)))
             .collect(),
         others: (0..guards.len())
-            .filter(|&i| matches!(guards[i], GuardId::PowerKink(_) | GuardId::VelocityKink(_)))
+            .filter(|&i| {
+                matches!(
+                    guards[i],
+                    GuardId::ForceSign(_)
+                        | GuardId::RelativeVelocitySign(_)
+                        | GuardId::VelocityKink(_)
+                )
+            })
             .collect(),
     };
     let model = ClosedLoop {
@@ -152,15 +159,18 @@ pub(super) fn build(
         proportional_thrusters: false,
         kinks,
     };
-    x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
     let mode = LoopMode {
         thrusters,
         held: None,
         samples: 0,
         segment_end: f64::INFINITY,
-        power_positive: [true; 2],
+        force_positive: [true; 2],
+        relative_velocity_positive: [true; 2],
         velocity_positive: [true; 2],
         saturation: [0; 2],
     };
+    // The integrator carries the state relative to the reference (see `plant_state`).
+    x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
+    let x = model.integrated_state(0.0, &x, &mode);
     Ok((model, x, mode))
 }

@@ -121,8 +121,9 @@ struct Kinks {
 
 impl ClosedLoop {
     /// Assembles the scenario's closed loop. `stream` selects the noise stream (run index of
-    /// a sweep; 0 for a single run). Returns the model, its initial state (quadratures zero)
-    /// and initial mode.
+    /// a sweep; 0 for a single run). Returns the model, its initial integrated state (plant
+    /// state relative to the reference, see [`ClosedLoop::plant_state`]; quadratures zero) and
+    /// initial mode.
     pub fn from_scenario(
         scenario: &Scenario,
         stream: u64,
@@ -191,7 +192,8 @@ impl ClosedLoop {
         self.guards[i]
     }
 
-    /// The rates `[d1', d2']` (m/s) of the robot-body distances (zero for the rigid body).
+    /// The rates `[d1', d2']` (m/s) of the robot-body distances (zero for the rigid body), from
+    /// the integrated state (velocity differences are the same in the reference's frame).
     pub fn distance_rates(&self, x: &[f64]) -> [f64; 2] {
         use oosim_plants::free_flyers::{V0, V1, V2};
         match self.plant {

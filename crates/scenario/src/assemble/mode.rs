@@ -25,8 +25,10 @@ pub struct LoopMode {
     /// The next reference corner (s); the reference is evaluated from the left there, so a
     /// step ending on a corner integrates the piece it started on.
     pub segment_end: f64,
-    /// Branch of `max(P_i, 0)`: whether manipulator `i`'s power is counted.
-    pub power_positive: [bool; 2],
+    /// Sign branch of each manipulator's delivered force (`true`: positive).
+    pub force_positive: [bool; 2],
+    /// Sign branch of each robot's velocity relative to the body, `v_k - v0`.
+    pub relative_velocity_positive: [bool; 2],
     /// Branch of `|v|` under each thruster (the velocity of the robot carrying it).
     pub velocity_positive: [bool; 2],
     /// Saturation branch of each manipulator: -1, 0 (linear) or +1.
@@ -34,6 +36,13 @@ pub struct LoopMode {
 }
 
 impl LoopMode {
+    /// Whether manipulator `k`'s power `P_k = u (v_k - v0)` is on its positive branch (counted
+    /// in `max(P, 0)`): both factors of the same sign.
+    #[inline]
+    pub fn power_positive(&self, k: usize) -> bool {
+        self.force_positive[k] == self.relative_velocity_positive[k]
+    }
+
     /// The delivered thruster forces `[u1, u2]` (N).
     #[inline]
     pub fn thrust(&self) -> [f64; 2] {

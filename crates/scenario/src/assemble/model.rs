@@ -37,6 +37,46 @@ impl ClosedLoop {
         self.reference.derivatives(te)
     }
 
+    /// The absolute plant state (m, m/s) from the integrated one. The integrator carries
+    /// positions and velocities relative to the reference, `z = x - xd`, `w = v - vd`: they
+    /// stay of the order of the reach while the positions travel tens of metres, so the
+    /// error control (relative to each component's size) holds the differences the controller
+    /// acts on to the tolerance. Rigid body: the first two entries.
+    #[inline]
+    fn absolute(&self, z: &[f64], d: &[f64; 4]) -> [f64; 6] {
+        match self.plant {
+            Plant::FreeFlyers(_) => [
+                z[X0] + d[0],
+                z[V0] + d[1],
+                z[X1] + d[0],
+                z[V1] + d[1],
+                z[X2] + d[0],
+                z[V2] + d[1],
+            ],
+            Plant::Rigid(_) => [z[0] + d[0], z[1] + d[1], 0.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    /// The absolute plant state (`x0, v0, x1, v1, x2, v2` or `x, v`; m, m/s) at time `t` from
+    /// the integrated state `z` (what the integrator and observers see).
+    pub fn plant_state(&self, t: f64, z: &[f64], mode: &LoopMode) -> Vec<f64> {
+        let x = self.absolute(z, &self.desired(t, mode));
+        x[..self.plant_dim()].to_vec()
+    }
+
+    /// The integrated state (relative to the reference, see [`ClosedLoop::plant_state`]) of the
+    /// absolute plant state `x` at time `t`; quadrature components are copied.
+    pub fn integrated_state(&self, t: f64, x: &[f64], mode: &LoopMode) -> Vec<f64> {
+        let d = self.desired(t, mode);
+        let mut z = x.to_vec();
+        let n = self.plant_dim();
+        for k in (0..n).step_by(2) {
+            z[k] -= d[0];
+            z[k + 1] -= d[1];
+        }
+        z
+    }
+
     /// The controller: commanded manipulator forces `[u10, u02]` (N) and thrust commands
     /// `[c1, c2]` (N), from the state with the velocities replaced by `measured` if given.
     #[inline]
@@ -136,8 +176,9 @@ impl ClosedLoop {
 
     /// Takes a controller sample at `t`: measures (with noise), computes, holds, and lets the
     /// valves decide on the held commands.
-    fn sample(&mut self, t: f64, x: &[f64], mode: &mut LoopMode) {
+    fn sample(&mut self, t: f64, z: &[f64], mode: &mut LoopMode) {
         let d = self.desired(t, mode);
+        let x = &self.absolute(z, &d);
         let plant = self.plant;
         let measured = self.noise.as_mut().map(|n| match plant {
             Plant::FreeFlyers(_) => n.measure([x[V0], x[V1], x[V2]]),
@@ -170,26 +211,40 @@ impl ClosedLoop {
             let mut values = [0.0; 8];
             let values = &mut values[..which.len()];
             self.guards(which, t, x, mode, values);
-            let mut dx: Option<Vec<f64>> = None;
             for (&i, &g) in which.iter().zip(values.iter()) {
                 let positive = if g != 0.0 {
                     g > 0.0
                 } else {
-                    let dx = dx.get_or_insert_with(|| {
-                        let mut v = vec![0.0; x.len()];
-                        self.flow(t, x, mode, &mut v);
-                        v
-                    });
-                    self.guard_rate(i, t, x, mode, dx) > 0.0
+                    self.sign_ahead(i, t, x, mode)
                 };
                 self.set_branch(self.guards[i], positive, t, x, mode);
             }
         }
     }
 
+    /// The sign guard `i` takes just after `(t, x)` where it is exactly zero: its value after a
+    /// short second-order (Heun) step of 1e-4 s along the flow, which sees a zero of any
+    /// order up to two (at a start on the reference both factors of a manipulator power vanish
+    /// with zero rate, and only the curvature tells the branch).
+    fn sign_ahead(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode) -> bool {
+        let n = x.len();
+        let dt = 1e-4;
+        let (mut f0, mut f1, mut x1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        self.flow(t, x, mode, &mut f0);
+        for k in 0..n {
+            x1[k] = x[k] + dt * f0[k];
+        }
+        self.flow(t + dt, &x1, mode, &mut f1);
+        for k in 0..n {
+            x1[k] = x[k] + 0.5 * dt * (f0[k] + f1[k]);
+        }
+        self.guard(i, t + dt, &x1, mode) > 0.0
+    }
+
     fn set_branch(&self, id: GuardId, positive: bool, t: f64, x: &[f64], mode: &mut LoopMode) {
         match id {
-            GuardId::PowerKink(k) => mode.power_positive[k] = positive,
+            GuardId::ForceSign(k) => mode.force_positive[k] = positive,
+            GuardId::RelativeVelocitySign(k) => mode.relative_velocity_positive[k] = positive,
             GuardId::VelocityKink(k) => {
                 mode.velocity_positive[k] = positive;
                 if let Plant::Rigid(_) = self.plant {
@@ -202,7 +257,7 @@ impl ClosedLoop {
                     0
                 } else {
                     let d = self.desired(t, mode);
-                    if self.commands(x, mode, &d).0[k] >= 0.0 {
+                    if self.commands(&self.absolute(x, &d), mode, &d).0[k] >= 0.0 {
                         1
                     } else {
                         -1
@@ -227,11 +282,12 @@ impl ClosedLoop {
     pub fn signals(
         &self,
         t: f64,
-        x: &[f64],
+        z: &[f64],
         mode: &LoopMode,
         sliding: Option<(f64, &LoopMode, &LoopMode)>,
     ) -> Signals {
         let d = self.desired(t, mode);
+        let x = &self.absolute(z, &d);
         let f = self.forces(x, mode, &d);
         let thrust = match sliding {
             Some((a, plus, minus)) => {
@@ -243,14 +299,14 @@ impl ClosedLoop {
         match self.plant {
             Plant::FreeFlyers(p) => Signals {
                 x_des: d[0],
-                e0: x[X0] - d[0],
+                e0: z[X0],
                 distances: p.distances(x),
                 thrust,
                 manipulators: [f.u10, f.u02],
             },
             Plant::Rigid(_) => Signals {
                 x_des: d[0],
-                e0: x[0] - d[0],
+                e0: z[0],
                 distances: [f64::NAN; 2],
                 thrust,
                 manipulators: [0.0; 2],
@@ -273,8 +329,9 @@ impl HybridModel for ClosedLoop {
         self.plant_dim() + self.quadratures().len()
     }
 
-    fn flow(&self, t: f64, x: &[f64], mode: &LoopMode, dx: &mut [f64]) {
+    fn flow(&self, t: f64, z: &[f64], mode: &LoopMode, dx: &mut [f64]) {
         let d = self.desired(t, mode);
+        let x = &self.absolute(z, &d);
         let f = self.forces(x, mode, &d);
         let (a1, a2) = (f.u1.abs(), f.u2.abs());
         let on = [
@@ -285,8 +342,13 @@ impl HybridModel for ClosedLoop {
         match self.plant {
             Plant::FreeFlyers(p) => {
                 p.flow(x, &f, dx);
+                // In the reference's frame: z' = v - vd, w' = a - ad.
+                for (xi, vi) in [(X0, V0), (X1, V1), (X2, V2)] {
+                    dx[xi] -= d[1];
+                    dx[vi] -= d[2];
+                }
                 let q = oosim_plants::free_flyers::DIM;
-                let e0 = x[X0] - d[0];
+                let e0 = z[X0];
                 let [p1, p2] = p.manipulator_powers(x, &f);
                 dx[q] = a1;
                 dx[q + 1] = a2;
@@ -295,14 +357,16 @@ impl HybridModel for ClosedLoop {
                 dx[q + 4] = a1 * signed(x[V1], mode.velocity_positive[0])
                     + a2 * signed(x[V2], mode.velocity_positive[1]);
                 dx[q + 5] = e0 * e0;
-                dx[q + 6] = if mode.power_positive[0] { p1 } else { 0.0 }
-                    + if mode.power_positive[1] { p2 } else { 0.0 };
+                dx[q + 6] = if mode.power_positive(0) { p1 } else { 0.0 }
+                    + if mode.power_positive(1) { p2 } else { 0.0 };
                 dx[q + 7] = p1 + p2;
             }
             Plant::Rigid(r) => {
                 r.flow(x, f.u1, f.u2, dx);
+                dx[0] -= d[1];
+                dx[1] -= d[2];
                 let q = oosim_plants::rigid_body::DIM;
-                let e0 = x[0] - d[0];
+                let e0 = z[0];
                 let v = signed(x[1], mode.velocity_positive[0]);
                 dx[q] = a1;
                 dx[q + 1] = a2;
@@ -335,7 +399,7 @@ impl HybridModel for ClosedLoop {
                     spec
                 }
             }
-            GuardId::PowerKink(_) | GuardId::VelocityKink(_) => {
+            GuardId::ForceSign(_) | GuardId::RelativeVelocitySign(_) | GuardId::VelocityKink(_) => {
                 GuardSpec::new(name, Direction::Either, GuardKind::Kink)
             }
             GuardId::Saturation(k) => {
@@ -346,7 +410,7 @@ impl HybridModel for ClosedLoop {
                 };
                 GuardSpec::new(name, dir, GuardKind::Kink)
             }
-            GuardId::BodyErrorExtremum | GuardId::DistanceExtremum(_) | GuardId::Reach(_) => {
+            GuardId::BodyErrorExtremum | GuardId::Reach(_) => {
                 GuardSpec::new(name, Direction::Either, GuardKind::Observe)
             }
         })
@@ -358,17 +422,19 @@ impl HybridModel for ClosedLoop {
         out[0]
     }
 
-    fn guards(&self, which: &[usize], t: f64, x: &[f64], mode: &LoopMode, out: &mut [f64]) {
+    fn guards(&self, which: &[usize], t: f64, z: &[f64], mode: &LoopMode, out: &mut [f64]) {
         // The reference, the controller's commands and the forces, once for all guards.
         let d = self.desired(t, mode);
+        let x = &self.absolute(z, &d);
         let (manipulator_cmd, thrust_cmd) = self.commands(x, mode, &d);
         let u = self.delivered(manipulator_cmd, mode);
         let reach = self.reach().unwrap_or(f64::INFINITY);
         for (o, &i) in out.iter_mut().zip(which) {
             *o = match self.guards[i] {
                 GuardId::Thruster(k) => mode.thrusters[k].guard(thrust_cmd[k]),
-                GuardId::PowerKink(0) => u[0] * (x[V1] - x[V0]),
-                GuardId::PowerKink(_) => u[1] * (x[V2] - x[V0]),
+                GuardId::ForceSign(k) => u[k],
+                GuardId::RelativeVelocitySign(0) => x[V1] - x[V0],
+                GuardId::RelativeVelocitySign(_) => x[V2] - x[V0],
                 GuardId::VelocityKink(k) => match self.plant {
                     Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
                     Plant::Rigid(_) => x[1],
@@ -383,8 +449,6 @@ impl HybridModel for ClosedLoop {
                     Plant::FreeFlyers(_) => x[V0] - d[1],
                     Plant::Rigid(_) => x[1] - d[1],
                 },
-                GuardId::DistanceExtremum(0) => x[V0] - x[V1],
-                GuardId::DistanceExtremum(_) => x[V2] - x[V0],
                 GuardId::Reach(k) => {
                     let dist = if k == 0 { x[X0] - x[X1] } else { x[X2] - x[X0] };
                     dist * (reach - dist)
@@ -393,12 +457,13 @@ impl HybridModel for ClosedLoop {
         }
     }
 
-    fn guard_rate(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode, dx: &[f64]) -> f64 {
+    fn guard_rate(&self, i: usize, t: f64, z: &[f64], mode: &LoopMode, dz: &[f64]) -> f64 {
         let GuardId::Thruster(k) = self.guards[i] else {
-            return self.fd_rate(i, t, x, mode, dx);
+            return self.fd_rate(i, t, z, mode, dz);
         };
         // Sampled control has no thruster guards; these are continuous-time commands.
         let d = self.desired(t, mode);
+        let x = &self.absolute(z, &d);
         let desired = Desired {
             position: d[0],
             velocity: d[1],
@@ -414,11 +479,12 @@ impl HybridModel for ClosedLoop {
                 },
             ) => {
                 let err = p.errors(x, &desired);
-                let dde = [dx[V0] - d[2], dx[V0] - dx[V1], dx[V2] - dx[V0]];
+                // e'' from the integrated rates: w' = a - ad, so ad cancels in the differences.
+                let dde = [dz[V0], dz[V0] - dz[V1], dz[V2] - dz[V0]];
                 let r = controller.output_rate(estimates, &err.de, &dde, d[3]);
                 [r.c1, r.c2][k]
             }
-            (Plant::Rigid(_), Law::Pd(pd)) => pd.switching_rate(d[1] - x[1], d[2] - dx[1]),
+            (Plant::Rigid(_), Law::Pd(pd)) => pd.switching_rate(d[1] - x[1], -dz[1]),
             _ => unreachable!(
                 "the builder pairs backstepping with free flyers and PD with the rigid body"
             ),
@@ -436,7 +502,7 @@ impl HybridModel for ClosedLoop {
                     self.sample(t, x, mode);
                 } else {
                     let d = self.desired(t, mode);
-                    let c = self.control(x, None, &d).1;
+                    let c = self.control(&self.absolute(x, &d), None, &d).1;
                     self.reevaluate_valves(t, c, mode);
                 }
                 self.set_branches(t, x, mode);
@@ -447,15 +513,15 @@ impl HybridModel for ClosedLoop {
                     mode.thrusters[k].on_crossing(t);
                     JumpAction::Continue
                 }
-                id
-                @ (GuardId::PowerKink(_) | GuardId::VelocityKink(_) | GuardId::Saturation(_)) => {
-                    let mut dx = vec![0.0; x.len()];
-                    self.flow(t, x, mode, &mut dx);
+                id @ (GuardId::ForceSign(_)
+                | GuardId::RelativeVelocitySign(_)
+                | GuardId::VelocityKink(_)
+                | GuardId::Saturation(_)) => {
                     let g = self.guard(i, t, x, mode);
                     let positive = if g != 0.0 {
                         g > 0.0
                     } else {
-                        self.guard_rate(i, t, x, mode, &dx) > 0.0
+                        self.sign_ahead(i, t, x, mode)
                     };
                     self.set_branch(id, positive, t, x, mode);
                     JumpAction::Continue
@@ -473,7 +539,7 @@ impl HybridModel for ClosedLoop {
                     self.sample(t, x, mode);
                 }
                 let d = self.desired(t, mode);
-                let c = self.commands(x, mode, &d).1;
+                let c = self.commands(&self.absolute(x, &d), mode, &d).1;
                 for (valve, c) in mode.thrusters.iter_mut().zip(c) {
                     valve.on_time(t, c);
                 }

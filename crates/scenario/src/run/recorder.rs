@@ -117,10 +117,9 @@ impl<'s, S: Sink> Recorder<'s, S> {
         sliding: Option<(f64, &LoopMode, &LoopMode)>,
     ) {
         let start = Instant::now();
-        let n = model.plant_dim();
         let row = TrajectoryRow {
             t,
-            state: x[..n].to_vec(),
+            state: model.plant_state(t, x, mode),
             signals: model.signals(t, x, mode, sliding),
         };
         let r = self.sink.trajectory(&row);
@@ -190,7 +189,7 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
         let model = e.model;
         match e.kind {
             EventKind::Guard { guard, .. } => match model.guard_id(guard) {
-                GuardId::BodyErrorExtremum | GuardId::DistanceExtremum(_) => {
+                GuardId::BodyErrorExtremum | GuardId::RelativeVelocitySign(_) => {
                     self.observe_point(model, e.t, e.x_after, e.mode_after);
                     return;
                 }

@@ -90,13 +90,12 @@ const THRUSTERS: [&str; 2] = ["thruster1", "thruster2"];
 /// Turns one integrator event into the rows it means (none for kinks and extrema).
 pub fn classify(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>) {
     let model = e.model;
-    let n = model.plant_dim();
     let row = |kind, actuator, value| EventRow {
         t: e.t,
         kind,
         actuator,
         value,
-        state: e.x_after[..n].to_vec(),
+        state: model.plant_state(e.t, e.x_after, e.mode_after),
     };
     match e.kind {
         EventKind::Initial => {
