@@ -40,9 +40,13 @@ examples:
     cargo run --release -p oosim-hybrid --example sliding_block
     cargo run --release -p oosim-hybrid --example oscillator_crossings
 
-# Fuzz the scenario loader (needs nightly and cargo-fuzz).
+# Fuzz the scenario loader (cargo install cargo-fuzz; stable works with RUSTC_BOOTSTRAP=1; see fuzz/README.md).
 fuzz seconds="60":
-    cargo +nightly fuzz run scenario_loader -- -max_total_time={{seconds}}
+    cd fuzz && RUSTC_BOOTSTRAP=1 cargo fuzz run scenario_loader -- -max_total_time={{seconds}} -dict=scenario.dict -max_len=4096 -timeout=10
+
+# Run a sweep: `just sweep scenarios/sweeps/robustness_mc.toml out/mc`.
+sweep file out="out/sweep":
+    cargo run --release -- sweep {{file}} --out {{out}}
 
 # API docs, warnings as errors.
 doc:

@@ -70,7 +70,11 @@ pub(crate) fn sign_changes(
             .zip(done.iter_mut())
             .enumerate()
         {
-            if !*d && a.direction.crossed(l, r) {
+            // Fast path: no change of sign class (negative, zero, positive), no crossing.
+            if *d || ((l > 0.0) == (r > 0.0) && (l < 0.0) == (r < 0.0)) {
+                continue;
+            }
+            if a.direction.crossed(l, r) {
                 out.push((j, k));
                 *d = a.kind != GuardKind::Observe;
             }

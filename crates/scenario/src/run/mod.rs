@@ -14,7 +14,7 @@ use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 pub use fault::component_name;
 pub use files::{run_to_dir, CsvSink, OutputFiles, RunError};
 pub use recorder::{MemorySink, NullSink, Sink};
-pub use rows::{classify, EventRow, EventRowKind, TrajectoryRow};
+pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use summary::Summary;
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};

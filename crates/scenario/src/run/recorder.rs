@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use oosim_hybrid::{EventKind, EventRecord, Observer, Outcome, StepView};
 
-use super::rows::{classify, EventRow, EventRowKind, TrajectoryRow};
+use super::rows::{classify_rows, EventRow, EventRowKind, TrajectoryRow};
 use crate::assemble::{ClosedLoop, GuardId, LoopMode};
 
 /// Where the rows of a run go.
@@ -15,6 +15,10 @@ pub trait Sink {
     fn trajectory(&mut self, row: &TrajectoryRow) -> io::Result<()>;
     /// An event row.
     fn event(&mut self, row: &EventRow) -> io::Result<()>;
+    /// Whether the sink keeps rows at all; `false` spares building them (default: `true`).
+    fn keeps_rows(&self) -> bool {
+        true
+    }
 }
 
 /// Keeps every row in memory (for reports and tests).
@@ -47,6 +51,9 @@ impl Sink for NullSink {
     }
     fn event(&mut self, _row: &EventRow) -> io::Result<()> {
         Ok(())
+    }
+    fn keeps_rows(&self) -> bool {
+        false
     }
 }
 
@@ -216,7 +223,8 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
         }
         let mut rows = std::mem::take(&mut self.rows);
         rows.clear();
-        classify(e, &mut rows);
+        let keeps = self.sink.keeps_rows();
+        classify_rows(e, &mut rows, keeps);
         if !rows.is_empty() {
             for r in &rows {
                 match r.kind {
@@ -227,10 +235,12 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
                     EventRowKind::ReachViolation => self.extrema.reach_violations += 1,
                     _ => {}
                 }
-                let start = Instant::now();
-                let res = self.sink.event(r);
-                self.note(res);
-                self.sink_time += start.elapsed();
+                if keeps {
+                    let start = Instant::now();
+                    let res = self.sink.event(r);
+                    self.note(res);
+                    self.sink_time += start.elapsed();
+                }
             }
             if let Some(r) = rows.last() {
                 match &mut self.last_event {

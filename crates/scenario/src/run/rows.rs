@@ -89,13 +89,23 @@ const THRUSTERS: [&str; 2] = ["thruster1", "thruster2"];
 
 /// Turns one integrator event into the rows it means (none for kinks and extrema).
 pub fn classify(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>) {
+    classify_rows(e, out, true);
+}
+
+/// [`classify`], with the rows' `state` left empty unless `with_state` (a sink that keeps no
+/// rows only needs their kinds, for the summary's counts).
+pub fn classify_rows(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>, with_state: bool) {
     let model = e.model;
     let row = |kind, actuator, value| EventRow {
         t: e.t,
         kind,
         actuator,
         value,
-        state: model.plant_state(e.t, e.x_after, e.mode_after),
+        state: if with_state {
+            model.plant_state(e.t, e.x_after, e.mode_after)
+        } else {
+            Vec::new()
+        },
     };
     match e.kind {
         EventKind::Initial => {
