@@ -505,23 +505,19 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         self.stats.guard_evals += 1;
         match self.active[j].slot {
             Slot::Model(i) => self.model.guard(i, t, x, self.mode),
-            Slot::ExitPlus => {
+            slot @ (Slot::ExitPlus | Slot::ExitMinus) => {
                 let s = self
                     .sliding
                     .as_ref()
                     .expect("exit slots exist only while sliding");
-                self.model.flow(t, x, &s.plus, &mut self.fp);
+                let (side, f) = if slot == Slot::ExitPlus {
+                    (&s.plus, &mut self.fp)
+                } else {
+                    (&s.minus, &mut self.fm)
+                };
+                self.model.flow(t, x, side, f);
                 self.stats.rhs_evals += 1;
-                self.model.guard_rate(s.guard, t, x, &s.plus, &self.fp)
-            }
-            Slot::ExitMinus => {
-                let s = self
-                    .sliding
-                    .as_ref()
-                    .expect("exit slots exist only while sliding");
-                self.model.flow(t, x, &s.minus, &mut self.fm);
-                self.stats.rhs_evals += 1;
-                self.model.guard_rate(s.guard, t, x, &s.minus, &self.fm)
+                self.model.guard_rate(s.guard, t, x, side, f)
             }
         }
     }

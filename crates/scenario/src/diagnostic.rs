@@ -215,14 +215,8 @@ impl Diagnostic for InvalidScenario {
     }
 
     fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        let mut help = String::new();
-        if let Some(s) = &self.suggestion {
-            help.push_str(&format!("did you mean `{s}`? "));
-        }
-        if !self.allowed.is_empty() {
-            help.push_str(&format!("allowed: {}", self.allowed));
-        }
-        (!help.is_empty()).then(|| Box::new(help.trim_end().to_owned()) as Box<dyn fmt::Display>)
+        help_text(self.suggestion.as_deref(), &self.allowed)
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {
@@ -369,6 +363,20 @@ impl Diagnostic for Warning {
             LabeledSpan::new_primary_with_span(Some("here".to_owned()), span),
         )))
     }
+}
+
+/// The help line of a diagnostic: the closest valid alternative, then what is allowed
+/// (`did you mean `trigger`? allowed: ...`), or `None` when there is neither.
+pub fn help_text(suggestion: Option<&str>, allowed: &str) -> Option<String> {
+    let mut help = String::new();
+    if let Some(s) = suggestion {
+        help.push_str(&format!("did you mean `{s}`? "));
+    }
+    if !allowed.is_empty() {
+        help.push_str(&format!("allowed: {allowed}"));
+    }
+    let help = help.trim_end();
+    (!help.is_empty()).then(|| help.to_owned())
 }
 
 /// Optimal-string-alignment (restricted Damerau-Levenshtein) distance: insertions,

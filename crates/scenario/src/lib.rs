@@ -24,8 +24,8 @@ mod validate;
 
 pub use config::Scenario;
 pub use diagnostic::{
-    closest, edit_distance, line_column, ErrorClass, InvalidScenario, Location, ScenarioError,
-    Warning, WarningClass,
+    closest, edit_distance, help_text, line_column, ErrorClass, InvalidScenario, Location,
+    ScenarioError, Warning, WarningClass,
 };
 pub use load::Loaded;
 pub use validate::{G0, MAX_TRAJECTORY_ROWS, RTOL_RANGE};

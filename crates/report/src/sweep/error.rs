@@ -71,14 +71,8 @@ impl Diagnostic for InvalidSweep {
     }
 
     fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
-        let mut help = String::new();
-        if let Some(s) = &self.suggestion {
-            help.push_str(&format!("did you mean `{s}`? "));
-        }
-        if !self.allowed.is_empty() {
-            help.push_str(&format!("allowed: {}", self.allowed));
-        }
-        (!help.is_empty()).then(|| Box::new(help.trim_end().to_owned()) as Box<dyn fmt::Display>)
+        oosim_scenario::help_text(self.suggestion.as_deref(), &self.allowed)
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
     }
 
     fn source_code(&self) -> Option<&dyn SourceCode> {

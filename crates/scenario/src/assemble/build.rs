@@ -7,7 +7,7 @@ use oosim_controllers::{
 use oosim_plants::{FreeFlyers, PlantError, RigidBody};
 
 use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
-use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario, ThrustLaw};
+use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
 
 /// Why a scenario could not be assembled. The loader's validation catches these first with a
 /// file position; this is the backstop for scenarios built in code.
@@ -44,17 +44,13 @@ pub(super) fn build(
     };
     let (law, sample_period, limit) = match (&s.controller, &plant) {
         (ControllerConfig::Backstepping(c), Plant::FreeFlyers(p)) => {
-            let thrust_law = match c.thrust_law {
-                ThrustLaw::Paper => oosim_controllers::ThrustLaw::Paper,
-                ThrustLaw::Consistent => oosim_controllers::ThrustLaw::Consistent,
-            };
             let errors = MassErrors::new(c.mass_errors[0], [c.mass_errors[1], c.mass_errors[2]])?;
             let manipulators = [
                 Manipulator::new(c.manipulator_efficiency[0], c.manipulator_force_limit)?,
                 Manipulator::new(c.manipulator_efficiency[1], c.manipulator_force_limit)?,
             ];
             let law = Law::Backstepping {
-                controller: Backstepping::new(c.gains, thrust_law)?,
+                controller: Backstepping::new(c.gains, c.thrust_law)?,
                 estimates: errors.estimate(p.masses()),
                 manipulators,
             };

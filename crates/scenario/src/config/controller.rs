@@ -38,17 +38,10 @@ impl ControllerConfig {
     }
 }
 
-/// Which thruster command of the backstepping controller to use (see MODEL.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum ThrustLaw {
-    /// Eq. 8 as printed: reproduces the figures, but misses m1 a_d and m2 a_d in the
-    /// feed-forward (default).
-    #[default]
-    Paper,
-    /// The re-derived law for which every e_i'' = -K_i e_i' - K_i^2 e_i exactly.
-    Consistent,
-}
+/// Which thruster command of the backstepping controller to use (see MODEL.md): `"paper"`
+/// (eq. 8 as printed, the default) or `"consistent"` (the re-derived feed-forward). The
+/// controllers crate's type, so the file and the controller keep one shape.
+pub use oosim_controllers::ThrustLaw;
 
 /// `kind = "backstepping"`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
