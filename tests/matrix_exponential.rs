@@ -24,7 +24,11 @@ use oosim_scenario::Scenario;
 /// of the reach, not the 25 m travelled), which brought the trapezoid from 7.6e-8 s and the
 /// sine from 2.8e-7 s; what remains is the switching functions' sensitivity: they weigh
 /// position differences with (m0/2 + m) K0^2 ~ 700 N/m against command rates of a few N/s at
-/// the near-grazing pulses, so 1e-10 m of state error is ~1e-8 s. The bound is 1e-7 s.
+/// the near-grazing pulses, so 1e-10 m of state error is ~1e-8 s. The worst switchings are
+/// both edges of short pulses (0.13 to 0.16 s: sine events 32-33 at 41.95 s and 60-61 at
+/// 88.09 s) whose command barely exceeds the trigger, so an edge moves by the command error
+/// divided by a rate of a few hundredths of N/s; the well-separated switchings agree to a few
+/// 1e-9 s. The bound is 1e-7 s.
 const EVENT_TOL: f64 = 1e-7;
 /// Relative bound on every integral.
 const INTEGRAL_RTOL: f64 = 1e-7;
