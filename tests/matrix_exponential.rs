@@ -27,8 +27,9 @@ use oosim_scenario::Scenario;
 /// the near-grazing pulses, so 1e-10 m of state error is ~1e-8 s. The worst switchings are
 /// both edges of short pulses (0.13 to 0.16 s: sine events 32-33 at 41.95 s and 60-61 at
 /// 88.09 s) whose command barely exceeds the trigger, so an edge moves by the command error
-/// divided by a rate of a few hundredths of N/s; the well-separated switchings agree to a few
-/// 1e-9 s. The bound is 1e-7 s.
+/// divided by a rate of a few hundredths of N/s. At rtol 1e-10, 10 of the trapezoid's 12
+/// switchings (median 7.1e-10 s) and 67 of the sine's 118 (median 8.6e-9 s, 90th percentile
+/// 2.5e-8 s) are within 1e-8 s. The bound is 1e-7 s.
 const EVENT_TOL: f64 = 1e-7;
 /// Relative bound on every integral.
 const INTEGRAL_RTOL: f64 = 1e-7;
