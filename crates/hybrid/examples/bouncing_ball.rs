@@ -4,6 +4,7 @@
 //! `cargo run -p oosim-hybrid --example bouncing_ball`
 use oosim_hybrid::known::{BouncingBall, EventPrinter};
 use oosim_hybrid::{SimError, Simulator, SolverConfig};
+use std::io::Write;
 
 fn main() {
     let mut ball = BouncingBall::default();
@@ -16,13 +17,16 @@ fn main() {
     let result = Simulator::new(cfg).run(&mut ball, 0.0, &mut x, &mut (), 20.0, &mut printer);
     match result {
         Err(SimError::Zeno { time, count, .. }) => {
-            println!(
+            let _ = writeln!(
+                std::io::stdout(),
                 "zeno t={time:?} after {} impacts ({count} in the window); accumulation time {:?}, x = {:e} m",
                 printer.count,
                 ball.accumulation_time(),
                 x[0]
             );
         }
+        // Standard output was closed (piped into `head`): nothing more to say.
+        Ok(out) if out.reason == oosim_hybrid::EndReason::Interrupted => {}
         other => {
             eprintln!("unexpected end: {other:?}");
             std::process::exit(1);

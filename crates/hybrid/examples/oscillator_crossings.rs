@@ -3,6 +3,7 @@
 //! `cargo run -p oosim-hybrid --example oscillator_crossings`
 use oosim_hybrid::known::{EventPrinter, Oscillator};
 use oosim_hybrid::{Simulator, SolverConfig};
+use std::io::Write;
 
 fn main() {
     let mut x = [1.0, 0.0];
@@ -11,5 +12,10 @@ fn main() {
     let out = Simulator::new(SolverConfig::with_tolerances(1e-12, 1e-12))
         .run(&mut Oscillator, 0.0, &mut x, &mut (), t_end, &mut printer)
         .expect("oscillator run");
-    println!("{} crossings; {:?}", printer.count, out.stats);
+    let _ = writeln!(
+        std::io::stdout(),
+        "{} crossings; {:?}",
+        printer.count,
+        out.stats
+    );
 }

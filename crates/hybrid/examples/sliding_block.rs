@@ -4,6 +4,7 @@
 //! `cargo run -p oosim-hybrid --example sliding_block`
 use oosim_hybrid::known::{EventPrinter, SlidingBlock};
 use oosim_hybrid::{Simulator, SolverConfig};
+use std::io::Write;
 
 fn main() {
     let mut block = SlidingBlock::default();
@@ -13,8 +14,11 @@ fn main() {
     let out = Simulator::new(SolverConfig::with_tolerances(1e-12, 1e-12))
         .run(&mut block, 0.0, &mut x, &mut positive, 10.0, &mut printer)
         .expect("sliding block run");
-    println!(
+    let _ = writeln!(
+        std::io::stdout(),
         "x(10) = {:e}; {} events; {:?}",
-        x[0], printer.count, out.stats
+        x[0],
+        printer.count,
+        out.stats
     );
 }

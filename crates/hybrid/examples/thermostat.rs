@@ -4,6 +4,7 @@
 //! `cargo run -p oosim-hybrid --example thermostat`
 use oosim_hybrid::known::{EventPrinter, Thermostat};
 use oosim_hybrid::{Simulator, SolverConfig};
+use std::io::Write;
 
 fn main() {
     let mut th = Thermostat::default();
@@ -14,7 +15,8 @@ fn main() {
     let out = Simulator::new(SolverConfig::with_tolerances(1e-12, 1e-12))
         .run(&mut th, 0.0, &mut x, &mut on, t_end, &mut printer)
         .expect("thermostat run");
-    println!(
+    let _ = writeln!(
+        std::io::stdout(),
         "period {:?} s (analytic); {} switchings; {:?}",
         th.period(),
         printer.count,

@@ -68,11 +68,13 @@ impl<M: crate::HybridModel + ?Sized, W: std::io::Write> crate::Observer<M> for E
 }
 
 /// Prints one event per line as `event t=<time> <name>` in full precision ([`event_line`]) to
-/// standard output, the format the examples share.
+/// standard output, the format the examples share. Once standard output is closed (the
+/// examples piped into `head`), it stops printing and asks the run to stop.
 #[derive(Debug, Default)]
 pub struct EventPrinter {
     /// Events printed so far.
     pub count: usize,
+    closed: bool,
 }
 
 impl<M: crate::HybridModel + ?Sized> crate::Observer<M> for EventPrinter {
@@ -82,8 +84,14 @@ impl<M: crate::HybridModel + ?Sized> crate::Observer<M> for EventPrinter {
     fn on_event(&mut self, e: &crate::EventRecord<'_, M>) {
         if let Some(line) = event_line(e) {
             self.count += 1;
-            println!("{line}");
+            if !self.closed {
+                use std::io::Write;
+                self.closed = writeln!(std::io::stdout(), "{line}").is_err();
+            }
         }
+    }
+    fn should_stop(&self) -> bool {
+        self.closed
     }
 }
 
