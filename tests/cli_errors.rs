@@ -4,12 +4,14 @@
 //! warnings of `tests/fixtures/warnings/` print and the run goes on with status 0.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::{Command, Output};
 
 use oosim_scenario::Scenario;
 
-const BIN: &str = env!("CARGO_BIN_EXE_oosim");
+mod common;
+
+use common::{oosim, root, BIN};
 
 /// (file stem, class, line, column, key path, suggestion): independent of the loader, so a
 /// change in where an error points fails here as well as in the library's table.
@@ -300,25 +302,9 @@ const EXPECTED: &[Row] = &[
     ),
 ];
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A fresh, not yet existing directory under cargo's temporary directory for tests.
+/// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_errors-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-/// Runs the binary from the workspace root with colour disabled as a user would ask for it.
-fn oosim(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("oosim runs")
+    common::fresh_dir("cli_errors", name)
 }
 
 fn stderr(o: &Output) -> String {

@@ -7,26 +7,13 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const BIN: &str = env!("CARGO_BIN_EXE_oosim");
+mod common;
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
+use common::{oosim, root};
 
-/// A fresh, not yet existing directory under cargo's temporary directory for tests.
+/// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("cli_faults-{name}"));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn oosim(args: &[&str]) -> Output {
-    Command::new(BIN)
-        .args(args)
-        .current_dir(root())
-        .env("NO_COLOR", "1")
-        .output()
-        .expect("oosim runs")
+    common::fresh_dir("cli_faults", name)
 }
 
 fn run(scenario: &str, out: &Path, extra: &[&str]) -> Output {
