@@ -36,31 +36,7 @@ enum Command {
         quiet: bool,
     },
     /// Run a grid or Monte Carlo sweep over a base scenario into runs.csv and a report.
-    Sweep {
-        /// The sweep file (TOML, see docs/sweeps.md).
-        sweep: PathBuf,
-        /// Output directory (default: out/sweeps/<sweep name>, or its shard_K_of_N).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Run only the K-th of N disjoint slices (run indices k with k % N == K - 1).
-        #[arg(long, value_name = "K/N")]
-        shard: Option<String>,
-        /// Worker threads (default: all cores).
-        #[arg(long, short)]
-        jobs: Option<usize>,
-        /// Continue the runs.csv in the output directory, skipping its runs.
-        #[arg(long)]
-        resume: bool,
-        /// Re-run run K alone with its full outputs (events, trajectory, summary, scenario).
-        #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume", "emit"])]
-        only: Option<u64>,
-        /// Print the scenario TOML of run K and exit.
-        #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume"])]
-        emit: Option<u64>,
-        /// Print nothing but errors (and no progress bar).
-        #[arg(long, short)]
-        quiet: bool,
-    },
+    Sweep(commands::sweep::SweepArgs),
     /// Join the shards of one sweep into one runs.csv and report.
     Merge {
         /// The shard directories.
@@ -136,25 +112,7 @@ fn main() -> ExitCode {
             out,
             quiet,
         } => commands::compare::compare(&scenarios, out, quiet),
-        Command::Sweep {
-            sweep,
-            out,
-            shard,
-            jobs,
-            resume,
-            only,
-            emit,
-            quiet,
-        } => commands::sweep::sweep(commands::sweep::SweepArgs {
-            sweep,
-            out,
-            shard,
-            jobs,
-            resume,
-            only,
-            emit,
-            quiet,
-        }),
+        Command::Sweep(args) => commands::sweep::sweep(args),
         Command::Merge { dirs, out, quiet } => commands::merge::merge(&dirs, &out, quiet),
     }
 }

@@ -17,24 +17,31 @@ use crate::exit;
 /// Exit status of a sweep stopped by Ctrl-C (128 + SIGINT, as shells report it).
 pub const INTERRUPTED: u8 = 130;
 
-/// What `oosim sweep` was asked to do.
-#[derive(Debug)]
+/// What `oosim sweep` was asked to do (its command-line arguments).
+#[derive(Debug, clap::Args)]
 pub struct SweepArgs {
-    /// The sweep file.
+    /// The sweep file (TOML, see docs/sweeps.md).
     pub sweep: PathBuf,
-    /// Output directory.
+    /// Output directory (default: out/sweeps/<sweep name>, or its shard_K_of_N).
+    #[arg(long)]
     pub out: Option<PathBuf>,
-    /// `K/N`.
+    /// Run only the K-th of N disjoint slices (run indices k with k % N == K - 1).
+    #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Worker threads.
+    /// Worker threads (default: all cores).
+    #[arg(long, short)]
     pub jobs: Option<usize>,
-    /// Continue runs.csv.
+    /// Continue the runs.csv in the output directory, skipping its runs.
+    #[arg(long)]
     pub resume: bool,
-    /// Re-run one run with full outputs.
+    /// Re-run run K alone with its full outputs (events, trajectory, summary, scenario).
+    #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume", "emit"])]
     pub only: Option<u64>,
-    /// Print one run's scenario.
+    /// Print the scenario TOML of run K and exit.
+    #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume"])]
     pub emit: Option<u64>,
-    /// Print nothing but errors.
+    /// Print nothing but errors (and no progress bar).
+    #[arg(long, short)]
     pub quiet: bool,
 }
 
