@@ -58,8 +58,17 @@ impl Observer<ClosedLoop> for Grid {
 }
 
 fn run_proportional(s: &Scenario) -> Vec<(f64, [f64; 6])> {
+    run(s, true)
+}
+
+/// The plant state every 0.25 s, with proportional thrusters or with the on-off valves.
+fn run(s: &Scenario, proportional: bool) -> Vec<(f64, [f64; 6])> {
     let (model, mut x, mut mode) = ClosedLoop::from_scenario(s, 0).expect("assembles");
-    let mut model = model.with_proportional_thrusters();
+    let mut model = if proportional {
+        model.with_proportional_thrusters()
+    } else {
+        model
+    };
     let mut sim = Simulator::new(s.to_solver_config());
     let mut grid = Grid {
         step: 0.25,
@@ -203,16 +212,8 @@ fn on_off_thrusters_do_not_follow_the_closed_form() {
         "kind = \"sine\"\namplitude = 5.0\nomega = 0.07",
         60.0,
     );
-    let (mut model, mut x, mut mode) = ClosedLoop::from_scenario(&s, 0).expect("assembles");
-    let mut sim = Simulator::new(s.to_solver_config());
-    let mut grid = Grid {
-        step: 0.25,
-        next: 0,
-        rows: Vec::new(),
-    };
-    sim.run(&mut model, 0.0, &mut x, &mut mode, s.duration, &mut grid)
-        .expect("runs");
-    let worst = deviation(&grid.rows, sine, |i, e0, de0, t| free(GAINS[i], e0, de0, t));
+    let rows = run(&s, false);
+    let worst = deviation(&rows, sine, |i, e0, de0, t| free(GAINS[i], e0, de0, t));
     assert!(worst[0] < TOL, "e0 never sees the thrusters: {worst:?}");
     assert!(worst[1] > 1e-3 || worst[2] > 1e-3, "{worst:?}");
 }

@@ -53,15 +53,21 @@ impl DenseOutput {
         &mut self.coef
     }
 
+    /// The step fraction `θ = (t - t0) / h` of time `t` (s); 0 for an empty step.
+    #[inline]
+    fn theta(&self, t: f64) -> f64 {
+        if self.h == 0.0 {
+            0.0
+        } else {
+            (t - self.t0) / self.h
+        }
+    }
+
     /// The interpolated state at time `t` (s), written into `out`. `t` should lie within the
     /// step; outside it the polynomial extrapolates.
     #[inline]
     pub fn eval(&self, t: f64, out: &mut [f64]) {
-        let theta = if self.h == 0.0 {
-            0.0
-        } else {
-            (t - self.t0) / self.h
-        };
+        let theta = self.theta(t);
         let theta1 = 1.0 - theta;
         let n = self.dim;
         let (r1, rest) = self.coef.split_at(n);
@@ -76,11 +82,7 @@ impl DenseOutput {
     /// One interpolated component at time `t` (s).
     #[inline]
     pub fn eval_component(&self, t: f64, i: usize) -> f64 {
-        let theta = if self.h == 0.0 {
-            0.0
-        } else {
-            (t - self.t0) / self.h
-        };
+        let theta = self.theta(t);
         let theta1 = 1.0 - theta;
         let n = self.dim;
         let c = &self.coef;
