@@ -15,22 +15,22 @@ use std::path::Path;
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
 use oosim_scenario::Scenario;
 
-/// Bound on every thruster switching time (s) at rtol 1e-10.
+/// Bound on every thruster switching time (s) at rtol 1e-10: the issue's 1e-8 s.
 ///
-/// The issue asks for 1e-8 s. Measured (`event_time_error_against_rtol`): max |dt| 1.6e-8 s
-/// (trapezoid, 12 switchings), 4.4e-8 s (sine, 118 switchings), 1.0e-8 s (hold) at rtol
-/// 1e-10, with the same switchings in the same order; 6.0e-9, 1.8e-8 and 5.2e-10 s at rtol
-/// 1e-12. The integrator carries the state relative to the reference (positions of the order
-/// of the reach, not the 25 m travelled), which brought the trapezoid from 7.6e-8 s and the
-/// sine from 2.8e-7 s; what remains is the switching functions' sensitivity: they weigh
-/// position differences with (m0/2 + m) K0^2 ~ 700 N/m against command rates of a few N/s at
-/// the near-grazing pulses, so 1e-10 m of state error is ~1e-8 s. The worst switchings are
-/// both edges of short pulses (0.13 to 0.16 s: sine events 32-33 at 41.95 s and 60-61 at
-/// 88.09 s) whose command barely exceeds the trigger, so an edge moves by the command error
-/// divided by a rate of a few hundredths of N/s. At rtol 1e-10, 10 of the trapezoid's 12
-/// switchings (median 7.1e-10 s) and 67 of the sine's 118 (median 8.6e-9 s, 90th percentile
-/// 2.5e-8 s) are within 1e-8 s. The bound is 1e-7 s.
-const EVENT_TOL: f64 = 1e-7;
+/// Measured (`event_time_error_against_rtol`, scenario defaults: max error norm, event
+/// tolerance 1e-15 relative): max |dt| 8.3e-9 s (trapezoid, 12 switchings), 8.1e-9 s (sine,
+/// 118 switchings), 2.0e-9 s (hold) at rtol 1e-10, with the same switchings in the same
+/// order; 9.4e-11, 7.2e-10 and 1.9e-10 s at rtol 1e-12. A switching time moves by the
+/// command's error divided by its rate at the crossing (2 to 30 N/s here, measured on the
+/// exact solution), and the command weighs the robots' positions and velocities with
+/// m K^2 ~ 60 N/m and m K ~ 70 N s/m, so the bound needs the global state error under about
+/// 3e-10 m. Three choices got it there from 1.6e-8 / 4.4e-8 s: the energy and work kinks no
+/// longer cut the step (`GuardKind::QuadratureKink`; every cut restarted the step sequence
+/// and took the state from the interpolant), each state component meets its own tolerance
+/// (`ErrorNorm::Max`, not the root mean square over 14 components, 8 of them quadratures),
+/// and the event locator resolves crossings to a few ulps (the old 1e-12 relative let an
+/// edge at 88 s sit 9e-11 s off, 4e-9 N s of impulse, which the later pulses amplify).
+const EVENT_TOL: f64 = 1e-8;
 /// Relative bound on every integral.
 const INTEGRAL_RTOL: f64 = 1e-7;
 /// Bound on the distance extrema (m): measured 1.3e-9 m (trapezoid) and 8.8e-9 m (sine) at

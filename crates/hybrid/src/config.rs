@@ -39,6 +39,22 @@ impl Tolerance {
     }
 }
 
+/// How the per-component local error estimates of a step are combined into the one number
+/// the step-size controller compares with 1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ErrorNorm {
+    /// The root mean square of `err_i / (atol_i + rtol_i |y_i|)` over all components
+    /// (Hairer–Nørsett–Wanner, II.4; the norm of `dopri5` and of `ode_solvers`). One
+    /// component may then carry up to `sqrt(dim)` times its tolerance.
+    #[default]
+    Rms,
+    /// The largest `err_i / (atol_i + rtol_i |y_i|)`: every component meets its own tolerance
+    /// in every step (the norm of MATLAB's `ode45`). Stricter by up to `sqrt(dim)`; use it
+    /// where a few components decide the events.
+    Max,
+}
+
 /// Configuration of the stepper, the event locator and the Zeno guard.
 ///
 /// Public fields with the defaults of [`SolverConfig::default`], written in each field's doc.
@@ -49,6 +65,8 @@ pub struct SolverConfig {
     pub rtol: Tolerance,
     /// Absolute tolerance of the local error, in the units of each component (default: `1e-12`).
     pub atol: Tolerance,
+    /// How the components' error estimates combine (default: [`ErrorNorm::Rms`]).
+    pub error_norm: ErrorNorm,
     /// Initial step size in seconds, or `None` for the Hairer–Wanner heuristic (default: `None`).
     pub h_init: Option<f64>,
     /// Largest step size in seconds (default: infinity; the run's length bounds it).
@@ -84,6 +102,7 @@ impl Default for SolverConfig {
         Self {
             rtol: Tolerance::Scalar(1e-9),
             atol: Tolerance::Scalar(1e-12),
+            error_norm: ErrorNorm::Rms,
             h_init: None,
             h_max: f64::INFINITY,
             safety: 0.9,
@@ -91,7 +110,7 @@ impl Default for SolverConfig {
             fac_min: 0.2,
             fac_max: 10.0,
             max_steps: 100_000_000,
-            event_rtol: 1e-12,
+            event_rtol: 1e-15,
             guard_samples: 4,
             max_root_iterations: 200,
             zeno_max_jumps: 200,

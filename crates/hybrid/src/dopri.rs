@@ -3,6 +3,7 @@
 //! the first of the next), a 4th-order embedded error estimate, and the dense output of
 //! [`crate::dense`].
 
+use crate::config::ErrorNorm;
 use crate::dense::DenseOutput;
 
 /// Nodes `c_i` of the Butcher tableau.
@@ -55,6 +56,8 @@ pub struct Stepper {
     y_new: Vec<f64>,
     /// Whether `k[0]` holds `f(t, y)` for the current `(t, y)` (first-same-as-last).
     fsal: bool,
+    /// How [`Stepper::attempt`] combines the components' error estimates.
+    norm: ErrorNorm,
 }
 
 impl Stepper {
@@ -67,12 +70,18 @@ impl Stepper {
             y_stage: z(),
             y_new: z(),
             fsal: false,
+            norm: ErrorNorm::Rms,
         }
     }
 
     /// Forget the first-same-as-last stage (after a jump or a change of vector field).
     pub fn invalidate(&mut self) {
         self.fsal = false;
+    }
+
+    /// Sets how [`Stepper::attempt`] combines the components' error estimates.
+    pub fn set_norm(&mut self, norm: ErrorNorm) {
+        self.norm = norm;
     }
 
     /// Whether the first stage is already known.
@@ -97,9 +106,9 @@ impl Stepper {
         &self.y_new
     }
 
-    /// Attempts one step of size `h` from `(t, y)` and returns the error norm
-    /// `sqrt(mean((err_i / sc_i)^2))` with `sc_i = scale(i, max(|y_i|, |y_new_i|))`, so a
-    /// value `<= 1` means the step meets the tolerances. `f(t, y, dy)` is the right-hand side;
+    /// Attempts one step of size `h` from `(t, y)` and returns the error norm of
+    /// `err_i / sc_i` with `sc_i = scale(i, max(|y_i|, |y_new_i|))` (root mean square or
+    /// largest, see [`ErrorNorm`]), so a value `<= 1` means the step meets the tolerances. `f(t, y, dy)` is the right-hand side;
     /// the number of evaluations made is returned too (6, or 7 without a first stage).
     pub fn attempt(
         &mut self,
@@ -162,14 +171,30 @@ impl Stepper {
         }
         f(t + h, yn, k7);
         let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
-        let mut sum = 0.0;
-        for i in 0..n {
+        let ratio = |i: usize| {
             let e =
                 h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let sc = scale(i, y[i].abs().max(yn[i].abs()));
-            sum += (e / sc) * (e / sc);
-        }
-        let err = (sum / n.max(1) as f64).sqrt();
+            e / scale(i, y[i].abs().max(yn[i].abs()))
+        };
+        let err = match self.norm {
+            ErrorNorm::Rms => {
+                let sum: f64 = (0..n)
+                    .map(|i| {
+                        let r = ratio(i);
+                        r * r
+                    })
+                    .sum();
+                (sum / n.max(1) as f64).sqrt()
+            }
+            // NaN propagates through `f64::max` only from the accumulator; checked below.
+            ErrorNorm::Max => (0..n).map(|i| ratio(i).abs()).fold(0.0, |a: f64, r| {
+                if r.is_nan() || a.is_nan() {
+                    f64::NAN
+                } else {
+                    a.max(r)
+                }
+            }),
+        };
         (if err.is_nan() { f64::INFINITY } else { err }, evals)
     }
 
@@ -211,6 +236,24 @@ mod tests {
 
     fn exp_rhs(_t: f64, y: &[f64], dy: &mut [f64]) {
         dy[0] = y[0];
+    }
+
+    #[test]
+    fn max_norm_is_the_largest_ratio_and_rms_its_root_mean_square() {
+        // y' = (y0, 0, 0, 0): only the first of four components has a local error.
+        let mut f = |_t: f64, y: &[f64], dy: &mut [f64]| {
+            dy.fill(0.0);
+            dy[0] = y[0];
+        };
+        let y = [1.0, 1.0, 1.0, 1.0];
+        let mut err = [0.0; 2];
+        for (e, norm) in err.iter_mut().zip([ErrorNorm::Rms, ErrorNorm::Max]) {
+            let mut s = Stepper::new(4);
+            s.set_norm(norm);
+            *e = s.attempt(&mut f, 0.0, &y, 0.1, |_, _| 1e-10).0;
+        }
+        assert!(err[1] > 1.0, "a visible error: {}", err[1]);
+        assert!((err[1] / err[0] - 2.0).abs() < 1e-12, "{err:?}");
     }
 
     #[test]

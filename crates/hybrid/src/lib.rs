@@ -49,13 +49,14 @@ mod events;
 pub mod known;
 pub mod model;
 pub mod observer;
+mod quadrature;
 pub mod root;
 pub mod simulator;
 pub mod sliding;
 pub mod stats;
 mod step_control;
 
-pub use config::{SolverConfig, Tolerance};
+pub use config::{ErrorNorm, SolverConfig, Tolerance};
 pub use dense::DenseOutput;
 pub use error::SimError;
 pub use model::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};

@@ -49,6 +49,18 @@ pub enum GuardKind {
     /// branch of its integrand held in the mode; the state must not change. No sliding check,
     /// no Zeno count.
     Kink,
+    /// A kink of the integrands of the quadratures only (the components from
+    /// [`HybridModel::quadrature_start`] on): the reset map runs at the crossing so that the
+    /// model can switch the branch held in the mode, but the step is **not** cut, because the
+    /// flow of every other component is the same on both sides. The quadratures get, over
+    /// the rest of the step, the difference between the new and the old branch's integrand,
+    /// integrated by 3-point Gauss–Legendre quadrature on the step's interpolant; several
+    /// such kinks may fall in one step. The reset map must change neither the state nor
+    /// anything the flow of the components before `quadrature_start`, a guard or a time event
+    /// reads. Cutting the step there instead ([`GuardKind::Kink`]) restarts the step-size
+    /// sequence at every kink and costs accuracy in the state for nothing. While sliding, it
+    /// behaves as [`GuardKind::Kink`]. No sliding check, no Zeno count.
+    QuadratureKink,
     /// Located and reported to the observer only; the step is not cut.
     Observe,
     /// The run stops at the crossing ([`crate::EndReason::Terminal`]).
@@ -138,6 +150,14 @@ pub trait HybridModel {
 
     /// Number of continuous state components.
     fn dim(&self) -> usize;
+
+    /// Index of the first quadrature component: components `quadrature_start()..dim()` are
+    /// integrals the model accumulates (their flow is an integrand that no flow, guard or time
+    /// event reads back). Only [`GuardKind::QuadratureKink`] uses it. The default, `dim()`,
+    /// declares none.
+    fn quadrature_start(&self) -> usize {
+        self.dim()
+    }
 
     /// The flow `dx = f(t, x, mode)`. Must be smooth in `t` and `x` within one mode.
     fn flow(&self, t: f64, x: &[f64], mode: &Self::Mode, dx: &mut [f64]);

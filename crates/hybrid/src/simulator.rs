@@ -13,6 +13,7 @@ use crate::error::SimError;
 use crate::events::{sample_time, sign_changes, Active, Crossing, Slot};
 use crate::model::{GuardKind, HybridModel, Jump, JumpAction, SlidingPolicy};
 use crate::observer::{EventKind, EventRecord, Observer, StepView};
+use crate::quadrature::Pieces;
 use crate::root::illinois;
 use crate::sliding::SlidingState;
 use crate::stats::Stats;
@@ -148,6 +149,10 @@ struct Run<'a, M: HybridModel, O> {
     in_time_event: bool,
     next_time_event: f64,
     wants_steps: bool,
+    /// The current step's pieces after quadrature kinks.
+    pieces: Pieces<M::Mode>,
+    /// The state at a quadrature kink inside a step.
+    xq: Vec<f64>,
 }
 
 /// The right-hand side of the current phase: the mode's flow, or the Filippov combination.
@@ -187,7 +192,11 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             mode,
             n,
             stats: Stats::default(),
-            stepper: Stepper::new(n),
+            stepper: {
+                let mut s = Stepper::new(n);
+                s.set_norm(cfg.error_norm);
+                s
+            },
             dense: DenseOutput::new(n),
             ctl: StepControl::new(cfg),
             sliding: None,
@@ -208,6 +217,8 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             in_time_event: false,
             next_time_event: f64::INFINITY,
             wants_steps,
+            pieces: Pieces::new(n),
+            xq: vec![0.0; n],
         }
     }
 
@@ -317,17 +328,29 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             if need_dense {
                 self.stepper.fill_dense(&mut self.dense, t, x, t1 - t);
             }
-            // Guard crossings on the interpolant.
-            let cut = if self.active.is_empty() {
-                None
-            } else {
-                self.locate(t, t1)?
+            // Guard crossings on the interpolant; quadrature kinks are handled inside the
+            // step, which goes on from each of them.
+            let mut t_lo = t;
+            let cut = loop {
+                if self.active.is_empty() || t_lo >= t1 {
+                    break None;
+                }
+                match self.locate(t_lo, t1)? {
+                    Some(tc) if self.quadrature_only(tc) => {
+                        if let Some(o) = self.quadrature_kink(t_lo, tc, x)? {
+                            return Ok(o);
+                        }
+                        t_lo = tc;
+                    }
+                    other => break other,
+                }
             };
             match cut {
                 Some(t_star) => {
                     self.dense.eval(t_star, &mut self.xs);
                     x.copy_from_slice(&self.xs);
-                    self.step_report(t, t_star);
+                    self.end_pieces(t_star, x);
+                    self.step_report(t_lo, t_star);
                     self.report_observes(t_star);
                     t = t_star;
                     match self.handle_group(t, x)? {
@@ -339,7 +362,12 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                 }
                 None => {
                     self.stepper.accept(x);
-                    self.step_report(t, t1);
+                    if self.pieces.active() {
+                        self.end_pieces(t1, x);
+                        // The last stage was computed on the step mode's branch.
+                        self.stepper.invalidate();
+                    }
+                    self.step_report(t_lo, t1);
                     self.report_observes(f64::INFINITY);
                     let m = self.cfg.guard_samples;
                     let na = self.active.len();
@@ -654,6 +682,58 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         }
     }
 
+    /// Whether the cutting events at `t` (those `handle_group` would take) are all quadrature
+    /// kinks, so that the step goes on past them (never while sliding).
+    fn quadrature_only(&self, t: f64) -> bool {
+        if self.sliding.is_some() {
+            return false;
+        }
+        let tol = self.cfg.event_tolerance(t);
+        self.crossings
+            .iter()
+            .map(|c| self.active[c.active].kind)
+            .zip(self.crossings.iter().map(|c| c.t))
+            .filter(|&(kind, ct)| kind != GuardKind::Observe && ct <= t + tol)
+            .all(|(kind, _)| kind == GuardKind::QuadratureKink)
+    }
+
+    /// Handles a group of quadrature kinks at `t` inside the step that began at `t_lo`: the
+    /// piece before is reported and closed, the reset map runs on the interpolated state at
+    /// `t` (quadratures corrected), and the guards are refreshed there. `x` still holds the
+    /// step's start; it gets the state at `t` only if the run ends here.
+    fn quadrature_kink(
+        &mut self,
+        t_lo: f64,
+        t: f64,
+        x: &mut [f64],
+    ) -> Result<Option<Outcome>, SimError> {
+        self.stats.rhs_evals += self.pieces.close(&*self.model, &self.dense, &*self.mode, t);
+        let mut xq = std::mem::take(&mut self.xq);
+        self.dense.eval(t, &mut xq);
+        self.pieces.apply(&mut xq);
+        self.step_report(t_lo, t);
+        self.report_observes(t);
+        let result = self.handle_group(t, &mut xq);
+        if !matches!(result, Ok(None)) {
+            self.pieces.finish();
+            x.copy_from_slice(&xq);
+        }
+        self.xq = xq;
+        result
+    }
+
+    /// Ends the step's pieces at `t` (its end or its cut): closes the open piece and adds the
+    /// quadratures' correction to `x` (the uncorrected state there), or does nothing if the
+    /// step had no quadrature kink.
+    fn end_pieces(&mut self, t: f64, x: &mut [f64]) {
+        if !self.pieces.active() {
+            return;
+        }
+        self.stats.rhs_evals += self.pieces.close(&*self.model, &self.dense, &*self.mode, t);
+        self.pieces.apply(x);
+        self.pieces.finish();
+    }
+
     /// Handles the cutting events at `t` (state `x` already set), in a fixed order: model
     /// guards by index, then sliding exits. Returns an outcome if the run ends here.
     fn handle_group(&mut self, t: f64, x: &mut [f64]) -> Result<Option<Outcome>, SimError> {
@@ -692,7 +772,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                                 .finish(t, x, crate::EndReason::Terminal { guard: i, name })
                                 .map(Some);
                         }
-                        GuardKind::Kink | GuardKind::Jump => {
+                        GuardKind::Kink | GuardKind::QuadratureKink | GuardKind::Jump => {
                             let mode_before = self.mode.clone();
                             self.before.copy_from_slice(x);
                             let g_event = self.model.guard(i, t, x, self.mode);

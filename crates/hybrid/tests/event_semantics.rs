@@ -219,8 +219,8 @@ fn two_crossings_within_one_step_are_both_found() {
 #[test]
 fn simultaneous_events_are_handled_in_guard_index_order() {
     // Three jump guards cross zero at t = 1 (x' = 1): guard 2 exactly at 1, guard 1 1e-14 s
-    // earlier (within the event tolerance: the same instant), guard 0 exactly at 1 with
-    // another slope. Guard 1 is located first, yet the resets run in index order 0, 1, 2.
+    // earlier (within an event tolerance of 1e-12 s: the same instant), guard 0 exactly at 1
+    // with another slope. Guard 1 is located first, yet the resets run in index order 0, 1, 2.
     let mut toy = Toy::new(1, unit_drift);
     toy.specs = vec![
         GuardSpec::new("g0", Direction::Rising, GuardKind::Jump),
@@ -233,7 +233,9 @@ fn simultaneous_events_are_handled_in_guard_index_order() {
         _ => x[0] - 1.0,
     };
     let mut rec = Recorder::default();
-    Simulator::new(tight())
+    let mut cfg = tight();
+    cfg.event_rtol = 1e-12;
+    Simulator::new(cfg)
         .run(&mut toy, 0.0, &mut [0.0], &mut 0, 2.0, &mut rec)
         .unwrap();
     let jumps = toy.guard_jumps();

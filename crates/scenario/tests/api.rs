@@ -20,11 +20,24 @@ fn solver_config_takes_the_tolerances_and_keeps_other_defaults() {
     let c = s.to_solver_config();
     let expected = oosim_hybrid::SolverConfig {
         h_max: 0.5,
+        error_norm: oosim_hybrid::ErrorNorm::Max,
         ..oosim_hybrid::SolverConfig::with_tolerances(1e-6, 1e-8)
     };
     assert_eq!(c, expected);
+    // Scenarios differ from the integrator's defaults in the error norm only.
     let d = load(BASE).scenario.to_solver_config();
-    assert_eq!(d, oosim_hybrid::SolverConfig::default());
+    assert_eq!(
+        d,
+        oosim_hybrid::SolverConfig {
+            error_norm: oosim_hybrid::ErrorNorm::Max,
+            ..oosim_hybrid::SolverConfig::default()
+        }
+    );
+    let rms = load(&format!("{BASE}\n[solver]\nerror_norm = \"rms\"\n")).scenario;
+    assert_eq!(
+        rms.to_solver_config(),
+        oosim_hybrid::SolverConfig::default()
+    );
 }
 
 #[test]

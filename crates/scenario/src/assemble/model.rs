@@ -329,6 +329,11 @@ impl HybridModel for ClosedLoop {
         self.plant_dim() + self.quadratures().len()
     }
 
+    /// The quadratures follow the plant state; nothing reads them back.
+    fn quadrature_start(&self) -> usize {
+        self.plant_dim()
+    }
+
     fn flow(&self, t: f64, z: &[f64], mode: &LoopMode, dx: &mut [f64]) {
         let d = self.desired(t, mode);
         let x = &self.absolute(z, &d);
@@ -399,8 +404,9 @@ impl HybridModel for ClosedLoop {
                     spec
                 }
             }
+            // Kinks of the energy and work integrands only: the step goes on through them.
             GuardId::ForceSign(_) | GuardId::RelativeVelocitySign(_) | GuardId::VelocityKink(_) => {
-                GuardSpec::new(name, Direction::Either, GuardKind::Kink)
+                GuardSpec::new(name, Direction::Either, GuardKind::QuadratureKink)
             }
             GuardId::Saturation(k) => {
                 let dir = if mode.saturation[k] == 0 {

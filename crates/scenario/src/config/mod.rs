@@ -75,6 +75,7 @@ impl Scenario {
         config.zeno_max_jumps = s.zeno_max_jumps;
         config.zeno_window = s.zeno_window;
         config.guard_samples = s.guard_samples;
+        config.error_norm = s.error_norm;
         config
     }
 

@@ -30,6 +30,13 @@ pub struct SolverSection {
     /// Interior points of each step at which the guards are sampled, on top of both ends, so
     /// that two crossings within one step are caught (default: `4`; in [0, 64]).
     pub guard_samples: usize,
+    /// How the components' local error estimates combine: `"max"` (every component of the
+    /// state within `atol + rtol |y|` in every step) or `"rms"` (their root mean square, the
+    /// classic `dopri5` norm, which lets one component carry up to `sqrt(dim)` times that).
+    /// Default: `"max"`: the thruster commands depend on a few components, and with the
+    /// root mean square over the plant and the quadratures their errors, hence the
+    /// switching times, are several times larger at the same `rtol` (docs/integrator.md).
+    pub error_norm: oosim_hybrid::ErrorNorm,
 }
 
 /// The largest accepted `solver.guard_samples`: each sample costs one evaluation of every
@@ -47,6 +54,7 @@ impl Default for SolverSection {
             zeno_max_jumps: d.zeno_max_jumps,
             zeno_window: d.zeno_window,
             guard_samples: d.guard_samples,
+            error_norm: oosim_hybrid::ErrorNorm::Max,
         }
     }
 }
