@@ -84,7 +84,8 @@ pub struct SolverConfig {
     /// (default: `100_000_000`).
     pub max_steps: u64,
     /// Relative time tolerance of event location: the located event lies within
-    /// `event_rtol * max(|t|, 1 s)` seconds of the crossing of the interpolant (default: `1e-12`).
+    /// `event_rtol * max(|t|, 1 s)` seconds of the crossing of the interpolant (default: `1e-15`,
+    /// a few ulps; the bracket also stops when no float lies strictly inside it).
     pub event_rtol: f64,
     /// Interior sample points of each step's interpolant at which guards are evaluated, on top
     /// of both ends, so that two crossings within one step are caught (default: `4`).

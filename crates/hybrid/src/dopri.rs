@@ -171,30 +171,39 @@ impl Stepper {
         }
         f(t + h, yn, k7);
         let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
-        let ratio = |i: usize| {
-            let e =
-                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            e / scale(i, y[i].abs().max(yn[i].abs()))
-        };
-        let err = match self.norm {
+        let mut acc = 0.0;
+        match self.norm {
             ErrorNorm::Rms => {
-                let sum: f64 = (0..n)
-                    .map(|i| {
-                        let r = ratio(i);
-                        r * r
-                    })
-                    .sum();
-                (sum / n.max(1) as f64).sqrt()
-            }
-            // NaN propagates through `f64::max` only from the accumulator; checked below.
-            ErrorNorm::Max => (0..n).map(|i| ratio(i).abs()).fold(0.0, |a: f64, r| {
-                if r.is_nan() || a.is_nan() {
-                    f64::NAN
-                } else {
-                    a.max(r)
+                for i in 0..n {
+                    let e = h
+                        * (E1 * k1[i]
+                            + E3 * k3[i]
+                            + E4 * k4[i]
+                            + E5 * k5[i]
+                            + E6 * k6[i]
+                            + E7 * k7[i]);
+                    let sc = scale(i, y[i].abs().max(yn[i].abs()));
+                    acc += (e / sc) * (e / sc);
                 }
-            }),
-        };
+                acc /= n.max(1) as f64;
+            }
+            ErrorNorm::Max => {
+                for i in 0..n {
+                    let e = h
+                        * (E1 * k1[i]
+                            + E3 * k3[i]
+                            + E4 * k4[i]
+                            + E5 * k5[i]
+                            + E6 * k6[i]
+                            + E7 * k7[i]);
+                    let sc = scale(i, y[i].abs().max(yn[i].abs()));
+                    // The square, so both norms end in one square root; a NaN stays NaN.
+                    let r = (e / sc) * (e / sc);
+                    acc = if r > acc || r.is_nan() { r } else { acc };
+                }
+            }
+        }
+        let err = acc.sqrt();
         (if err.is_nan() { f64::INFINITY } else { err }, evals)
     }
 

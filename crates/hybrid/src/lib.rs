@@ -7,7 +7,7 @@
 //! This crate integrates such systems with an adaptive Dormand–Prince 5(4) stepper
 //! ([`dopri`]) and locates every guard crossing on each accepted step's continuous extension
 //! (order-4 dense output) with a bracketing Illinois root finder ([`root`]), so event times are
-//! resolved to a time tolerance of about 1e-12 relative, not to a time grid, and locating an
+//! resolved to a few ulps of the interpolant's zero, not to a time grid, and locating an
 //! event costs no extra right-hand-side evaluation.
 //!
 //! It handles what an ideal relay does: when both sides of a switching surface point into it,
