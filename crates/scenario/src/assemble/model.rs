@@ -24,6 +24,12 @@ pub struct Signals {
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
+/// A kink guard (a velocity in m/s, a force or force margin in N) no farther than this from
+/// zero at a jump is rounding noise, not a sign: its branch is decided by the look-ahead along
+/// the flow ([`ClosedLoop::sign_ahead`]). A body at rest under a reference that starts moving
+/// has `v = w + vd` of the order of 1e-21 m/s.
+const BRANCH_NOISE: f64 = 1e-12;
+
 impl ClosedLoop {
     /// `[xd, xd', xd'', xd''']` for the reference piece the mode is on: at the piece's end
     /// corner, its left limit (so a step ending on a corner integrates one smooth piece).
@@ -212,7 +218,7 @@ impl ClosedLoop {
             let values = &mut values[..which.len()];
             self.guards(which, t, x, mode, values);
             for (&i, &g) in which.iter().zip(values.iter()) {
-                let positive = if g != 0.0 {
+                let positive = if g.abs() > BRANCH_NOISE {
                     g > 0.0
                 } else {
                     self.sign_ahead(i, t, x, mode)
@@ -517,6 +523,11 @@ impl HybridModel for ClosedLoop {
             Jump::Guard(i) => match self.guards[i] {
                 GuardId::Thruster(k) => {
                     mode.thrusters[k].on_crossing(t);
+                    // A thrust that starts from rest (v = 0 up to rounding, so the velocity
+                    // kink guards are noise) decides the |v| branches now, by the look-ahead
+                    // along the new flow; left to the noise, the work would be integrated
+                    // on the wrong branch until the next kink.
+                    self.set_branches(t, x, mode);
                     JumpAction::Continue
                 }
                 id @ (GuardId::ForceSign(_)
@@ -524,7 +535,7 @@ impl HybridModel for ClosedLoop {
                 | GuardId::VelocityKink(_)
                 | GuardId::Saturation(_)) => {
                     let g = self.guard(i, t, x, mode);
-                    let positive = if g != 0.0 {
+                    let positive = if g.abs() > BRANCH_NOISE {
                         g > 0.0
                     } else {
                         self.sign_ahead(i, t, x, mode)
