@@ -4,6 +4,8 @@
 
 use std::f64::consts::PI;
 
+use proptest::prelude::*;
+
 use oosim_hybrid::{
     Direction, EventKind, EventRecord, GuardKind, GuardSpec, HybridModel, Jump, JumpAction,
     Observer, Simulator, SolverConfig, Stats, Tolerance,
@@ -15,6 +17,7 @@ use oosim_hybrid::{
 /// degree 5, so with quadrature kinks the result is exact to rounding even when all four
 /// kinks fall in one step.
 struct Quartic {
+    roots: [f64; 4],
     kind: GuardKind,
     /// Stop the run at the `stop_at`-th kink (1-based), if set.
     stop_at: Option<usize>,
@@ -23,14 +26,14 @@ struct Quartic {
 
 const ROOTS: [f64; 4] = [0.13, 0.29, 0.41, 0.67];
 
-fn p(t: f64) -> f64 {
-    ROOTS.iter().map(|r| t - r).product()
+fn p(roots: &[f64; 4], t: f64) -> f64 {
+    roots.iter().map(|r| t - r).product()
 }
 
 /// The coefficients of `p`, lowest degree first.
-fn coefficients() -> [f64; 5] {
+fn coefficients(roots: &[f64; 4]) -> [f64; 5] {
     let mut c = [1.0, 0.0, 0.0, 0.0, 0.0];
-    for (deg, r) in ROOTS.into_iter().enumerate() {
+    for (deg, &r) in roots.iter().enumerate() {
         // Multiply the polynomial of degree `deg` by (t - r).
         for k in (0..=deg + 1).rev() {
             let lower = if k > 0 { c[k - 1] } else { 0.0 };
@@ -42,8 +45,8 @@ fn coefficients() -> [f64; 5] {
 }
 
 /// `integral_0^T |p(t)| dt` in closed form: the antiderivative between the roots.
-fn integral_abs_p(t_end: f64) -> f64 {
-    let c = coefficients();
+fn integral_abs_p(roots: &[f64; 4], t_end: f64) -> f64 {
+    let c = coefficients(roots);
     let anti = |t: f64| {
         c.iter()
             .enumerate()
@@ -51,7 +54,7 @@ fn integral_abs_p(t_end: f64) -> f64 {
             .sum::<f64>()
     };
     let mut cuts = vec![0.0];
-    cuts.extend(ROOTS.iter().copied().filter(|&r| r < t_end));
+    cuts.extend(roots.iter().copied().filter(|&r| r < t_end));
     cuts.push(t_end);
     cuts.windows(2)
         .map(|w| (anti(w[1]) - anti(w[0])).abs())
@@ -68,7 +71,7 @@ impl HybridModel for Quartic {
     }
     fn flow(&self, t: f64, _x: &[f64], sign: &f64, dx: &mut [f64]) {
         dx[0] = 1.0;
-        dx[1] = sign * p(t);
+        dx[1] = sign * p(&self.roots, t);
     }
     fn guard_count(&self) -> usize {
         1
@@ -77,11 +80,11 @@ impl HybridModel for Quartic {
         Some(GuardSpec::new("p", Direction::Either, self.kind))
     }
     fn guard(&self, _i: usize, t: f64, _x: &[f64], _m: &f64) -> f64 {
-        p(t)
+        p(&self.roots, t)
     }
     fn jump(&mut self, cause: Jump, t: f64, _x: &mut [f64], sign: &mut f64) -> JumpAction {
         match cause {
-            Jump::Initial => *sign = p(t).signum(),
+            Jump::Initial => *sign = p(&self.roots, t).signum(),
             Jump::Guard(_) => {
                 *sign = -*sign;
                 self.kinks += 1;
@@ -129,7 +132,17 @@ fn run_quartic(
     stop_at: Option<usize>,
     cfg: SolverConfig,
 ) -> (Vec<f64>, [f64; 2], Stats, f64) {
+    run_roots(ROOTS, kind, stop_at, cfg)
+}
+
+fn run_roots(
+    roots: [f64; 4],
+    kind: GuardKind,
+    stop_at: Option<usize>,
+    cfg: SolverConfig,
+) -> (Vec<f64>, [f64; 2], Stats, f64) {
     let mut model = Quartic {
+        roots,
         kind,
         stop_at,
         kinks: 0,
@@ -150,7 +163,7 @@ fn four_kinks_in_one_step_integrate_exactly() {
     for (t, r) in times.iter().zip(ROOTS) {
         assert!((t - r).abs() < 1e-14, "kink at {t}, root {r}");
     }
-    let exact = integral_abs_p(1.0);
+    let exact = integral_abs_p(&ROOTS, 1.0);
     assert!(
         (x[1] - exact).abs() < 1e-15,
         "{} vs closed form {exact}",
@@ -166,7 +179,7 @@ fn four_kinks_in_one_step_integrate_exactly() {
 
 #[test]
 fn cutting_at_the_same_kinks_gives_the_same_integral_in_more_steps() {
-    let exact = integral_abs_p(1.0);
+    let exact = integral_abs_p(&ROOTS, 1.0);
     let (soft_times, soft, soft_stats, _) =
         run_quartic(GuardKind::QuadratureKink, None, tight_config());
     let (cut_times, cut, cut_stats, _) = run_quartic(GuardKind::Kink, None, tight_config());
@@ -197,7 +210,7 @@ fn a_stop_at_a_quadrature_kink_returns_the_state_there() {
     assert!((t - ROOTS[1]).abs() < 1e-14, "stopped at {t}");
     assert!((x[0] - t).abs() < 1e-14, "x = t at the stop: {}", x[0]);
     // The state at the stop comes from the interpolant (measured error 4.6e-14).
-    let exact = integral_abs_p(t);
+    let exact = integral_abs_p(&ROOTS, t);
     assert!((x[1] - exact).abs() < 2e-13, "{} vs {exact}", x[1]);
 }
 
@@ -295,4 +308,41 @@ fn oscillator_quadratures_match_the_closed_form_without_cutting_steps() {
         soft_stats.steps,
         cut_stats.steps
     );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Random roots, random largest step: with interior guard samples closer than the roots,
+    /// every root is found at its place and `integral |p|` matches the closed form whatever
+    /// the number of kinks per step (a step of 1 s holds all four).
+    #[test]
+    fn random_quartics_integrate_exactly(
+        gaps in proptest::array::uniform5(0.11f64..0.5),
+        h_max in prop_oneof![Just(1.0), Just(0.5), Just(0.25), Just(0.125)],
+    ) {
+        // The roots are the partial sums of the first four gaps, all five scaled to fit in
+        // (0, 1).
+        let total: f64 = gaps.iter().sum();
+        let scale = if total > 1.0 { 1.0 / total } else { 1.0 };
+        let mut roots = [0.0; 4];
+        let mut at = 0.0;
+        for k in 0..4 {
+            at += gaps[k] * scale;
+            roots[k] = at;
+        }
+        let spacing = roots.windows(2).map(|w| w[1] - w[0]).fold(roots[0], f64::min);
+        let mut cfg = one_step_config();
+        cfg.h_max = h_max;
+        cfg.h_init = Some(h_max);
+        // Interior samples less than 0.9 times the roots' spacing apart.
+        cfg.guard_samples = ((h_max / (0.9 * spacing)).ceil() as usize).max(9);
+        let (times, x, _, _) = run_roots(roots, GuardKind::QuadratureKink, None, cfg);
+        prop_assert_eq!(times.len(), 4, "{:?} for roots {:?}", times, roots);
+        for (t, r) in times.iter().zip(roots) {
+            prop_assert!((t - r).abs() < 1e-13, "kink at {}, root {}", t, r);
+        }
+        let exact = integral_abs_p(&roots, 1.0);
+        prop_assert!((x[1] - exact).abs() < 1e-15, "{} vs {} for roots {:?}", x[1], exact, roots);
+    }
 }
