@@ -206,7 +206,7 @@ fn draw(d: &Domain, rng: &mut ChaCha8Rng) -> Result<Value, String> {
 /// the same value, strings bare, anything else as inline TOML.
 pub fn format_value(v: &Value) -> String {
     match v {
-        Value::Float(x) => format!("{x}"),
+        Value::Float(x) => oosim_scenario::run::csv_number(*x),
         Value::Integer(i) => format!("{i}"),
         Value::String(s) => s.clone(),
         Value::Boolean(b) => format!("{b}"),

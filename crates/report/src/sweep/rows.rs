@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use oosim_scenario::run::Summary;
+use oosim_scenario::run::{csv_number, Summary};
 
 use super::plan::{format_value, RunSpec};
 use super::spec::Sweep;
@@ -18,9 +18,10 @@ pub struct Metric {
     pub get: fn(&Summary) -> String,
 }
 
+/// A summary figure as a runs.csv field (see [`csv_number`]); empty where not finite.
 fn num(v: f64) -> String {
     if v.is_finite() {
-        format!("{v}")
+        csv_number(v)
     } else {
         String::new()
     }

@@ -7,6 +7,7 @@ use std::fs::{self, File};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use super::csv_number as num;
 use super::rows::{EventRow, TrajectoryRow};
 use super::{simulate, RunOptions, RunResult, Sink};
 use crate::assemble::{AssembleError, ClosedLoop};
@@ -48,16 +49,6 @@ pub struct OutputFiles {
     pub trajectory: PathBuf,
     /// `summary.json`.
     pub summary: PathBuf,
-}
-
-/// Formats an `f64` in the shortest form that reads back to the same value (full precision,
-/// deterministic); NaN as an empty field.
-fn num(v: f64) -> String {
-    if v.is_nan() {
-        String::new()
-    } else {
-        format!("{v}")
-    }
 }
 
 /// Streams rows into two CSV files.

@@ -3,6 +3,7 @@
 
 mod fault;
 mod files;
+mod number;
 mod recorder;
 mod rows;
 mod summary;
@@ -13,6 +14,7 @@ use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
 pub use fault::component_name;
 pub use files::{run_to_dir, CsvSink, OutputFiles, RunError};
+pub use number::csv_number;
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use summary::Summary;
