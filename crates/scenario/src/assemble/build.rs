@@ -153,6 +153,7 @@ pub(super) fn build(
         guards,
         noise,
         proportional_thrusters: false,
+        cut_kinks: false,
         kinks,
     };
     let mode = LoopMode {

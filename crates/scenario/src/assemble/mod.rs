@@ -108,6 +108,8 @@ pub struct ClosedLoop {
     /// Verification only: thrusters deliver the commands themselves
     /// ([`ClosedLoop::with_proportional_thrusters`]).
     proportional_thrusters: bool,
+    /// Verification only: the integrand kinks cut the step ([`ClosedLoop::with_cut_kinks`]).
+    cut_kinks: bool,
     /// Indices of the kink guards, saturation first (the power depends on the delivered force).
     kinks: Kinks,
 }
@@ -140,6 +142,15 @@ impl ClosedLoop {
     /// kink-resolved and the on-time integrals stay at zero: use this for trajectories only.
     pub fn with_proportional_thrusters(mut self) -> Self {
         self.proportional_thrusters = true;
+        self
+    }
+
+    /// Verification only: the kinks of the energy and work integrands cut the step
+    /// (`GuardKind::Kink`) instead of being handled inside it (`GuardKind::QuadratureKink`),
+    /// which is how the closed loop first integrated them; the two must give the same
+    /// integrals.
+    pub fn with_cut_kinks(mut self) -> Self {
+        self.cut_kinks = true;
         self
     }
 

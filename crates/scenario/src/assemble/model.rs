@@ -412,7 +412,12 @@ impl HybridModel for ClosedLoop {
             }
             // Kinks of the energy and work integrands only: the step goes on through them.
             GuardId::ForceSign(_) | GuardId::RelativeVelocitySign(_) | GuardId::VelocityKink(_) => {
-                GuardSpec::new(name, Direction::Either, GuardKind::QuadratureKink)
+                let kind = if self.cut_kinks {
+                    GuardKind::Kink
+                } else {
+                    GuardKind::QuadratureKink
+                };
+                GuardSpec::new(name, Direction::Either, kind)
             }
             GuardId::Saturation(k) => {
                 let dir = if mode.saturation[k] == 0 {
