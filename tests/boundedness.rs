@@ -120,6 +120,10 @@ fn within_reach(s: &Scenario) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+/// The largest set-point step of the hold property, as a fraction of the margin `xm / 2`
+/// after the recoil factor.
+const FRACTION: f64 = 0.5;
+
 fn config() -> Config {
     Config {
         cases: std::env::var("BOUNDEDNESS_CASES")
@@ -173,11 +177,15 @@ proptest! {
     #[test]
     fn hold_brings_the_body_error_to_zero_within_reach(
         c in case(),
-        fraction in -0.25..0.25f64,
+        fraction in -FRACTION..FRACTION,
     ) {
-        // A step of the set point: the body jumps ahead of the robots by about the step, so
-        // it must stay well inside the margin xm / 2 (docs/model.md).
-        let position = fraction * 0.5 * c.reach;
+        // A step of the set point. The manipulators move the body at once while the robots
+        // wait for their thrusters, and momentum makes the robots recoil: before a thruster
+        // fires the group's centre of mass stays put, so a step p changes each robot-body
+        // distance by about p (1 + m0 / (m1 + m2)). That must stay well inside the margin
+        // xm / 2 (docs/model.md, condition 5).
+        let recoil = 1.0 + c.masses[0] / (c.masses[1] + c.masses[2]);
+        let position = fraction * 0.5 * c.reach / recoil;
         let duration = 60.0;
         let s = scenario(&c, &format!("kind = \"hold\"\nposition = {position}"), duration, "");
         prop_assume!(feasible(&s));
@@ -241,6 +249,42 @@ fn counter_example_robust_case_noise_variance() {
             m.distance_min, m.distance_max
         );
     }
+}
+
+/// docs/model.md, condition 5: a set-point step without the recoil factor. A heavy body
+/// (807 kg) on light robots (160 / 193 kg) stepped by a quarter of the margin (0.605 m of
+/// 2.44 m): the manipulators move the body at once, the robots recoil by m0 / (m1 + m2) = 2.3
+/// times the step before the thrusters catch up, and d1 reaches -0.31 m. (Found by the hold
+/// property in CI when it drew steps up to a quarter of the margin.)
+#[test]
+fn counter_example_hold_step_on_light_robots_leaves_the_reach() {
+    let c = Case {
+        masses: [806.6026345883839, 159.77449835817774, 193.28000050853632],
+        gains: [2.6563812406364167, 0.793830446981273, 0.9016925307428635],
+        reach: 4.871388995247961,
+        force: 96.92785002377269,
+        trigger_fraction: 0.5,
+    };
+    let step = -0.25 * 0.5 * c.reach;
+    let s = scenario(&c, &format!("kind = \"hold\"\nposition = {step}"), 60.0, "");
+    assert!(feasible(&s), "inside conditions 1-4");
+    let recoil = 1.0 + c.masses[0] / (c.masses[1] + c.masses[2]);
+    assert!(
+        step.abs() > FRACTION * 0.5 * c.reach / recoil,
+        "outside condition 5"
+    );
+    let m = summary(&s);
+    assert!(!m.within_reach, "{:?} {:?}", m.distance_min, m.distance_max);
+    assert!(m.distance_min.unwrap()[0] < -0.3, "{:?}", m.distance_min);
+    // The same group stepped within condition 5 stays inside.
+    let small = -FRACTION * 0.5 * c.reach / recoil;
+    let s = scenario(
+        &c,
+        &format!("kind = \"hold\"\nposition = {small}"),
+        60.0,
+        "",
+    );
+    assert!(summary(&s).within_reach);
 }
 
 /// docs/model.md: outside `feasible` the claim fails: the heaviest group with the weakest
