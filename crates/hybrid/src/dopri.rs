@@ -171,37 +171,23 @@ impl Stepper {
         }
         f(t + h, yn, k7);
         let (k1, k3, k4, k5, k6, k7) = (&k1[..n], &k3[..n], &k4[..n], &k5[..n], &k6[..n], &k7[..n]);
+        // Squares of err_i / sc_i, summed (root mean square) or their largest kept (max; the
+        // square, so both end in one square root; a NaN stays NaN).
+        let max_norm = self.norm == ErrorNorm::Max;
         let mut acc = 0.0;
-        match self.norm {
-            ErrorNorm::Rms => {
-                for i in 0..n {
-                    let e = h
-                        * (E1 * k1[i]
-                            + E3 * k3[i]
-                            + E4 * k4[i]
-                            + E5 * k5[i]
-                            + E6 * k6[i]
-                            + E7 * k7[i]);
-                    let sc = scale(i, y[i].abs().max(yn[i].abs()));
-                    acc += (e / sc) * (e / sc);
-                }
-                acc /= n.max(1) as f64;
+        for i in 0..n {
+            let e =
+                h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+            let sc = scale(i, y[i].abs().max(yn[i].abs()));
+            let r = (e / sc) * (e / sc);
+            if !max_norm {
+                acc += r;
+            } else if r > acc || r.is_nan() {
+                acc = r;
             }
-            ErrorNorm::Max => {
-                for i in 0..n {
-                    let e = h
-                        * (E1 * k1[i]
-                            + E3 * k3[i]
-                            + E4 * k4[i]
-                            + E5 * k5[i]
-                            + E6 * k6[i]
-                            + E7 * k7[i]);
-                    let sc = scale(i, y[i].abs().max(yn[i].abs()));
-                    // The square, so both norms end in one square root; a NaN stays NaN.
-                    let r = (e / sc) * (e / sc);
-                    acc = if r > acc || r.is_nan() { r } else { acc };
-                }
-            }
+        }
+        if !max_norm {
+            acc /= n.max(1) as f64;
         }
         let err = acc.sqrt();
         (if err.is_nan() { f64::INFINITY } else { err }, evals)
