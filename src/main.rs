@@ -25,7 +25,7 @@ enum Command {
     Run {
         /// The scenario file (TOML).
         scenario: PathBuf,
-        /// Output directory (default: out/<scenario name>).
+        /// Output directory (default: out/NAME for the scenario named NAME).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Write solver_seconds = 0, so identical inputs give identical bytes.

@@ -22,7 +22,8 @@ pub const INTERRUPTED: u8 = 130;
 pub struct SweepArgs {
     /// The sweep file (TOML, see docs/sweeps.md).
     pub sweep: PathBuf,
-    /// Output directory (default: out/sweeps/<sweep name>, or its shard_K_of_N).
+    /// Output directory (default: out/sweeps/NAME for the sweep named NAME, or its
+    /// shard_K_of_N).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Run only the K-th of N disjoint slices (run indices k with k % N == K - 1).
