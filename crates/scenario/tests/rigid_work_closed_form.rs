@@ -80,3 +80,57 @@ fn pd_trapezoid_work_matches_the_piecewise_linear_velocity() {
         check("scenarios/paper/fig11ac_pd_trapezoid.toml", rtol, norm);
     }
 }
+
+/// The body at rest while the reference starts (`v = w + vd`, rounding noise of 1e-21 m/s):
+/// no velocity kink event before the first thrust (there were about 20 spurious ones in the
+/// first 0.6 s before the kink guards showed noise as zero).
+#[test]
+fn a_body_at_rest_does_not_cross_its_velocity_kink_on_noise() {
+    use oosim_hybrid::{EventKind, EventRecord, Observer, Simulator};
+    use oosim_scenario::assemble::ClosedLoop;
+
+    #[derive(Default)]
+    struct Kinks {
+        first_thrust: Option<f64>,
+        before: usize,
+        after: usize,
+    }
+    impl Observer<ClosedLoop> for Kinks {
+        fn wants_steps(&self) -> bool {
+            false
+        }
+        fn on_event(&mut self, e: &EventRecord<'_, ClosedLoop>) {
+            if let EventKind::Guard { name, .. } = e.kind {
+                if name.starts_with("thruster") && self.first_thrust.is_none() {
+                    self.first_thrust = Some(e.t);
+                } else if name.starts_with("velocity") {
+                    if self.first_thrust.is_none() {
+                        self.before += 1;
+                    } else {
+                        self.after += 1;
+                    }
+                }
+            }
+        }
+    }
+
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let s = Scenario::from_path(&root.join("scenarios/paper/fig11ac_pd_trapezoid.toml"))
+        .expect("loads")
+        .scenario;
+    let (mut model, mut x, mut mode) = ClosedLoop::from_scenario(&s, 0).expect("assembles");
+    let mut kinks = Kinks::default();
+    Simulator::new(s.to_solver_config())
+        .run(&mut model, 0.0, &mut x, &mut mode, s.duration, &mut kinks)
+        .expect("runs");
+    let first = kinks.first_thrust.expect("the PD fires");
+    assert!(first > 0.5, "first thrust at {first} s");
+    assert_eq!(kinks.before, 0, "kink events at rest before {first} s");
+    // Later the body does stop and turn back, for real, once (the hold's limit cycle keeps
+    // a drift velocity of one sign).
+    assert!(
+        kinks.after >= 1,
+        "{} kink events after the first thrust",
+        kinks.after
+    );
+}

@@ -30,6 +30,21 @@ const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 /// has `v = w + vd` of the order of 1e-21 m/s.
 const BRANCH_NOISE: f64 = 1e-12;
 
+/// A velocity kink guard's value (m/s) with rounding noise shown as exactly zero: a body at
+/// rest under a moving reference (`v = w + vd`, both integrated) would otherwise cross its
+/// velocity kinks on noise at every few steps (about 20 spurious events in the first 0.6 s of
+/// the PD trapezoid). A guard at exactly zero is not armed until it leaves zero, and a genuine
+/// crossing is located where it enters the band, `BRANCH_NOISE / |g'|` early (1e-11 s at
+/// 0.1 m/s^2); the branch is then decided by the look-ahead.
+#[inline]
+fn denoise(g: f64) -> f64 {
+    if g.abs() <= BRANCH_NOISE {
+        0.0
+    } else {
+        g
+    }
+}
+
 impl ClosedLoop {
     /// `[xd, xd', xd'', xd''']` for the reference piece the mode is on: at the piece's end
     /// corner, its left limit (so a step ending on a corner integrates one smooth piece).
@@ -450,12 +465,12 @@ impl HybridModel for ClosedLoop {
             *o = match self.guards[i] {
                 GuardId::Thruster(k) => mode.thrusters[k].guard(thrust_cmd[k]),
                 GuardId::ForceSign(k) => u[k],
-                GuardId::RelativeVelocitySign(0) => x[V1] - x[V0],
-                GuardId::RelativeVelocitySign(_) => x[V2] - x[V0],
-                GuardId::VelocityKink(k) => match self.plant {
+                GuardId::RelativeVelocitySign(0) => denoise(x[V1] - x[V0]),
+                GuardId::RelativeVelocitySign(_) => denoise(x[V2] - x[V0]),
+                GuardId::VelocityKink(k) => denoise(match self.plant {
                     Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
                     Plant::Rigid(_) => x[1],
-                },
+                }),
                 GuardId::Saturation(k) => match &self.law {
                     Law::Backstepping { manipulators, .. } => manipulators[k]
                         .saturation_margin(manipulator_cmd[k])
