@@ -88,7 +88,9 @@ pub struct SolverConfig {
     /// a few ulps; the bracket also stops when no float lies strictly inside it).
     pub event_rtol: f64,
     /// Interior sample points of each step's interpolant at which guards are evaluated, on top
-    /// of both ends, so that two crossings within one step are caught (default: `4`).
+    /// of both ends, so that two crossings within one step are caught (default: `4`). A step
+    /// cut short to land on a time event keeps the spacing of the step the controller chose
+    /// (`ceil(guard_samples * h / h_chosen)` points).
     pub guard_samples: usize,
     /// Largest number of root-finder iterations per event (default: `200`).
     pub max_root_iterations: u32,

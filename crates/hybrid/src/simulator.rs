@@ -149,10 +149,22 @@ struct Run<'a, M: HybridModel, O> {
     in_time_event: bool,
     next_time_event: f64,
     wants_steps: bool,
+    /// Interior guard samples of the current step ([`interior_samples`]).
+    samples_now: usize,
     /// The current step's pieces after quadrature kinks.
     pieces: Pieces<M::Mode>,
     /// The state at a quadrature kink inside a step.
     xq: Vec<f64>,
+}
+
+/// Interior guard samples of a step of size `h` when the controller chose `h_chosen`: the
+/// configured `m` scaled by `h / h_chosen` and rounded up, at most `m`. The samples are then
+/// never farther apart than `h_chosen / (m + 1)`, as in an unshortened step.
+fn interior_samples(m: usize, h: f64, h_chosen: f64) -> usize {
+    if h >= h_chosen || h_chosen <= 0.0 {
+        return m;
+    }
+    ((m as f64 * h / h_chosen).ceil() as usize).min(m)
 }
 
 /// The right-hand side of the current phase: the mode's flow, or the Filippov combination.
@@ -217,6 +229,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             in_time_event: false,
             next_time_event: f64::INFINITY,
             wants_steps,
+            samples_now: cfg.guard_samples,
             pieces: Pieces::new(n),
             xq: vec![0.0; n],
         }
@@ -275,9 +288,14 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
             }
             h = h.min(self.cfg.h_max);
             let landing = t + h >= t_stop - 0.01 * h;
+            // Guard samples keep the spacing of the step the controller chose: a step cut
+            // short to land on a time event (every step of a sampled controller) gets
+            // proportionally fewer interior points, not the same number crammed closer.
+            let h_chosen = h;
             if landing {
                 h = t_stop - t;
             }
+            self.samples_now = interior_samples(self.cfg.guard_samples, h, h_chosen);
             let h_min = 16.0 * f64::EPSILON * t.abs().max(1.0);
             if h < h_min && !landing {
                 return Err(SimError::StepSizeUnderflow { time: t, h });
@@ -369,7 +387,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
                     }
                     self.step_report(t_lo, t1);
                     self.report_observes(f64::INFINITY);
-                    let m = self.cfg.guard_samples;
+                    let m = self.samples_now;
                     let na = self.active.len();
                     if na > 0 {
                         self.g_now
@@ -554,7 +572,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
     /// returns the time at which the step must be cut (the latest located time among the
     /// cutting events within tolerance of the earliest one), or `None`.
     fn locate(&mut self, t0: f64, t1: f64) -> Result<Option<f64>, SimError> {
-        let m = self.cfg.guard_samples;
+        let m = self.samples_now;
         let na = self.active.len();
         self.samples[..na].copy_from_slice(&self.g_now);
         let mut xk = std::mem::take(&mut self.xs);
@@ -1101,5 +1119,29 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         };
         self.obs.on_end(&outcome, x, self.mode);
         Ok(outcome)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::interior_samples;
+
+    #[test]
+    fn shortened_steps_keep_the_chosen_sample_spacing() {
+        // Unshortened (or stretched by the 1 % landing slack): all of them.
+        assert_eq!(interior_samples(4, 0.1, 0.1), 4);
+        assert_eq!(interior_samples(4, 0.101, 0.1), 4);
+        // A tenth of the chosen step: one interior point, 0.005 apart against 0.02.
+        assert_eq!(interior_samples(4, 0.01, 0.1), 1);
+        // Half: two, 0.0167 apart against 0.02.
+        assert_eq!(interior_samples(4, 0.05, 0.1), 2);
+        assert_eq!(interior_samples(0, 0.01, 0.1), 0);
+        for (m, h, chosen) in [(4, 0.013, 0.1), (7, 0.3, 1.0), (64, 1e-3, 2.0)] {
+            let k = interior_samples(m, h, chosen);
+            assert!(
+                h / (k + 1) as f64 <= chosen / (m + 1) as f64 + 1e-15,
+                "{m} {h} {chosen}"
+            );
+        }
     }
 }

@@ -28,7 +28,8 @@ pub struct SolverSection {
     /// Zeno guard window, in s (default: `1e-6`; >= 0, finite).
     pub zeno_window: f64,
     /// Interior points of each step at which the guards are sampled, on top of both ends, so
-    /// that two crossings within one step are caught (default: `4`; in [0, 64]).
+    /// that two crossings within one step are caught (default: `4`; in [0, 64]); a step cut
+    /// short by a time event keeps the spacing of the step the integrator chose.
     pub guard_samples: usize,
     /// How the components' local error estimates combine: `"max"` (every component of the
     /// state within `atol + rtol |y|` in every step) or `"rms"` (their root mean square, the
