@@ -18,7 +18,8 @@ pub struct Bracket {
 }
 
 /// Narrows the bracket `[a, b]` (with `g(a) = ga` of strict sign, `g(b) = gb` zero or of the
-/// other sign) until its width is at most `tol` or no float lies strictly inside.
+/// other sign) until its width is at most `tol`, no float lies strictly inside, or an
+/// evaluation is exactly zero (which becomes the right end).
 ///
 /// Returns `Err` with the last bracket if `max_iter` evaluations were not enough.
 pub fn illinois(
@@ -71,6 +72,14 @@ pub fn illinois(
         }
         let gc = g(c);
         iterations += 1;
+        if gc == 0.0 {
+            // On the surface: the crossing is at or before c, as for any right end, and a
+            // guard that reads exactly zero over a band (noise shown as zero) would otherwise
+            // be bisected down to the tolerance inside it.
+            hi = c;
+            true_hi = gc;
+            break;
+        }
         if before(gc) {
             lo = c;
             flo = gc;
@@ -101,6 +110,17 @@ pub fn illinois(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_exact_zero_ends_the_search() {
+        // A guard that reads zero over a band (noise shown as zero): the first evaluation in
+        // the band is a valid right end; bisecting inside it would take ~35 more evaluations.
+        let g = |t: f64| if (t - 0.5).abs() < 0.01 { 0.0 } else { t - 0.5 };
+        let r = illinois(g, 0.0, g(0.0), 1.0, g(1.0), 1e-12, 200).unwrap();
+        assert_eq!(r.g_hi, 0.0);
+        assert!(r.hi >= 0.49 && r.hi <= 0.51 && r.lo < 0.49, "{r:?}");
+        assert!(r.iterations <= 3, "{r:?}");
+    }
 
     #[test]
     fn finds_cosine_root_to_tolerance() {

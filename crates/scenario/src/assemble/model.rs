@@ -24,21 +24,20 @@ pub struct Signals {
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
-/// A kink guard (a velocity in m/s, a force or force margin in N) no farther than this from
-/// zero at a jump is rounding noise, not a sign: its branch is decided by the look-ahead along
-/// the flow ([`ClosedLoop::sign_ahead`]). A body at rest under a reference that starts moving
-/// has `v = w + vd` of the order of 1e-21 m/s.
-const BRANCH_NOISE: f64 = 1e-12;
+/// Rounding noise of a velocity (m/s): a body at rest under a reference that starts moving
+/// has `v = w + vd` of the order of 1e-21 m/s, both terms integrated.
+const VELOCITY_NOISE: f64 = 1e-14;
 
 /// A velocity kink guard's value (m/s) with rounding noise shown as exactly zero: a body at
-/// rest under a moving reference (`v = w + vd`, both integrated) would otherwise cross its
-/// velocity kinks on noise at every few steps (about 20 spurious events in the first 0.6 s of
-/// the PD trapezoid). A guard at exactly zero is not armed until it leaves zero, and a genuine
-/// crossing is located where it enters the band, `BRANCH_NOISE / |g'|` early (1e-11 s at
-/// 0.1 m/s^2); the branch is then decided by the look-ahead.
+/// rest under a moving reference would otherwise cross its velocity kinks on noise at every
+/// few steps (about 20 spurious events in the first 0.6 s of the PD trapezoid), and a jump
+/// there would take the `|v|` branch from the noise. A guard at exactly zero is not armed
+/// until it leaves zero, and its branch is decided by the look-ahead along the flow
+/// ([`ClosedLoop::sign_ahead`]); a genuine crossing is located where it enters the band,
+/// `VELOCITY_NOISE / |g'|` early (1e-13 s at 0.1 m/s^2, the event tolerance at 100 s).
 #[inline]
 fn denoise(g: f64) -> f64 {
-    if g.abs() <= BRANCH_NOISE {
+    if g.abs() <= VELOCITY_NOISE {
         0.0
     } else {
         g
@@ -233,7 +232,7 @@ impl ClosedLoop {
             let values = &mut values[..which.len()];
             self.guards(which, t, x, mode, values);
             for (&i, &g) in which.iter().zip(values.iter()) {
-                let positive = if g.abs() > BRANCH_NOISE {
+                let positive = if g != 0.0 {
                     g > 0.0
                 } else {
                     self.sign_ahead(i, t, x, mode)
@@ -465,8 +464,8 @@ impl HybridModel for ClosedLoop {
             *o = match self.guards[i] {
                 GuardId::Thruster(k) => mode.thrusters[k].guard(thrust_cmd[k]),
                 GuardId::ForceSign(k) => u[k],
-                GuardId::RelativeVelocitySign(0) => denoise(x[V1] - x[V0]),
-                GuardId::RelativeVelocitySign(_) => denoise(x[V2] - x[V0]),
+                GuardId::RelativeVelocitySign(0) => x[V1] - x[V0],
+                GuardId::RelativeVelocitySign(_) => x[V2] - x[V0],
                 GuardId::VelocityKink(k) => denoise(match self.plant {
                     Plant::FreeFlyers(_) => x[if k == 0 { V1 } else { V2 }],
                     Plant::Rigid(_) => x[1],
@@ -543,10 +542,10 @@ impl HybridModel for ClosedLoop {
             Jump::Guard(i) => match self.guards[i] {
                 GuardId::Thruster(k) => {
                     mode.thrusters[k].on_crossing(t);
-                    // A thrust that starts from rest (v = 0 up to rounding, so the velocity
-                    // kink guards are noise) decides the |v| branches now, by the look-ahead
-                    // along the new flow; left to the noise, the work would be integrated
-                    // on the wrong branch until the next kink.
+                    // A thrust that starts from rest (v = 0 up to rounding: the velocity
+                    // kink guards read exactly zero) decides the |v| branches now, by the
+                    // look-ahead along the new flow; a branch left from before would
+                    // integrate the work with the wrong sign until the next kink.
                     self.set_branches(t, x, mode);
                     JumpAction::Continue
                 }
@@ -555,7 +554,7 @@ impl HybridModel for ClosedLoop {
                 | GuardId::VelocityKink(_)
                 | GuardId::Saturation(_)) => {
                     let g = self.guard(i, t, x, mode);
-                    let positive = if g.abs() > BRANCH_NOISE {
+                    let positive = if g != 0.0 {
                         g > 0.0
                     } else {
                         self.sign_ahead(i, t, x, mode)
