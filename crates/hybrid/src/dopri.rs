@@ -108,7 +108,8 @@ impl Stepper {
 
     /// Attempts one step of size `h` from `(t, y)` and returns the error norm of
     /// `err_i / sc_i` with `sc_i = scale(i, max(|y_i|, |y_new_i|))` (root mean square or
-    /// largest, see [`ErrorNorm`]), so a value `<= 1` means the step meets the tolerances. `f(t, y, dy)` is the right-hand side;
+    /// largest, see [`ErrorNorm`]), so a value `<= 1` means the step meets the tolerances.
+    /// `f(t, y, dy)` is the right-hand side;
     /// the number of evaluations made is returned too (6, or 7 without a first stage).
     pub fn attempt(
         &mut self,

@@ -59,7 +59,7 @@ impl<Mode: Clone> Pieces<Mode> {
 
     /// Closes the open piece at `t` (s): integrates the difference between the flow in `now`
     /// (the mode in effect since the piece began) and the step mode's over it, for the
-    /// components from `q0` on, and opens the next piece at `t`. At the step's first kink
+    /// model's quadrature components, and opens the next piece at `t`. At the step's first kink
     /// `now` is the step mode and nothing is integrated. Returns the number of flow
     /// evaluations made.
     pub fn close<M: HybridModel<Mode = Mode>>(

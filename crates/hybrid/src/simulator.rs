@@ -706,13 +706,16 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
         if self.sliding.is_some() {
             return false;
         }
-        let tol = self.cfg.event_tolerance(t);
         self.crossings
             .iter()
-            .map(|c| self.active[c.active].kind)
-            .zip(self.crossings.iter().map(|c| c.t))
-            .filter(|&(kind, ct)| kind != GuardKind::Observe && ct <= t + tol)
-            .all(|(kind, _)| kind == GuardKind::QuadratureKink)
+            .filter(|c| self.in_group(c, t))
+            .all(|c| self.active[c.active].kind == GuardKind::QuadratureKink)
+    }
+
+    /// Whether crossing `c` belongs to the group of cutting events at `t`: not an observe
+    /// guard, and located within the event tolerance of `t`.
+    fn in_group(&self, c: &Crossing, t: f64) -> bool {
+        self.active[c.active].kind != GuardKind::Observe && c.t <= t + self.cfg.event_tolerance(t)
     }
 
     /// Handles a group of quadrature kinks at `t` inside the step that began at `t_lo`: the
@@ -755,11 +758,10 @@ impl<'a, M: HybridModel, O: Observer<M>> Run<'a, M, O> {
     /// Handles the cutting events at `t` (state `x` already set), in a fixed order: model
     /// guards by index, then sliding exits. Returns an outcome if the run ends here.
     fn handle_group(&mut self, t: f64, x: &mut [f64]) -> Result<Option<Outcome>, SimError> {
-        let tol = self.cfg.event_tolerance(t);
         let mut group: Vec<(Slot, GuardKind, &'static str, f64)> = self
             .crossings
             .iter()
-            .filter(|c| self.active[c.active].kind != GuardKind::Observe && c.t <= t + tol)
+            .filter(|c| self.in_group(c, t))
             .map(|c| {
                 let a = self.active[c.active];
                 (a.slot, a.kind, a.name, c.g_before)

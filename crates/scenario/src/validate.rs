@@ -35,7 +35,7 @@ pub(crate) struct Report {
 pub const RTOL_RANGE: (f64, f64) = (1e-14, 1e-2);
 
 /// The most trajectory rows a run may ask for (`duration / output.step`): 1e9 rows of about
-/// 200 bytes (15 numbers) are some 200 GB, beyond any intended run.
+/// `TRAJECTORY_ROW_BYTES` (200 bytes, 15 numbers) are some 200 GB, beyond any intended run.
 pub const MAX_TRAJECTORY_ROWS: f64 = 1e9;
 
 /// Rough size of one trajectory row of the free-flyers plant, in bytes (15 numbers).
