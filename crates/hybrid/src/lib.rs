@@ -41,6 +41,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod affine;
 pub mod config;
 pub mod dense;
 pub mod dopri;
@@ -56,6 +57,7 @@ pub mod sliding;
 pub mod stats;
 mod step_control;
 
+pub use affine::{AffineModel, GuardRows};
 pub use config::{ErrorNorm, SolverConfig, Tolerance};
 pub use dense::DenseOutput;
 pub use error::SimError;

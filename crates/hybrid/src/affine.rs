@@ -1,0 +1,76 @@
+//! Models whose flow is affine within a mode: the contract the exact engine propagates.
+//!
+//! Within one mode, and between two time events, the continuous state `x` of an
+//! [`AffineModel`] evolves, together with exogenous states `w` (a reference's generator, for
+//! instance) and a constant 1, as the linear system
+//!
+//! ```text
+//! z = [x[..q]; w; 1],   z' = M z,   so   z(t0 + s) = expm(M s) z(t0)
+//! ```
+//!
+//! where `q` is [`HybridModel::quadrature_start`]: the quadrature components `x[q..]` are not
+//! part of `z` (their integrands, such as `|u v|` or `e^2`, need not be affine; an engine
+//! integrates them along the exact `z(t)` by calling [`HybridModel::flow`]). Every guard is a
+//! product of one or two affine forms of `z`, `g = (c1 . z)` or `g = (c1 . z) (c2 . z)`.
+//!
+//! The model keeps its [`HybridModel`] description too; the two must agree: for every `t`,
+//! `x` and mode, `flow(t, x, mode)[..q]` equals `(M z)[..q]` and `guard(i, t, x, mode)` equals
+//! the product of its rows applied to `z = lift(t, x, mode)`, up to rounding (and up to the
+//! model's noise band, [`AffineModel::guard_band`]).
+
+use crate::model::HybridModel;
+
+/// Storage for the affine factors of one guard (filled by [`AffineModel::guard_rows`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GuardRows {
+    /// The factors' rows, each [`AffineModel::augmented_dim`] long; only the first
+    /// `factors` are meaningful.
+    pub rows: [Vec<f64>; 2],
+    /// Number of factors: 1 (`g = c1 . z`) or 2 (`g = (c1 . z)(c2 . z)`).
+    pub factors: usize,
+}
+
+impl GuardRows {
+    /// Zeroed storage for an augmented state of `dim` components.
+    pub fn new(dim: usize) -> Self {
+        Self {
+            rows: [vec![0.0; dim], vec![0.0; dim]],
+            factors: 1,
+        }
+    }
+
+    /// The guard's value at the augmented state `z`.
+    pub fn value(&self, z: &[f64]) -> f64 {
+        let dot = |r: &[f64]| r.iter().zip(z).map(|(a, b)| a * b).sum::<f64>();
+        match self.factors {
+            1 => dot(&self.rows[0]),
+            _ => dot(&self.rows[0]) * dot(&self.rows[1]),
+        }
+    }
+}
+
+/// A hybrid model that is affine within each mode on an augmented state (see the module
+/// documentation for the contract).
+pub trait AffineModel: HybridModel {
+    /// Number of components `N` of the augmented state `z = [x[..q]; w; 1]`.
+    fn augmented_dim(&self) -> usize;
+
+    /// The augmented state at `(t, x)` in `mode` into `z` (`N` long): `z[..q]` is `x[..q]`
+    /// exactly, followed by the exogenous states at `t` and, last, the constant 1.
+    fn lift(&self, t: f64, x: &[f64], mode: &Self::Mode, z: &mut [f64]);
+
+    /// The matrix `M` (`N` x `N`, row-major into `m`, `N * N` long) of `z' = M z` in `mode`,
+    /// valid from `t` until the next time event or jump. Its last row is zero (the constant
+    /// stays 1).
+    fn flow_matrix(&self, t: f64, mode: &Self::Mode, m: &mut [f64]);
+
+    /// Guard `i` in `mode` as affine factors of `z`, valid on the same span as
+    /// [`AffineModel::flow_matrix`], into `out`. Called only for guards active in `mode`.
+    fn guard_rows(&self, i: usize, t: f64, mode: &Self::Mode, out: &mut GuardRows);
+
+    /// A band of guard `i` (units of the guard) inside which the model reads its value as
+    /// exactly zero (rounding noise of a quantity that is analytically zero); 0 by default.
+    fn guard_band(&self, _i: usize) -> f64 {
+        0.0
+    }
+}
