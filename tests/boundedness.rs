@@ -1,4 +1,4 @@
-//! Issue 3, evidence 3: boundedness of the backstepping closed loop as property tests.
+//! Boundedness of the backstepping closed loop as property tests.
 //!
 //! Ranges (docs/model.md, "Closed loop and boundedness"): body 100–1000 kg, robots 30–200 kg,
 //! K0 0.5–3 1/s, K1 and K2 0.3–2 1/s, reach 1–5 m, thruster force 20–200 N with the trigger at
@@ -310,8 +310,8 @@ fn counter_example_underpowered_thrusters_leave_the_reach() {
     assert!(!m.within_reach, "{:?} {:?}", m.distance_min, m.distance_max);
 }
 
-/// The gain ranges the properties draw from: `K0` 1–3 1/s, `K1`, `K2` 0.5–1 1/s. The issue's
-/// ranges (K0 0.5–3, K1, K2 0.3–2) contain unbounded cases (docs/model.md); set
+/// The gain ranges the properties draw from: `K0` 1–3 1/s, `K1`, `K2` 0.5–1 1/s. The full
+/// ranges studied (K0 0.5–3, K1, K2 0.3–2) contain unbounded cases (docs/model.md); set
 /// `BOUNDEDNESS_FULL_GAINS=1` to draw from them and see the counter-examples.
 fn gain_ranges() -> (std::ops::Range<f64>, std::ops::Range<f64>) {
     if std::env::var("BOUNDEDNESS_FULL_GAINS").is_ok() {

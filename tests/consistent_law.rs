@@ -1,4 +1,4 @@
-//! Issue 3, evidence 2: with `thrust_law = "consistent"`, exact masses and ideal proportional
+//! With `thrust_law = "consistent"`, exact masses and ideal proportional
 //! thrusters (`ClosedLoop::with_proportional_thrusters`, verification only), each error
 //! `e0, e1, e2` follows `e'' = -K e' - K^2 e` exactly; with the printed law (`"paper"`) the
 //! robot errors carry the residuals `+ad` (e1) and `-ad` (e2).

@@ -1,4 +1,4 @@
-//! Issue 3, evidence 1: the event times and integrals of `simulate` against an exact
+//! The event times and integrals of `simulate` against an exact
 //! matrix-exponential solution of the closed loop (continuous-time backstepping, paper thrust
 //! law), built independently from the paper's equations in `support/exact.rs`.
 //!
@@ -15,7 +15,7 @@ use std::path::Path;
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
 use oosim_scenario::Scenario;
 
-/// Bound on every thruster switching time (s) at rtol 1e-10: the issue's 1e-8 s.
+/// Bound on every thruster switching time (s) at rtol 1e-10: 1e-8 s.
 ///
 /// Measured (`event_time_error_against_rtol`, scenario defaults: max error norm, event
 /// tolerance 1e-15 relative): max |dt| 8.3e-9 s (trapezoid, 12 switchings), 8.1e-9 s (sine,

@@ -1,4 +1,4 @@
-//! Issue 3, evidence 4: every file under `scenarios/` loads and runs to its end; the paper
+//! Every file under `scenarios/` loads and runs to its end; the paper
 //! files' summaries are sane.
 
 use std::path::{Path, PathBuf};

@@ -1,4 +1,4 @@
-//! The backstepping controller of the free-flyer system (paper eq. 7 and 8, MODEL.md).
+//! The backstepping controller of the free-flyer system (paper eq. 7 and 8, as corrected in docs/model.md).
 //!
 //! With `S_i = e_i' + K_i e_i` and `ad = xd''`, the manipulator forces (eq. 7) are
 //!
@@ -118,7 +118,7 @@ impl Backstepping {
     ///
     /// These are the exact guard rates of the thruster switching surfaces (and of the
     /// manipulator-power kinks). `c1'` depends on `e0''` and `e2''` only, neither of which
-    /// involves `u1`, so thruster 1 does not chatter against its own surface (MODEL.md); the
+    /// involves `u1`, so thruster 1 does not chatter against its own surface (docs/model.md); the
     /// same holds for `c2'` and `u2`.
     #[inline]
     pub fn output_rate(
@@ -213,7 +213,7 @@ mod tests {
             }
         }
 
-        /// c1' does not depend on u1, nor c2' on u2 (MODEL.md).
+        /// c1' does not depend on u1, nor c2' on u2 (docs/model.md, "Exact rates").
         #[test]
         fn own_thrust_does_not_move_own_command(
             (x, d) in state(), k in gains(), u1 in 0.0..50.0f64, u2 in -50.0..0.0f64,

@@ -14,7 +14,7 @@ use crate::error::{check, ControllerError};
 ///
 /// The paper's eq. 13 (`KD = KP^2`) is written in normalised units. Backstepping on
 /// `m x'' = u` gives `u = m K e' + m K^2 e`, that is `kp = m K^2` (N/m) and `kd = m K`
-/// (N s/m), so that `kd^2 = m kp` (MODEL.md); [`OnOffPd::from_backstepping_gain`] builds that.
+/// (N s/m), so that `kd^2 = m kp` (docs/model.md, "On-off PD baseline"); [`OnOffPd::from_backstepping_gain`] builds that.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OnOffPd {
@@ -33,7 +33,7 @@ impl OnOffPd {
     }
 
     /// Gains from a normalised backstepping gain `k` (1/s) for a body of mass `mass` (kg):
-    /// `kp = m k^2`, `kd = m k` (MODEL.md, eq. 13 in newton units).
+    /// `kp = m k^2`, `kd = m k` (eq. 13 in newton units, docs/model.md).
     pub fn from_backstepping_gain(mass: f64, k: f64) -> Result<Self, ControllerError> {
         check(
             mass.is_finite() && mass > 0.0,

@@ -15,7 +15,7 @@
 //!
 //! With `h = 0`, no minimum on-time and no lag the valve is an ideal relay: right after a
 //! switch the guard is exactly zero and, if the flow on the new side pushes `c` straight back,
-//! the surface is a Filippov sliding mode (MODEL.md). The valve does not try to resolve that:
+//! the surface is a Filippov sliding mode (docs/model.md, "Valve model"). The valve does not try to resolve that:
 //! the integrator detects it and slides with the equivalent control (or stops with a
 //! diagnostic). Hysteresis, a minimum on-time or a lag each make switching isolated in time.
 

@@ -1,4 +1,4 @@
-//! The known answers, each against its closed form, with the examples' settings.
+//! The integrator's known answers, each against its closed form, with the examples' settings.
 
 mod common;
 

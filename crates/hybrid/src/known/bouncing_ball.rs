@@ -14,7 +14,7 @@ pub struct BouncingBall {
 }
 
 impl Default for BouncingBall {
-    /// The case: dropped from 10 m, g = 9.81 m/s^2, e = 0.8.
+    /// The reference case: dropped from 10 m, g = 9.81 m/s^2, e = 0.8.
     fn default() -> Self {
         Self {
             g: 9.81,

@@ -11,7 +11,7 @@ pub struct SlidingBlock {
 }
 
 impl Default for SlidingBlock {
-    /// The case: c = 0.5, so from x(0) = 1 the surface is reached at t = 2 and the
+    /// The reference case: c = 0.5, so from x(0) = 1 the surface is reached at t = 2 and the
     /// fraction is 0.75.
     fn default() -> Self {
         Self { c: 0.5 }

@@ -13,7 +13,7 @@ pub struct Thermostat {
 }
 
 impl Default for Thermostat {
-    /// The case: b = 2, L = 0.5, H = 1.
+    /// The reference case: b = 2, L = 0.5, H = 1.
     fn default() -> Self {
         Self {
             b: 2.0,

@@ -95,7 +95,7 @@ enum Generator {
     },
 }
 
-/// The exact solution's figures, as the run summary defines them (shared/MODEL.md).
+/// The exact solution's figures, as the run summary defines them (docs/outputs.md).
 #[derive(Debug, Clone, Default)]
 pub struct Exact {
     /// Thruster switchings `(t, thruster index 0/1, on)`, in time order (the initial state's

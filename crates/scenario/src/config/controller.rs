@@ -38,7 +38,7 @@ impl ControllerConfig {
     }
 }
 
-/// Which thruster command of the backstepping controller to use (see MODEL.md): `"paper"`
+/// Which thruster command of the backstepping controller to use (see docs/model.md, "Backstepping controller"): `"paper"`
 /// (eq. 8 as printed, the default) or `"consistent"` (the re-derived feed-forward). The
 /// controllers crate's type, so the file and the controller keep one shape.
 pub use oosim_controllers::ThrustLaw;
