@@ -1,0 +1,94 @@
+//! oosim against a peer, side by side in one run: the paper trapezoid (Figs. 5-6) and the
+//! paper sine (Figs. 7-8) at rtol 1e-9 through `simulate` (no outputs), and through
+//! `ode_solvers`' Dopri5 with root finding on its continuous output (`support/peer.rs`);
+//! thruster switching times of each against the exact matrix-exponential reference
+//! (`support/exact.rs`) are printed before the timings.
+//!
+//! `cargo bench -p oosim-scenario --bench peers`
+
+#[path = "support/exact.rs"]
+mod exact;
+#[path = "support/peer.rs"]
+mod peer;
+
+use std::hint::black_box;
+use std::path::Path;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use oosim_scenario::run::{simulate, EventRowKind, MemorySink, NullSink, RunOptions};
+use oosim_scenario::Scenario;
+
+fn paper(file: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/paper")
+        .join(file);
+    let mut s = Scenario::from_path(&path).expect("loads").scenario;
+    s.output.step = 0.0;
+    s.solver.rtol = 1e-9;
+    s
+}
+
+/// Thruster switchings `(t, thruster, on)` of `simulate`.
+fn switchings(s: &Scenario) -> Vec<(f64, usize, bool)> {
+    let mut sink = MemorySink::default();
+    simulate(s, RunOptions::default(), &mut sink).expect("runs");
+    sink.events
+        .iter()
+        .filter_map(|e| {
+            let k = usize::from(e.actuator == "thruster2");
+            match e.kind {
+                EventRowKind::ThrusterOn => Some((e.t, k, true)),
+                EventRowKind::ThrusterOff => Some((e.t, k, false)),
+                _ => None,
+            }
+        })
+        .collect()
+}
+
+/// Largest switching-time difference (s), NaN where the sequences differ.
+fn max_dt(a: &[(f64, usize, bool)], b: &[(f64, usize, bool)]) -> f64 {
+    if a.len() != b.len() || a.iter().zip(b).any(|(p, q)| (p.1, p.2) != (q.1, q.2)) {
+        return f64::NAN;
+    }
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p.0 - q.0).abs())
+        .fold(0.0, f64::max)
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("peers");
+    g.sample_size(30);
+    for (label, file) in [
+        ("trapezoid", "fig05_06_trapezoid.toml"),
+        ("sine", "fig07_08_sine.toml"),
+    ] {
+        let s = paper(file);
+        let reference = exact::solve(&s);
+        let ours = switchings(&s);
+        let theirs = peer::run(&s);
+        let m = simulate(&s, RunOptions::default(), &mut NullSink)
+            .expect("runs")
+            .summary;
+        eprintln!(
+            "{label}: oosim {} RHS, {} switchings, max |dt| vs exact {:.2e} s; ode_solvers {} RHS, {} switchings, max |dt| vs exact {:.2e} s (exact: {} switchings)",
+            m.rhs_evals,
+            ours.len(),
+            max_dt(&ours, &reference.events),
+            theirs.rhs_evals,
+            theirs.events.len(),
+            max_dt(&theirs.events, &reference.events),
+            reference.events.len()
+        );
+        g.bench_function(format!("{label}/oosim_simulate"), |b| {
+            b.iter(|| simulate(black_box(&s), RunOptions::default(), &mut NullSink).expect("runs"))
+        });
+        g.bench_function(format!("{label}/ode_solvers_dopri5"), |b| {
+            b.iter(|| peer::run(black_box(&s)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
