@@ -15,6 +15,7 @@ pub mod paper;
 pub mod plot;
 pub mod runs;
 pub mod series;
+pub mod stats;
 pub mod sweep;
 
 /// What can go wrong while building a report.
