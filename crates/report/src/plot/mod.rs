@@ -5,6 +5,7 @@
 //! ([`decimate`]) so that a 0.1 s grid over minutes stays a small SVG.
 
 mod decimate;
+pub mod heatmap;
 mod render;
 
 pub use decimate::{decimate, drop_repeats};
@@ -105,6 +106,26 @@ impl Panel {
 pub const WIDTH: u32 = 640;
 /// Pixel height of a panel.
 pub const HEIGHT: u32 = 300;
+
+/// Decades (factor `10^LOG_DECADES` between the largest and smallest value) beyond which an
+/// axis is logarithmic.
+pub const LOG_DECADES: f64 = 2.0;
+
+/// Whether an axis over `values` is logarithmic: every finite value is positive and the
+/// largest is more than `10^LOG_DECADES` (100) times the smallest. A parameter swept as
+/// `[1e-3, 1e-2, 1e-1, 1]` gets a log axis; `[0, 1e-2, 1]` (a zero) and `[1, 50]` do not.
+pub fn log_axis(values: impl IntoIterator<Item = f64>) -> bool {
+    let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0usize);
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        if v <= 0.0 {
+            return false;
+        }
+        lo = lo.min(v);
+        hi = hi.max(v);
+        n += 1;
+    }
+    n >= 2 && hi / lo > 10f64.powf(LOG_DECADES)
+}
 
 /// Compact tick labels: `0`, `0.25`, `1.5e-10`, `2e4`.
 pub fn tick(v: f64) -> String {
