@@ -76,10 +76,7 @@ pub fn bootstrap_mean(v: &[f64], level: f64, resamples: usize, seed: u64) -> Opt
         .collect();
     means.sort_by(f64::total_cmp);
     let a = (1.0 - level) / 2.0;
-    Some((
-        quantile_sorted(&means, a),
-        quantile_sorted(&means, 1.0 - a),
-    ))
+    Some((quantile_sorted(&means, a), quantile_sorted(&means, 1.0 - a)))
 }
 
 /// Ranks 1..n of `v`, tied values sharing the average of the ranks they span

@@ -91,7 +91,10 @@ fn bootstrap_is_deterministic_and_seed_dependent() {
     let b = bootstrap_mean(&v, 0.95, 2000, BOOTSTRAP_SEED).unwrap();
     assert_eq!(a.0.to_bits(), b.0.to_bits());
     assert_eq!(a.1.to_bits(), b.1.to_bits());
-    assert_ne!(a, bootstrap_mean(&v, 0.95, 2000, BOOTSTRAP_SEED + 1).unwrap());
+    assert_ne!(
+        a,
+        bootstrap_mean(&v, 0.95, 2000, BOOTSTRAP_SEED + 1).unwrap()
+    );
     let m = mean(&v);
     assert!(a.0 < m && m < a.1, "{a:?} around {m}");
     // A constant sample has a point interval.

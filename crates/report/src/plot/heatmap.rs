@@ -7,8 +7,8 @@
 
 use std::fmt::Write as _;
 
-use crate::doc::escape;
 use super::log_axis;
+use crate::doc::escape;
 
 /// Pixel width of a heatmap.
 pub const WIDTH: u32 = 560;
@@ -43,7 +43,12 @@ impl HeatmapLayout {
     pub fn cell(&self, i: usize, j: usize, nx: usize, ny: usize) -> (f64, f64, f64, f64) {
         let w = (self.right - self.left) / nx.max(1) as f64;
         let h = (self.bottom - self.top) / ny.max(1) as f64;
-        (self.left + i as f64 * w, self.bottom - (j + 1) as f64 * h, w, h)
+        (
+            self.left + i as f64 * w,
+            self.bottom - (j + 1) as f64 * h,
+            w,
+            h,
+        )
     }
 }
 
@@ -58,7 +63,11 @@ const VIRIDIS: [(f64, f64, f64); 5] = [
 
 /// The colour at `t` in [0, 1] (linear between the viridis anchors), as `#rrggbb`.
 pub fn color(t: f64) -> String {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     let s = t * 4.0;
     let k = (s.floor() as usize).min(3);
     let f = s - k as f64;
@@ -152,7 +161,11 @@ pub fn heatmap(
                 escape(&text)
             );
             if w >= 44.0 && h >= 16.0 {
-                let ink = if t.is_some_and(|t| t > 0.6) { "#000000" } else { "#ffffff" };
+                let ink = if t.is_some_and(|t| t > 0.6) {
+                    "#000000"
+                } else {
+                    "#ffffff"
+                };
                 let ink = if t.is_none() { "#555555" } else { ink };
                 let _ = writeln!(
                     s,
@@ -225,7 +238,11 @@ fn colour_bar(s: &mut String, sc: &Scale, value_label: &str, label: &dyn Fn(f64)
             color(t)
         );
     }
-    let ends: &[f64] = if sc.hi > sc.lo { &[0.0, 0.5, 1.0] } else { &[0.5] };
+    let ends: &[f64] = if sc.hi > sc.lo {
+        &[0.0, 0.5, 1.0]
+    } else {
+        &[0.5]
+    };
     for &t in ends {
         let _ = writeln!(
             s,
@@ -285,26 +302,53 @@ mod tests {
     fn cells_are_placed_by_column_and_row() {
         let xs: Vec<String> = ["0.5", "1", "1.5"].map(String::from).to_vec();
         let ys: Vec<String> = ["10", "20"].map(String::from).to_vec();
-        let svg = heatmap("t", "K", "kp", "e", &xs, &ys, &|i, j| Some((10 * i + j) as f64), &|v| format!("{v}"));
+        let svg = heatmap(
+            "t",
+            "K",
+            "kp",
+            "e",
+            &xs,
+            &ys,
+            &|i, j| Some((10 * i + j) as f64),
+            &|v| format!("{v}"),
+        );
         let c = cells(&svg);
         assert_eq!(c.len(), 6);
         let (pw, ph) = (LAYOUT.right - LAYOUT.left, LAYOUT.bottom - LAYOUT.top);
         for cell in &c {
             // The title names the cell's parameters and value; the geometry must agree.
             let (i, j) = (
-                xs.iter().position(|x| cell.title.contains(&format!("K = {x},"))).unwrap(),
-                ys.iter().position(|y| cell.title.contains(&format!("kp = {y}:"))).unwrap(),
+                xs.iter()
+                    .position(|x| cell.title.contains(&format!("K = {x},")))
+                    .unwrap(),
+                ys.iter()
+                    .position(|y| cell.title.contains(&format!("kp = {y}:")))
+                    .unwrap(),
             );
-            assert!(cell.title.ends_with(&format!(": {}", 10 * i + j)), "{}", cell.title);
+            assert!(
+                cell.title.ends_with(&format!(": {}", 10 * i + j)),
+                "{}",
+                cell.title
+            );
             assert!((cell.x - (LAYOUT.left + i as f64 * pw / 3.0)).abs() < 0.01);
             assert!((cell.y - (LAYOUT.bottom - (j + 1) as f64 * ph / 2.0)).abs() < 0.01);
             assert!((cell.w - pw / 3.0).abs() < 0.01 && (cell.h - ph / 2.0).abs() < 0.01);
         }
-        let fill = |v: &str| c.iter().find(|x| x.title.ends_with(&format!(": {v}"))).unwrap().fill.clone();
+        let fill = |v: &str| {
+            c.iter()
+                .find(|x| x.title.ends_with(&format!(": {v}")))
+                .unwrap()
+                .fill
+                .clone()
+        };
         assert_eq!(fill("0"), "#440154");
         assert_eq!(fill("21"), "#fde725");
         // Row 1 lies above row 0, column 2 right of column 0.
-        let at = |v: &str| c.iter().find(|x| x.title.ends_with(&format!(": {v}"))).unwrap();
+        let at = |v: &str| {
+            c.iter()
+                .find(|x| x.title.ends_with(&format!(": {v}")))
+                .unwrap()
+        };
         assert!(at("1").y < at("0").y && at("20").x > at("0").x);
     }
 
@@ -312,11 +356,29 @@ mod tests {
     fn a_missing_cell_is_grey_and_a_log_scale_is_said() {
         let xs: Vec<String> = ["a", "b"].map(String::from).to_vec();
         let ys: Vec<String> = vec!["c".into()];
-        let svg = heatmap("t", "p", "q", "err", &xs, &ys, &|i, _| (i == 0).then_some(1.0), &|v| format!("{v}"));
+        let svg = heatmap(
+            "t",
+            "p",
+            "q",
+            "err",
+            &xs,
+            &ys,
+            &|i, _| (i == 0).then_some(1.0),
+            &|v| format!("{v}"),
+        );
         let c = cells(&svg);
         assert_eq!(c[1].fill, "#dddddd");
         assert!(c[1].title.ends_with("no value"));
-        let log = heatmap("t", "p", "q", "err", &xs, &ys, &|i, _| Some(if i == 0 { 1e-6 } else { 1.0 }), &|v| format!("{v}"));
+        let log = heatmap(
+            "t",
+            "p",
+            "q",
+            "err",
+            &xs,
+            &ys,
+            &|i, _| Some(if i == 0 { 1e-6 } else { 1.0 }),
+            &|v| format!("{v}"),
+        );
         assert!(log.contains("(log colour scale)"));
         assert!(!svg.contains("(log colour scale)"));
     }

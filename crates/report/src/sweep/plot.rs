@@ -231,7 +231,10 @@ pub fn scatter(
         }
         for (i, p) in pts.iter().enumerate() {
             let c = COLORS[i % COLORS.len()];
-            chart.draw_series(p.iter().map(move |&q| Circle::new(q, 2, c.mix(0.6).filled())))?;
+            chart.draw_series(
+                p.iter()
+                    .map(move |&q| Circle::new(q, 2, c.mix(0.6).filled())),
+            )?;
         }
         if let Some(area) = legend_area {
             // The legend area's own coordinates start at the split; the frame is given in

@@ -22,7 +22,10 @@ fn log_axes_where_positive_values_span_more_than_two_decades() {
     assert!(!log_axis([0.0, 1e-2, 1.0]), "a zero has no logarithm");
     assert!(!log_axis([-1.0, 1e3]));
     assert!(!log_axis([5.0]));
-    assert!(log_axis([1e-3, f64::NAN, 1.0]), "non-finite values are left out");
+    assert!(
+        log_axis([1e-3, f64::NAN, 1.0]),
+        "non-finite values are left out"
+    );
 }
 
 #[test]
@@ -33,7 +36,10 @@ fn a_log_axis_is_labelled_in_decades() {
     )];
     let svg = scatter("t", "gain", "err", &series, None);
     assert!(svg.contains("gain (log scale)"), "x is logarithmic");
-    assert!(!svg.contains("err (log scale)"), "y spans less than a decade");
+    assert!(
+        !svg.contains("err (log scale)"),
+        "y spans less than a decade"
+    );
     for label in ["1e-3", "1e-2", "1e-1", "1e0"] {
         assert!(svg.contains(&format!("\n{label}\n")), "tick {label}");
     }
@@ -53,19 +59,24 @@ fn the_legend_never_covers_a_point() {
             .map(|i| ((i % 20) as f64 + 0.1 * k as f64, (i / 20) as f64))
             .collect()
     };
-    let series: Vec<(String, Vec<(f64, f64)>)> = (0..3)
-        .map(|k| (format!("base_{k}"), grid(k)))
-        .collect();
+    let series: Vec<(String, Vec<(f64, f64)>)> =
+        (0..3).map(|k| (format!("base_{k}"), grid(k))).collect();
     let svg = scatter("t", "x", "y", &series, Some(19.0));
     let (bx0, by0, bx1, by1) = legend_box(3);
     let inside = |c: &(f64, f64, f64)| {
-        c.0 + c.2 >= bx0 as f64 && c.0 - c.2 <= bx1 as f64 && c.1 + c.2 >= by0 as f64 && c.1 - c.2 <= by1 as f64
+        c.0 + c.2 >= bx0 as f64
+            && c.0 - c.2 <= bx1 as f64
+            && c.1 + c.2 >= by0 as f64
+            && c.1 - c.2 <= by1 as f64
     };
     let all = circles(&svg);
     let (markers, points): (Vec<_>, Vec<_>) = all.iter().partition(|c| c.2 == 3.0);
     assert_eq!(points.len(), 1200);
     assert_eq!(markers.len(), 3);
-    assert!(points.iter().all(|c| !inside(c)), "a point under the legend");
+    assert!(
+        points.iter().all(|c| !inside(c)),
+        "a point under the legend"
+    );
     assert!(points.iter().all(|c| c.0 + c.2 < (W - LEGEND_W) as f64));
     assert!(markers.iter().all(|c| inside(c)));
     for k in 0..3 {

@@ -2,12 +2,17 @@
 //! `report.html` (plots inline), both from `sweep.json` and `runs.csv` alone, so that a
 //! sweep and the merge of its shards write the same report.
 
-use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+mod grid;
+mod markup;
+mod monte_carlo;
 
 use super::meta::SweepMeta;
 use super::plot;
 use super::rows::{RunsTable, METRICS};
+
+use crate::stats::quantile_sorted;
+pub use markup::write_report;
+use markup::Block;
 
 /// Metrics with histograms, and scatter plots against each parameter.
 const KEY_METRICS: &[&str] = &[
@@ -16,13 +21,6 @@ const KEY_METRICS: &[&str] = &[
     "thruster_impulse",
     "manipulator_energy",
 ];
-
-enum Block {
-    H(u8, String),
-    P(String),
-    Table(Vec<String>, Vec<Vec<String>>),
-    Svg(String, String),
-}
 
 /// Four significant digits, or an exponent for very small or large numbers.
 fn sig(x: f64) -> String {
@@ -40,20 +38,7 @@ fn sig(x: f64) -> String {
     }
 }
 
-/// Quantile `q` of sorted `v` (linear between order statistics).
-fn quantile(v: &[f64], q: f64) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    let pos = q * (v.len() - 1) as f64;
-    let (i, f) = (pos.floor() as usize, pos.fract());
-    if i + 1 < v.len() {
-        v[i] + (v[i + 1] - v[i]) * f
-    } else {
-        v[i]
-    }
-}
-
+/// The sweep's metadata and rows.
 struct Data<'a> {
     meta: &'a SweepMeta,
     t: &'a RunsTable,
@@ -75,6 +60,7 @@ impl Data<'_> {
             .iter()
             .filter(move |r| self.field(r, "base") == base)
     }
+    /// The rows of `base` that started (status `ok` or `failed`).
     fn ok_rows<'s>(&'s self, base: &'s str) -> impl Iterator<Item = &'s Vec<String>> + 's {
         self.rows_of(base)
             .filter(|r| self.field(r, "status") != "invalid")
@@ -94,121 +80,6 @@ impl Data<'_> {
             self.meta.sweep_file
         )
     }
-}
-
-/// Writes `dir/report.md`, `dir/plots/*.svg` and `dir/report.html` from `dir/sweep.json` and
-/// `dir/runs.csv`; returns the path of the HTML file.
-pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
-    let meta = SweepMeta::read(dir)?;
-    let table = RunsTable::read(&dir.join("runs.csv"))?;
-    let blocks = build(&Data {
-        meta: &meta,
-        t: &table,
-    });
-    let plots = dir.join("plots");
-    std::fs::create_dir_all(&plots).map_err(|e| format!("{}: {e}", plots.display()))?;
-    let mut md = String::new();
-    let mut html = String::from(
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sweep report</title>\n<style>\
-         body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}\
-         table{border-collapse:collapse;margin:1em 0;font-size:90%}\
-         td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}\
-         th{background:#eee}code,pre{background:#f6f6f6}\
-         .plots svg{display:inline-block;margin:4px}</style></head><body>\n",
-    );
-    let mut in_plots = false;
-    for b in &blocks {
-        let is_svg = matches!(b, Block::Svg(..));
-        if in_plots && !is_svg {
-            html.push_str("</div>\n");
-            in_plots = false;
-        }
-        match b {
-            Block::H(l, t) => {
-                let _ = writeln!(md, "{} {t}\n", "#".repeat(usize::from(*l)));
-                let _ = writeln!(html, "<h{l}>{}</h{l}>", inline_code(&esc(t)));
-            }
-            Block::P(t) => {
-                let _ = writeln!(md, "{t}\n");
-                let _ = writeln!(html, "<p>{}</p>", inline_code(&esc(t)));
-            }
-            Block::Table(h, rows) => {
-                let cell = |s: &str| s.replace('|', "\\|");
-                let _ = writeln!(
-                    md,
-                    "| {} |",
-                    h.iter().map(|s| cell(s)).collect::<Vec<_>>().join(" | ")
-                );
-                let _ = writeln!(md, "|{}", "---|".repeat(h.len()));
-                for r in rows {
-                    let _ = writeln!(
-                        md,
-                        "| {} |",
-                        r.iter().map(|s| cell(s)).collect::<Vec<_>>().join(" | ")
-                    );
-                }
-                md.push('\n');
-                html.push_str("<table><tr>");
-                for c in h {
-                    let _ = write!(html, "<th>{}</th>", esc(c));
-                }
-                html.push_str("</tr>\n");
-                for r in rows {
-                    html.push_str("<tr>");
-                    for c in r {
-                        let _ = write!(html, "<td>{}</td>", inline_code(&esc(c)));
-                    }
-                    html.push_str("</tr>\n");
-                }
-                html.push_str("</table>\n");
-            }
-            Block::Svg(name, svg) => {
-                if svg.is_empty() {
-                    continue;
-                }
-                let file = plots.join(format!("{name}.svg"));
-                std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
-                let _ = writeln!(md, "![{name}](plots/{name}.svg)\n");
-                if !in_plots {
-                    html.push_str("<div class=\"plots\">\n");
-                    in_plots = true;
-                }
-                // Drop the XML declaration: the SVG is inline.
-                let body = svg.find("<svg").map_or(svg.as_str(), |i| &svg[i..]);
-                html.push_str(body);
-                html.push('\n');
-            }
-        }
-    }
-    if in_plots {
-        html.push_str("</div>\n");
-    }
-    html.push_str("</body></html>\n");
-    super::write_atomic(&dir.join("report.md"), md.as_bytes())
-        .map_err(|e| format!("{}: {e}", dir.display()))?;
-    let html_path = dir.join("report.html");
-    super::write_atomic(&html_path, html.as_bytes())
-        .map_err(|e| format!("{}: {e}", html_path.display()))?;
-    Ok(html_path)
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
-/// `code` spans to `<code>`.
-fn inline_code(s: &str) -> String {
-    let mut out = String::new();
-    for (i, part) in s.split('`').enumerate() {
-        if i % 2 == 1 {
-            let _ = write!(out, "<code>{part}</code>");
-        } else {
-            out.push_str(part);
-        }
-    }
-    out
 }
 
 fn build(d: &Data<'_>) -> Vec<Block> {
@@ -255,7 +126,12 @@ fn build(d: &Data<'_>) -> Vec<Block> {
             b.push(Block::H(2, format!("Base `{base}`")));
         }
         quantiles(d, base, &mut b);
-        reach(d, base, &mut b);
+        if m.seed.is_some() {
+            monte_carlo::intervals(d, base, &mut b);
+        } else {
+            reach(d, base, &mut b);
+            grid::heatmaps(d, base, &mut b);
+        }
         let slug = |s: &str| s.replace(|c: char| !c.is_ascii_alphanumeric() && c != '_', "_");
         for metric in KEY_METRICS {
             let v: Vec<f64> = d.ok_rows(base).filter_map(|r| d.num(r, metric)).collect();
@@ -278,6 +154,11 @@ fn build(d: &Data<'_>) -> Vec<Block> {
     }
 
     scatters(d, &mut b);
+    if m.seed.is_some() {
+        for base in &m.bases {
+            monte_carlo::drivers(d, base, &mut b);
+        }
+    }
     if m.bases.len() > 1 {
         comparison(d, &mut b);
     }
@@ -300,7 +181,7 @@ fn quantiles(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
         }
         v.sort_by(f64::total_cmp);
         let mut r = vec![metric.name.to_owned(), metric.unit.to_owned()];
-        r.extend([0.0, 0.05, 0.5, 0.95, 1.0].map(|q| sig(quantile(&v, q))));
+        r.extend([0.0, 0.05, 0.5, 0.95, 1.0].map(|q| sig(quantile_sorted(&v, q))));
         r.push(v.len().to_string());
         rows.push(r);
     }
