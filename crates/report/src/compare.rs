@@ -5,7 +5,7 @@ use oosim_scenario::Scenario;
 
 use crate::claims::{rms_body_error, total_energy};
 use crate::doc::{Document, Table};
-use crate::figures::overlay;
+use crate::figures::overlay_keyed;
 use crate::format::num;
 use crate::paper::tables::{cycle_of, propellant};
 use crate::runs::{run_all, Run};
@@ -52,13 +52,23 @@ pub fn compare(
     })
 }
 
+/// A run named in the caption: `` `label` (description) ``, or only `` `label` `` when the
+/// description is empty.
+pub fn labelled(label: &str, description: &str) -> String {
+    if description.trim().is_empty() {
+        format!("`{label}`")
+    } else {
+        format!("`{label}` ({})", description.trim())
+    }
+}
+
 /// The document for finished runs.
 pub fn build(runs: &[Run]) -> Document {
     let mut d = Document::new("oosim compare");
     d.para(format!(
         "{} scenarios side by side: {}. Integrals are the runs' exact quadratures; the energy plot integrates the 0.1 s rows by the trapezoidal rule. docs/reports.md explains each number.",
         runs.len(),
-        runs.iter().map(|r| format!("`{}` ({})", r.label, r.scenario.description)).collect::<Vec<_>>().join("; ")
+        runs.iter().map(|r| labelled(&r.label, &r.scenario.description)).collect::<Vec<_>>().join("; ")
     ));
     d.h2("Metrics");
     let mut header = vec!["quantity".to_string()];
@@ -142,27 +152,30 @@ pub fn build(runs: &[Run]) -> Document {
     });
     d.table(t);
     d.h2("Overlaid signals");
-    let refs: Vec<&Run> = runs.iter().collect();
-    let mut panels = vec![overlay(
+    // Each run keeps its colour (its argument position) in every panel, also where some
+    // runs are left out (the distances of runs without manipulators).
+    let refs: Vec<(usize, &Run)> = runs.iter().enumerate().collect();
+    let mut panels = vec![overlay_keyed(
         &refs,
         "(a) body error",
         "e0 (m)",
         |r| signal(&r.rows.trajectory, |x| x.signals.e0),
         &[],
     )];
-    let with_reach: Vec<&Run> = runs
+    let with_reach: Vec<(usize, &Run)> = refs
         .iter()
-        .filter(|r| r.summary().reach.is_some())
+        .copied()
+        .filter(|(_, r)| r.summary().reach.is_some())
         .collect();
-    if let Some(reach) = with_reach.first().and_then(|r| r.summary().reach) {
-        panels.push(overlay(
+    if let Some(reach) = with_reach.first().and_then(|(_, r)| r.summary().reach) {
+        panels.push(overlay_keyed(
             &with_reach,
             "(b) distance d1",
             "d1 (m)",
             |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]),
             &[(0.0, "0"), (reach, "reach")],
         ));
-        panels.push(overlay(
+        panels.push(overlay_keyed(
             &with_reach,
             "(c) distance d2",
             "d2 (m)",
@@ -170,7 +183,7 @@ pub fn build(runs: &[Run]) -> Document {
             &[(0.0, "0"), (reach, "reach")],
         ));
     }
-    panels.push(overlay(
+    panels.push(overlay_keyed(
         &refs,
         "net thrust u1 + u2",
         "force (N)",
@@ -181,7 +194,7 @@ pub fn build(runs: &[Run]) -> Document {
         },
         &[],
     ));
-    panels.push(overlay(
+    panels.push(overlay_keyed(
         &refs,
         "cumulative energy, no recuperation",
         "energy (J)",

@@ -107,7 +107,7 @@ pub fn energy(run: &Run, title: &str) -> String {
     render(&p)
 }
 
-/// One signal of several runs overlaid.
+/// One signal of several runs overlaid, each in the colour of its position in `runs`.
 pub fn overlay(
     runs: &[&Run],
     title: &str,
@@ -115,9 +115,22 @@ pub fn overlay(
     f: impl Fn(&Run) -> Vec<(f64, f64)>,
     hlines: &[(f64, &str)],
 ) -> String {
+    let keyed: Vec<(usize, &Run)> = runs.iter().copied().enumerate().collect();
+    overlay_keyed(&keyed, title, y_label, f, hlines)
+}
+
+/// One signal of several runs overlaid, run `(k, r)` in palette colour `k`: a report that
+/// leaves some runs out of a panel keeps every other run's colour.
+pub fn overlay_keyed(
+    runs: &[(usize, &Run)],
+    title: &str,
+    y_label: &str,
+    f: impl Fn(&Run) -> Vec<(f64, f64)>,
+    hlines: &[(f64, &str)],
+) -> String {
     let mut p = Panel::new(title, T, y_label);
-    for r in runs {
-        p = p.with(Series::line(r.label.clone(), f(r)));
+    for &(k, r) in runs {
+        p = p.with(Series::line(r.label.clone(), f(r)).colored(k));
     }
     for &(y, l) in hlines {
         p = p.hline(y, l);

@@ -32,6 +32,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Line, step or dashed.
     pub style: SeriesStyle,
+    /// Palette index of its colour; `None`: its position among the panel's series. A report
+    /// that shows one run in several panels gives it the same index in each.
+    pub color: Option<usize>,
 }
 
 impl Series {
@@ -41,6 +44,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Line,
+            color: None,
         }
     }
 
@@ -50,6 +54,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Step,
+            color: None,
         }
     }
 
@@ -59,7 +64,14 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Dashed,
+            color: None,
         }
+    }
+
+    /// The same series drawn in palette colour `index`.
+    pub fn colored(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
     }
 }
 

@@ -136,7 +136,7 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
             .map_err(err)?;
     }
     for (i, s, pts) in series {
-        let color = PALETTE[i % PALETTE.len()];
+        let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
         let style = color.stroke_width(if s.style == SeriesStyle::Dashed { 1 } else { 2 });
         let drawn = match s.style {
             SeriesStyle::Dashed => chart.draw_series(DashedLineSeries::new(pts, 6, 4, style)),
