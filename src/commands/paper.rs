@@ -85,14 +85,22 @@ pub fn finish(
 /// Runs the paper's scenarios from `scenarios` (default `scenarios/paper`) into `out`
 /// (default `report/`).
 pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> ExitCode {
-    let dir = scenarios.unwrap_or_else(|| PathBuf::from("scenarios/paper"));
+    let given = scenarios.is_some();
+    let dir = scenarios.unwrap_or_else(|| PathBuf::from(oosim_report::paper::DEFAULT_SCENARIOS));
     let out = out.unwrap_or_else(|| PathBuf::from("report"));
+    if !dir.is_dir() {
+        eprintln!(
+            "error: {}",
+            oosim_report::paper::scenarios_not_found(&dir, given)
+        );
+        return ExitCode::from(exit::USAGE);
+    }
     let Some(loaded) = load_dir(&dir) else {
         return ExitCode::from(exit::USAGE);
     };
     let start = Instant::now();
     let bar = progress(oosim_report::paper::job_count(&loaded), quiet);
-    let result = oosim_report::paper::paper(&loaded, &|label| {
+    let result = oosim_report::paper::paper_from(&dir, &loaded, &|label| {
         bar.set_message(label.to_string());
         bar.inc(1);
     });

@@ -9,6 +9,7 @@ use std::collections::HashMap;
 use crate::format::{num, ratio};
 use crate::limit_cycle::{analyze, hold_start, LimitCycleConfig};
 use crate::paper::jobs::{self, FIG05, FIG07, FIG09, FIG11AC, FIG11BD};
+use crate::rounding::{body_error_is_zero, body_error_why};
 use crate::runs::Run;
 use crate::series::cumulative;
 
@@ -140,6 +141,24 @@ fn error_claim(claim: &str, pd: &Run, m: &Run) -> Claim {
         pd.summary().max_abs_body_error,
         m.summary().max_abs_body_error,
     );
+    if body_error_is_zero(m) && !body_error_is_zero(pd) {
+        // A ratio to rounding noise is no measurement: the error is zero, the ratio unbounded.
+        return Claim {
+            claim: claim.into(),
+            runs: format!("{} vs {}", pd.label, m.label),
+            measured: format!(
+                "max |e0| {} m vs zero to rounding ({}); RMS {} m vs zero to rounding: the ratio is unbounded",
+                num(a),
+                body_error_why(m),
+                num(rms_body_error(pd).0)
+            ),
+            ratio: Some(f64::INFINITY),
+            rule: format!(
+                "max-error ratio: holds at >= 10^{ERROR_HOLDS_ORDERS} (about two orders or more), partly at >= 10^{ERROR_PARTLY_ORDERS}; an error that is zero to rounding makes it unbounded"
+            ),
+            verdict: Verdict::Holds,
+        };
+    }
     let r = ratio(a, b);
     let (ra, _) = rms_body_error(pd);
     let (rb, from_rows) = rms_body_error(m);

@@ -5,9 +5,11 @@ use oosim_scenario::Scenario;
 
 use crate::claims::{rms_body_error, total_energy};
 use crate::doc::{Document, Table};
-use crate::figures::overlay_keyed;
+use crate::figures::{overlay_keyed, overlay_panel, zero_band};
 use crate::format::num;
 use crate::paper::tables::{cycle_of, propellant};
+use crate::plot::render;
+use crate::rounding::{body_error_is_zero, body_error_text, body_error_why};
 use crate::runs::{run_all, Run};
 use crate::series::{signal, Energies};
 use crate::ReportError;
@@ -94,11 +96,13 @@ pub fn build(runs: &[Run]) -> Document {
     });
     row("duration (s)", &|r| num(r.summary().t_end));
     row("max abs body error (m)", &|r| {
-        num(r.summary().max_abs_body_error)
+        body_error_text(r, r.summary().max_abs_body_error)
     });
-    row("RMS body error (m)", &|r| num(rms_body_error(r).0));
+    row("RMS body error (m)", &|r| {
+        body_error_text(r, rms_body_error(r).0)
+    });
     row("final body error (m)", &|r| {
-        num(r.summary().final_body_error)
+        body_error_text(r, r.summary().final_body_error)
     });
     row("thruster impulse (N s)", &|r| {
         num(r.summary().thruster_impulse)
@@ -151,17 +155,34 @@ pub fn build(runs: &[Run]) -> Document {
         format!("{} / {}", r.summary().steps, r.summary().rhs_evals)
     });
     d.table(t);
+    let zero: Vec<String> = runs
+        .iter()
+        .filter(|r| body_error_is_zero(r))
+        .map(|r| format!("`{}` ({})", r.label, body_error_why(r)))
+        .collect();
+    if !zero.is_empty() {
+        d.para(format!(
+            "\"Zero to rounding\": the body error is zero analytically and what remains is rounding (docs/reports.md gives the rule): {}.",
+            zero.join("; ")
+        ));
+    }
     d.h2("Overlaid signals");
     // Each run keeps its colour (its argument position) in every panel, also where some
     // runs are left out (the distances of runs without manipulators).
     let refs: Vec<(usize, &Run)> = runs.iter().enumerate().collect();
-    let mut panels = vec![overlay_keyed(
+    let mut body = overlay_panel(
         &refs,
         "(a) body error",
         "e0 (m)",
         |r| signal(&r.rows.trajectory, |x| x.signals.e0),
         &[],
-    )];
+    );
+    let all: Vec<&Run> = runs.iter().collect();
+    if let Some(band) = zero_band(&all) {
+        body.title.push_str(": zero to rounding in every run");
+        body = body.y_range(-band, band);
+    }
+    let mut panels = vec![render(&body)];
     let with_reach: Vec<(usize, &Run)> = refs
         .iter()
         .copied()

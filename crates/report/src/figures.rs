@@ -1,6 +1,7 @@
 //! The panels the reports draw from runs.
 
 use crate::plot::{render, Panel, Series};
+use crate::rounding::{body_error_is_zero, body_error_scale, ZERO_TO_ROUNDING};
 use crate::runs::Run;
 use crate::series::{signal, Energies};
 
@@ -21,13 +22,29 @@ pub fn positions(run: &Run, title: &str) -> String {
     render(&p)
 }
 
-/// Body tracking error `e0 = x0 - xd`.
+/// Body tracking error `e0 = x0 - xd`. An error that is zero to rounding
+/// ([`crate::rounding`]) is drawn against the band `+-ZERO_TO_ROUNDING * scale` the rule
+/// allows, and the title says so, instead of magnifying its noise.
 pub fn body_error(run: &Run, title: &str) -> String {
-    let p = Panel::new(title, T, "e0 = x0 - xd (m)").with(Series::line(
+    let mut p = Panel::new(title, T, "e0 = x0 - xd (m)").with(Series::line(
         "e0",
         signal(&run.rows.trajectory, |r| r.signals.e0),
     ));
+    if let Some(band) = zero_band(&[run]) {
+        p.title = format!("{title}: zero to rounding");
+        p = p.y_range(-band, band);
+    }
     render(&p)
+}
+
+/// The half-width (m) of the band `ZERO_TO_ROUNDING * scale` if every run's body error is
+/// zero to rounding, with the largest scale among them; `None` otherwise.
+pub fn zero_band(runs: &[&Run]) -> Option<f64> {
+    if runs.is_empty() || !runs.iter().all(|r| body_error_is_zero(r)) {
+        return None;
+    }
+    let scale = runs.iter().map(|r| body_error_scale(r)).fold(0.0, f64::max);
+    Some(ZERO_TO_ROUNDING * scale)
 }
 
 /// Robot-body distances against the reach limits 0 and `xm`.
@@ -128,6 +145,17 @@ pub fn overlay_keyed(
     f: impl Fn(&Run) -> Vec<(f64, f64)>,
     hlines: &[(f64, &str)],
 ) -> String {
+    render(&overlay_panel(runs, title, y_label, f, hlines))
+}
+
+/// The panel of [`overlay_keyed`], for a caller that adjusts it before rendering.
+pub fn overlay_panel(
+    runs: &[(usize, &Run)],
+    title: &str,
+    y_label: &str,
+    f: impl Fn(&Run) -> Vec<(f64, f64)>,
+    hlines: &[(f64, &str)],
+) -> Panel {
     let mut p = Panel::new(title, T, y_label);
     for &(k, r) in runs {
         p = p.with(Series::line(r.label.clone(), f(r)).colored(k));
@@ -135,5 +163,5 @@ pub fn overlay_keyed(
     for &(y, l) in hlines {
         p = p.hline(y, l);
     }
-    render(&p)
+    p
 }

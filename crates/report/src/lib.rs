@@ -13,6 +13,7 @@ pub mod format;
 pub mod limit_cycle;
 pub mod paper;
 pub mod plot;
+pub mod rounding;
 pub mod runs;
 pub mod series;
 pub mod stats;

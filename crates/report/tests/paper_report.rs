@@ -1,5 +1,11 @@
 //! End to end: the paper report from every scenario under scenarios/paper, written to a
-//! temporary directory, with every figure section and the claims table.
+//! temporary directory, with every figure section and the claims table; self-contained (it
+//! cites nothing outside the repository), no table without rows, and the backstepping body
+//! error with exact masses stated as zero to rounding, not plotted or divided by.
+
+mod paper_support;
+
+use paper_support::{empty_tables, external_citations, y_tick_labels};
 
 use std::path::Path;
 
@@ -66,6 +72,42 @@ fn paper_writes_both_reports_with_every_section() {
         );
         assert!(l.chars().any(|c| c.is_ascii_digit()), "{l}");
     }
+    // Nothing cited from outside the repository; no table printed without rows.
+    for text in [&md, &html] {
+        let found = external_citations(text);
+        assert!(found.is_empty(), "{found:?}");
+    }
+    assert!(empty_tables(&md).is_empty(), "{:?}", empty_tables(&md));
+    // Zero to rounding: the error claim gives no ratio to rounding noise ...
+    let error_claim = claims
+        .iter()
+        .find(|l| l.contains("two orders") && l.contains("fig11bd"))
+        .unwrap();
+    assert!(error_claim.contains("zero to rounding"), "{error_claim}");
+    assert!(!error_claim.contains("orders)"), "{error_claim}");
+    // ... the comparison table neither ...
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| max abs body error (m) |"))
+        .unwrap();
+    assert!(
+        row.ends_with("| zero to rounding | unbounded (zero to rounding) |"),
+        "{row}"
+    );
+    // ... and Fig. 11 (b) is drawn against the band, with distinct tick labels.
+    let fig11b = std::fs::read_to_string(out.join("figures/fig11_b.svg")).unwrap();
+    assert!(fig11b.contains("zero to rounding"));
+    let ticks = y_tick_labels(&fig11b);
+    let mut distinct = ticks.clone();
+    distinct.sort();
+    distinct.dedup();
+    assert!(
+        distinct.len() >= 3 && distinct.len() == ticks.len(),
+        "{ticks:?}"
+    );
+    // Fig. 11 (a), a real error, is plotted as it is.
+    let fig11a = std::fs::read_to_string(out.join("figures/fig11_a.svg")).unwrap();
+    assert!(!fig11a.contains("zero to rounding"));
     // Self-contained: inline SVG, no scripts, no external resources.
     assert!(html.matches("<svg").count() >= 25);
     assert!(!html.contains("<script") && !html.contains("<link") && !html.contains("<img"));

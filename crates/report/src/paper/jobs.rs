@@ -4,7 +4,7 @@
 use oosim_scenario::config::{ControllerConfig, ThrustLaw};
 use oosim_scenario::Scenario;
 
-/// Scenario names the report knows (files under `scenarios/paper/`).
+/// Scenario names the report knows (the files of `scenarios/paper/`).
 pub const FIG03: &str = "fig03_pd_limit_cycle";
 /// Figs. 5-6.
 pub const FIG05: &str = "fig05_06_trapezoid";

@@ -6,13 +6,21 @@ use crate::doc::Document;
 use crate::figures;
 use crate::format::num;
 use crate::limit_cycle::{analyze, LimitCycleConfig};
+use crate::rounding::{body_error_is_zero, body_error_why};
 use crate::runs::Run;
 use crate::series::signal;
 
-fn missing(d: &mut Document, name: &str) {
-    d.para(format!(
-        "Not run: `scenarios/paper/` has no scenario named `{name}`."
-    ));
+fn missing(d: &mut Document, src: &str, name: &str) {
+    d.para(format!("Not run: `{src}` has no scenario named `{name}`."));
+}
+
+/// `` `name`: description. ``, or `` `name`. `` for an empty description.
+fn described(name: &str, description: &str) -> String {
+    if description.trim().is_empty() {
+        format!("`{name}`.")
+    } else {
+        format!("`{name}`: {}.", description.trim())
+    }
 }
 
 fn failure_note(d: &mut Document, run: &Run) {
@@ -25,13 +33,13 @@ fn failure_note(d: &mut Document, run: &Run) {
 }
 
 /// Fig. 3: on-off PD response and its limit cycle.
-pub fn fig03(d: &mut Document, set: &RunSet<'_>) {
+pub fn fig03(d: &mut Document, set: &RunSet<'_>, src: &str) {
     d.h2("Fig. 3: on-off PD response and its limit cycle");
     let Some(run) = set.get(FIG03) else {
-        return missing(d, FIG03);
+        return missing(d, src, FIG03);
     };
     failure_note(d, run);
-    d.para(format!("`{FIG03}`: {}.", run.scenario.description));
+    d.para(described(FIG03, &run.scenario.description));
     let lc = analyze(
         &run.rows.events,
         &run.rows.trajectory,
@@ -57,6 +65,7 @@ pub fn fig03(d: &mut Document, set: &RunSet<'_>) {
 pub fn backstepping(
     d: &mut Document,
     set: &RunSet<'_>,
+    src: &str,
     name: &str,
     title: &str,
     resp: &str,
@@ -64,10 +73,10 @@ pub fn backstepping(
 ) {
     d.h2(title);
     let Some(run) = set.get(name) else {
-        return missing(d, name);
+        return missing(d, src, name);
     };
     failure_note(d, run);
-    d.para(format!("`{name}`: {}.", run.scenario.description));
+    d.para(described(name, &run.scenario.description));
     response_and_forces(d, run, resp, forces);
 }
 
@@ -109,13 +118,13 @@ fn fig_name(id: &str) -> String {
 }
 
 /// Figs. 9-10 and the noise sensitivity.
-pub fn robust(d: &mut Document, set: &RunSet<'_>) {
+pub fn robust(d: &mut Document, set: &RunSet<'_>, src: &str) {
     d.h2("Figs. 9-10: the robustness case");
     let Some(run) = set.get(FIG09) else {
-        return missing(d, FIG09);
+        return missing(d, src, FIG09);
     };
     failure_note(d, run);
-    d.para(format!("`{FIG09}`: {}.", run.scenario.description));
+    d.para(described(FIG09, &run.scenario.description));
     response_and_forces(d, run, "fig09", "fig10");
     let s = run.summary();
     if !s.within_reach {
@@ -171,20 +180,29 @@ pub fn robust(d: &mut Document, set: &RunSet<'_>) {
 }
 
 /// Fig. 11 a-d.
-pub fn fig11(d: &mut Document, set: &RunSet<'_>) {
+pub fn fig11(d: &mut Document, set: &RunSet<'_>, src: &str) {
     d.h2("Fig. 11: without (a, c) and with (b, d) manipulators");
     let (Some(pd), Some(m)) = (set.get(FIG11AC), set.get(FIG11BD)) else {
-        return missing(d, &format!("{FIG11AC} or {FIG11BD}"));
+        return missing(d, src, &format!("{FIG11AC}` or `{FIG11BD}"));
     };
     failure_note(d, pd);
     failure_note(d, m);
     d.para(format!(
-        "`{FIG11AC}`: {}. `{FIG11BD}`: {}. Energy: thruster work `integral |u v| dt` (the paper's chemical energy) and manipulator energy `integral P dt` with `P = u10 (v1 - v0) + u02 (v2 - v0)`, without recuperation (only `P > 0` counts, braking is dissipated) and with it (negative power is recovered).",
-        pd.scenario.description, m.scenario.description
+        "{} {} Energy: thruster work `integral |u v| dt` (the paper's chemical energy) and manipulator energy `integral P dt` with `P = u10 (v1 - v0) + u02 (v2 - v0)`, without recuperation (only `P > 0` counts, braking is dissipated) and with it (negative power is recovered).",
+        described(FIG11AC, &pd.scenario.description),
+        described(FIG11BD, &m.scenario.description)
     ));
+    let scales = if body_error_is_zero(m) {
+        format!(
+            "(b) is zero to rounding ({}): its axis is the band the rule allows, not the noise.",
+            body_error_why(m)
+        )
+    } else {
+        "Note the scales of (a) and (b).".to_owned()
+    };
     d.figure(
         "fig11",
-        "Fig. 11 reproduced: body error (a) without and (b) with manipulators; consumed energy (c) without and (d) with manipulators, with and without recuperation. Note the scales of (a) and (b).",
+        format!("Fig. 11 reproduced: body error (a) without and (b) with manipulators; consumed energy (c) without and (d) with manipulators, with and without recuperation. {scales}"),
         vec![
             figures::body_error(pd, "(a) body error, on-off PD"),
             figures::body_error(m, "(b) body error, manipulators"),

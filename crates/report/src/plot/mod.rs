@@ -88,6 +88,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Horizontal reference lines `(y, label)`, drawn dotted (reach limits 0 and `xm`).
     pub hlines: Vec<(f64, String)>,
+    /// A fixed y range `(low, high)` in the y unit, instead of the data's (a quantity that is
+    /// zero to rounding is drawn against the band the rule allows, not its noise).
+    pub y_range: Option<(f64, f64)>,
 }
 
 impl Panel {
@@ -104,6 +107,12 @@ impl Panel {
     /// Adds a series.
     pub fn with(mut self, s: Series) -> Self {
         self.series.push(s);
+        self
+    }
+
+    /// Fixes the y range to `[low, high]`.
+    pub fn y_range(mut self, low: f64, high: f64) -> Self {
+        self.y_range = Some((low, high));
         self
     }
 

@@ -92,7 +92,10 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
     } else {
         y0.abs().max(1.0) * 0.5
     };
-    let (y0, y1) = (y0 - pad, y1 + pad);
+    let (y0, y1) = match panel.y_range {
+        Some((lo, hi)) if lo < hi => (lo, hi),
+        _ => (y0 - pad, y1 + pad),
+    };
     let root = SVGBackend::with_string(out, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let mut chart = ChartBuilder::on(&root)
