@@ -2,7 +2,7 @@
 //!
 //! With exact mass estimates the backstepping law gives the body `e0'' = -K0 S0` (docs/model.md,
 //! "Backstepping controller"), so a run that starts on the reference keeps `e0 = 0` for all
-//! time; what the integrator leaves is rounding (max |e0| about 4.6e-18 m over a 1.5 m move).
+//! time; what the integrator leaves is rounding (max |e0| about 4.6e-18 m over the 25 m trapezoid).
 //! Printing that as a number, a ratio of 6.6e15 or a plot whose axis has a single tick label
 //! suggests a measurement where there is none: the reports say "zero to rounding" instead.
 //!
@@ -69,8 +69,8 @@ mod tests {
 
     #[test]
     fn the_threshold_is_relative_to_the_scale() {
-        // The backstepping run with exact masses: 4.6e-18 m over a 1.5 m move.
-        assert!(zero_to_rounding(4.6e-18, 1.5));
+        // The backstepping run with exact masses: 4.6e-18 m over a 25 m move.
+        assert!(zero_to_rounding(4.6e-18, 25.0));
         assert!(zero_to_rounding(-1.5e-12, 1.5));
         // A real error, however small against the metre: a micrometre of tracking error.
         assert!(!zero_to_rounding(1e-6, 1.5));
