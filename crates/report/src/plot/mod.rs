@@ -176,6 +176,87 @@ mod tests {
         assert_eq!(tick(-2e6), "-2e6");
     }
 
+    /// `(x, y, width, height)` of the legend's frame: the rect plotters strokes in the
+    /// legend's border colour.
+    fn legend_frame(svg: &str) -> (f64, f64, f64, f64) {
+        let r = svg
+            .split("<rect")
+            .skip(1)
+            .find(|r| r.to_ascii_lowercase().contains("stroke=\"#b4b4b4\""))
+            .expect("a legend");
+        let attr = |name: &str| -> f64 {
+            let at = r.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            r[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        (attr("x"), attr("y"), attr("width"), attr("height"))
+    }
+
+    /// Every polyline vertex of an SVG, and points every pixel along its segments.
+    fn line_samples(svg: &str) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for p in svg.split("<polyline").skip(1) {
+            let at = p.find(" points=\"").unwrap() + 9;
+            let pts: Vec<(f64, f64)> = p[at..]
+                .split('"')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            for w in pts.windows(2) {
+                let n = ((w[1].0 - w[0].0).hypot(w[1].1 - w[0].1).ceil() as usize).max(1);
+                for k in 0..=n {
+                    let t = k as f64 / n as f64;
+                    out.push((
+                        w[0].0 + t * (w[1].0 - w[0].0),
+                        w[0].1 + t * (w[1].1 - w[0].1),
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// A diagonal from lower left to upper right and a thrust that is 0 along the bottom but
+    /// for one pulse: only the upper left corner is empty, and the legend goes there, covering
+    /// no sample of any line.
+    #[test]
+    fn the_legend_takes_the_emptiest_corner() {
+        let diag: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, i as f64)).collect();
+        let step = vec![
+            (0.0, 0.0),
+            (50.0, 0.0),
+            (50.0, 10.0),
+            (51.0, 10.0),
+            (51.0, 0.0),
+            (100.0, 0.0),
+        ];
+        let p = Panel::new("t", "t (s)", "y")
+            .with(Series::line("diagonal line", diag))
+            .with(Series::step("thrust", step));
+        let svg = render(&p);
+        let (x, y, w, h) = legend_frame(&svg);
+        let lines = line_samples(&svg);
+        assert!(lines.len() > 500);
+        let inside: Vec<&(f64, f64)> = lines
+            .iter()
+            .filter(|(px, py)| *px >= x && *px <= x + w && *py >= y && *py <= y + h)
+            .collect();
+        // The legend's own sample lines (18 px each) are the only lines inside its frame.
+        assert!(
+            inside.len() <= 2 * 19,
+            "{} samples under the legend",
+            inside.len()
+        );
+        assert!(
+            x < f64::from(WIDTH) / 2.0 && y < f64::from(HEIGHT) / 2.0,
+            "upper left: {x}, {y}"
+        );
+    }
+
     #[test]
     fn a_panel_renders_to_a_small_svg_with_its_labels() {
         let pts: Vec<(f64, f64)> = (0..100_000)

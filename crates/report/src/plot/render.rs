@@ -25,6 +25,76 @@ fn snap(v: f64, span: f64) -> f64 {
     }
 }
 
+/// A generous estimate of the legend's size in px (14 px text: about 7.5 px a character,
+/// 19 px a line, the marker and padding), so that the corner chosen for it is empty also where
+/// plotters lays it out a little larger than estimated.
+fn legend_size(panel: &Panel) -> (i32, i32) {
+    let chars = panel
+        .series
+        .iter()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0) as f64;
+    (
+        (44.0 + 7.5 * chars) as i32,
+        12 + 19 * panel.series.len() as i32,
+    )
+}
+
+/// The corner of the plotting area (`x`, `y` pixel ranges) where a legend of `size` covers
+/// the fewest samples of the series (`pixels`: each series' points in px, its segments sampled
+/// every 3 px, so a long flat step counts where it runs). Ties go to upper right, upper left,
+/// lower right, lower left, in that order.
+pub fn legend_corner(
+    (x, y): (std::ops::Range<i32>, std::ops::Range<i32>),
+    (w, h): (i32, i32),
+    pixels: &[Vec<(i32, i32)>],
+) -> SeriesLabelPosition {
+    // plotters insets a corner legend by 5 px.
+    let boxes = [
+        (SeriesLabelPosition::UpperRight, x.end - 5 - w, y.start + 5),
+        (SeriesLabelPosition::UpperLeft, x.start + 5, y.start + 5),
+        (
+            SeriesLabelPosition::LowerRight,
+            x.end - 5 - w,
+            y.end - 5 - h,
+        ),
+        (SeriesLabelPosition::LowerLeft, x.start + 5, y.end - 5 - h),
+    ];
+    let covered = |bx: i32, by: i32| -> usize {
+        let inside = |px: f64, py: f64| {
+            px >= f64::from(bx)
+                && px <= f64::from(bx + w)
+                && py >= f64::from(by)
+                && py <= f64::from(by + h)
+        };
+        let mut n = 0;
+        for pts in pixels {
+            if let [only] = pts[..] {
+                n += usize::from(inside(f64::from(only.0), f64::from(only.1)));
+            }
+            for seg in pts.windows(2) {
+                let (a, b) = (seg[0], seg[1]);
+                let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+                let steps = ((dx.hypot(dy) / 3.0).ceil() as usize).max(1);
+                for k in 0..=steps {
+                    let t = k as f64 / steps as f64;
+                    n += usize::from(inside(f64::from(a.0) + t * dx, f64::from(a.1) + t * dy));
+                }
+            }
+        }
+        n
+    };
+    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
+    for (pos, bx, by) in boxes {
+        let c = covered(bx, by);
+        if c < best.0 {
+            best = (c, pos);
+        }
+    }
+    best.1
+}
+
 /// Renders `panel` as an SVG document (`<svg ...>...</svg>`).
 pub fn render(panel: &Panel) -> String {
     let mut svg = String::new();
@@ -138,6 +208,11 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
             )))
             .map_err(err)?;
     }
+    // The series in pixels, for the legend's corner.
+    let pixels: Vec<Vec<(i32, i32)>> = series
+        .iter()
+        .map(|(_, _, pts)| pts.iter().map(|p| chart.backend_coord(p)).collect())
+        .collect();
     for (i, s, pts) in series {
         let color = PALETTE[s.color.unwrap_or(i) % PALETTE.len()];
         let style = color.stroke_width(if s.style == SeriesStyle::Dashed { 1 } else { 2 });
@@ -151,9 +226,14 @@ fn draw(panel: &Panel, out: &mut String) -> Result<(), String> {
         });
     }
     if !panel.series.is_empty() {
+        let corner = legend_corner(
+            chart.plotting_area().get_pixel_range(),
+            legend_size(panel),
+            &pixels,
+        );
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
+            .position(corner)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180))
             .label_font(("sans-serif", 14))
