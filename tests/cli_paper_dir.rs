@@ -4,6 +4,7 @@
 
 use std::process::Command;
 
+#[allow(dead_code)] // the helpers other suites use
 mod common;
 
 use common::{fresh_dir, BIN};

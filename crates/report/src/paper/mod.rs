@@ -53,27 +53,6 @@ pub fn scenarios_not_found(dir: &Path, given: bool) -> String {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_missing_scenario_directory_says_how_to_give_one() {
-        let m = scenarios_not_found(Path::new(DEFAULT_SCENARIOS), false);
-        assert!(
-            m.contains("scenarios/paper") && m.contains("`--scenarios DIR`"),
-            "{m}"
-        );
-        assert!(m.contains("repository's root"), "{m}");
-        let g = scenarios_not_found(Path::new("mine"), true);
-        assert!(
-            g.starts_with("the scenario directory mine does not exist"),
-            "{g}"
-        );
-        assert!(g.contains("`--scenarios DIR`"), "{g}");
-    }
-}
-
 /// Runs every job of `scenarios` (in parallel; `done` is called as each finishes) and builds
 /// the report, which names the scenarios' directory as [`DEFAULT_SCENARIOS`].
 pub fn paper(
@@ -167,4 +146,25 @@ pub fn build(dir: &Path, scenarios: &[Scenario], runs: &[Run], elapsed: Duration
     studies::valve_study(&mut d, &set, src);
     tables::all_runs(&mut d, runs, scenarios, src);
     d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_missing_scenario_directory_says_how_to_give_one() {
+        let m = scenarios_not_found(Path::new(DEFAULT_SCENARIOS), false);
+        assert!(
+            m.contains("scenarios/paper") && m.contains("`--scenarios DIR`"),
+            "{m}"
+        );
+        assert!(m.contains("repository's root"), "{m}");
+        let g = scenarios_not_found(Path::new("mine"), true);
+        assert!(
+            g.starts_with("the scenario directory mine does not exist"),
+            "{g}"
+        );
+        assert!(g.contains("`--scenarios DIR`"), "{g}");
+    }
 }

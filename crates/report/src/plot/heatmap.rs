@@ -144,8 +144,8 @@ pub fn heatmap(
         WIDTH / 2,
         escape(title)
     );
-    for j in 0..ny {
-        for i in 0..nx {
+    for (j, yv) in ys.iter().enumerate() {
+        for (i, xv) in xs.iter().enumerate() {
             let (x, y, w, h) = l.cell(i, j, nx, ny);
             let v = value(i, j);
             let t = v.zip(scale.as_ref()).map(|(v, sc)| sc.t(v));
@@ -155,9 +155,9 @@ pub fn heatmap(
                 s,
                 "<rect class=\"cell\" x=\"{x:.2}\" y=\"{y:.2}\" width=\"{w:.2}\" height=\"{h:.2}\" fill=\"{fill}\" stroke=\"#ffffff\" stroke-width=\"0.5\"><title>{} = {}, {} = {}: {}</title></rect>",
                 escape(x_label),
-                escape(&xs[i]),
+                escape(xv),
                 escape(y_label),
-                escape(&ys[j]),
+                escape(yv),
                 escape(&text)
             );
             if w >= 44.0 && h >= 16.0 {

@@ -78,7 +78,9 @@ fn the_legend_never_covers_a_point() {
         "a point under the legend"
     );
     assert!(points.iter().all(|c| c.0 + c.2 < (W - LEGEND_W) as f64));
-    assert!(markers.iter().all(|c| inside(c)));
+    for c in &markers {
+        assert!(inside(c), "{c:?}");
+    }
     for k in 0..3 {
         assert!(svg.contains(&format!("\nbase_{k}\n")));
     }
