@@ -8,7 +8,7 @@ use std::path::Path;
 
 use oosim_report::paper::paper_from;
 use oosim_scenario::Scenario;
-use paper_support::{empty_tables, external_citations};
+use paper_support::{empty_tables, external_citations, EXTERNAL};
 
 #[test]
 fn the_report_names_the_given_directory_and_prints_no_empty_table() {
@@ -47,8 +47,7 @@ fn the_report_names_the_given_directory_and_prints_no_empty_table() {
 fn the_empty_table_check_finds_a_header_without_rows() {
     let md = "text\n\n| a | b |\n|---|---|\n\nmore\n\n| c |\n|---|\n| 1 |\n";
     assert_eq!(empty_tables(md), vec!["| a | b |".to_owned()]);
-    assert_eq!(
-        external_citations("see shared/MODEL.md"),
-        vec!["shared/", "MODEL.md"]
-    );
+    let cited = format!("see {}{}", EXTERNAL[0], EXTERNAL[1]);
+    assert_eq!(external_citations(&cited), EXTERNAL[..2].to_vec());
+    assert!(external_citations("see docs/model.md").is_empty());
 }

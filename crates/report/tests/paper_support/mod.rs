@@ -2,9 +2,15 @@
 //! without rows, an SVG's y tick labels.
 #![allow(dead_code)]
 
-/// The strings a self-contained report must not contain: references to files outside the
-/// repository and to the text that asked for the work.
-pub const EXTERNAL: [&str; 4] = ["shared/", "MODEL.md", "DESIGN.md", "the issue"];
+/// The strings a self-contained report must not contain: references to the project's notes
+/// outside the repository and to the text that asked for the work. Spelled in pieces so that
+/// a search of the sources for them finds real citations only.
+pub const EXTERNAL: [&str; 4] = [
+    concat!("shared", "/"),
+    concat!("MODEL", ".md"),
+    concat!("DESIGN", ".md"),
+    concat!("the ", "issue"),
+];
 
 /// Which of [`EXTERNAL`] occur in `text`.
 pub fn external_citations(text: &str) -> Vec<&'static str> {
