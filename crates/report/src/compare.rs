@@ -5,9 +5,11 @@ use oosim_scenario::Scenario;
 
 use crate::claims::{rms_body_error, total_energy};
 use crate::doc::{Document, Table};
-use crate::figures::overlay;
+use crate::figures::{overlay_keyed, overlay_panel, zero_band};
 use crate::format::num;
 use crate::paper::tables::{cycle_of, propellant};
+use crate::plot::render;
+use crate::rounding::{body_error_is_zero, body_error_text, body_error_why};
 use crate::runs::{run_all, Run};
 use crate::series::{signal, Energies};
 use crate::ReportError;
@@ -52,13 +54,23 @@ pub fn compare(
     })
 }
 
+/// A run named in the caption: `` `label` (description) ``, or only `` `label` `` when the
+/// description is empty.
+pub fn labelled(label: &str, description: &str) -> String {
+    if description.trim().is_empty() {
+        format!("`{label}`")
+    } else {
+        format!("`{label}` ({})", description.trim())
+    }
+}
+
 /// The document for finished runs.
 pub fn build(runs: &[Run]) -> Document {
     let mut d = Document::new("oosim compare");
     d.para(format!(
         "{} scenarios side by side: {}. Integrals are the runs' exact quadratures; the energy plot integrates the 0.1 s rows by the trapezoidal rule. docs/reports.md explains each number.",
         runs.len(),
-        runs.iter().map(|r| format!("`{}` ({})", r.label, r.scenario.description)).collect::<Vec<_>>().join("; ")
+        runs.iter().map(|r| labelled(&r.label, &r.scenario.description)).collect::<Vec<_>>().join("; ")
     ));
     d.h2("Metrics");
     let mut header = vec!["quantity".to_string()];
@@ -84,11 +96,13 @@ pub fn build(runs: &[Run]) -> Document {
     });
     row("duration (s)", &|r| num(r.summary().t_end));
     row("max abs body error (m)", &|r| {
-        num(r.summary().max_abs_body_error)
+        body_error_text(r, r.summary().max_abs_body_error)
     });
-    row("RMS body error (m)", &|r| num(rms_body_error(r).0));
+    row("RMS body error (m)", &|r| {
+        body_error_text(r, rms_body_error(r).0)
+    });
     row("final body error (m)", &|r| {
-        num(r.summary().final_body_error)
+        body_error_text(r, r.summary().final_body_error)
     });
     row("thruster impulse (N s)", &|r| {
         num(r.summary().thruster_impulse)
@@ -141,28 +155,48 @@ pub fn build(runs: &[Run]) -> Document {
         format!("{} / {}", r.summary().steps, r.summary().rhs_evals)
     });
     d.table(t);
+    let zero: Vec<String> = runs
+        .iter()
+        .filter(|r| body_error_is_zero(r))
+        .map(|r| format!("`{}` ({})", r.label, body_error_why(r)))
+        .collect();
+    if !zero.is_empty() {
+        d.para(format!(
+            "\"Zero to rounding\": the body error is zero analytically and what remains is rounding (docs/reports.md gives the rule): {}.",
+            zero.join("; ")
+        ));
+    }
     d.h2("Overlaid signals");
-    let refs: Vec<&Run> = runs.iter().collect();
-    let mut panels = vec![overlay(
+    // Each run keeps its colour (its argument position) in every panel, also where some
+    // runs are left out (the distances of runs without manipulators).
+    let refs: Vec<(usize, &Run)> = runs.iter().enumerate().collect();
+    let mut body = overlay_panel(
         &refs,
         "(a) body error",
         "e0 (m)",
         |r| signal(&r.rows.trajectory, |x| x.signals.e0),
         &[],
-    )];
-    let with_reach: Vec<&Run> = runs
+    );
+    let all: Vec<&Run> = runs.iter().collect();
+    if let Some(band) = zero_band(&all) {
+        body.title.push_str(": zero to rounding in every run");
+        body = body.y_range(-band, band);
+    }
+    let mut panels = vec![render(&body)];
+    let with_reach: Vec<(usize, &Run)> = refs
         .iter()
-        .filter(|r| r.summary().reach.is_some())
+        .copied()
+        .filter(|(_, r)| r.summary().reach.is_some())
         .collect();
-    if let Some(reach) = with_reach.first().and_then(|r| r.summary().reach) {
-        panels.push(overlay(
+    if let Some(reach) = with_reach.first().and_then(|(_, r)| r.summary().reach) {
+        panels.push(overlay_keyed(
             &with_reach,
             "(b) distance d1",
             "d1 (m)",
             |r| signal(&r.rows.trajectory, |x| x.signals.distances[0]),
             &[(0.0, "0"), (reach, "reach")],
         ));
-        panels.push(overlay(
+        panels.push(overlay_keyed(
             &with_reach,
             "(c) distance d2",
             "d2 (m)",
@@ -170,7 +204,7 @@ pub fn build(runs: &[Run]) -> Document {
             &[(0.0, "0"), (reach, "reach")],
         ));
     }
-    panels.push(overlay(
+    panels.push(overlay_keyed(
         &refs,
         "net thrust u1 + u2",
         "force (N)",
@@ -181,7 +215,7 @@ pub fn build(runs: &[Run]) -> Document {
         },
         &[],
     ));
-    panels.push(overlay(
+    panels.push(overlay_keyed(
         &refs,
         "cumulative energy, no recuperation",
         "energy (J)",

@@ -13,8 +13,10 @@ pub mod format;
 pub mod limit_cycle;
 pub mod paper;
 pub mod plot;
+pub mod rounding;
 pub mod runs;
 pub mod series;
+pub mod stats;
 pub mod sweep;
 
 /// What can go wrong while building a report.

@@ -5,6 +5,7 @@
 //! ([`decimate`]) so that a 0.1 s grid over minutes stays a small SVG.
 
 mod decimate;
+pub mod heatmap;
 mod render;
 
 pub use decimate::{decimate, drop_repeats};
@@ -31,6 +32,9 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// Line, step or dashed.
     pub style: SeriesStyle,
+    /// Palette index of its colour; `None`: its position among the panel's series. A report
+    /// that shows one run in several panels gives it the same index in each.
+    pub color: Option<usize>,
 }
 
 impl Series {
@@ -40,6 +44,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Line,
+            color: None,
         }
     }
 
@@ -49,6 +54,7 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Step,
+            color: None,
         }
     }
 
@@ -58,7 +64,14 @@ impl Series {
             name: name.into(),
             points,
             style: SeriesStyle::Dashed,
+            color: None,
         }
+    }
+
+    /// The same series drawn in palette colour `index`.
+    pub fn colored(mut self, index: usize) -> Self {
+        self.color = Some(index);
+        self
     }
 }
 
@@ -75,6 +88,9 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Horizontal reference lines `(y, label)`, drawn dotted (reach limits 0 and `xm`).
     pub hlines: Vec<(f64, String)>,
+    /// A fixed y range `(low, high)` in the y unit, instead of the data's (a quantity that is
+    /// zero to rounding is drawn against the band the rule allows, not its noise).
+    pub y_range: Option<(f64, f64)>,
 }
 
 impl Panel {
@@ -94,6 +110,12 @@ impl Panel {
         self
     }
 
+    /// Fixes the y range to `[low, high]`.
+    pub fn y_range(mut self, low: f64, high: f64) -> Self {
+        self.y_range = Some((low, high));
+        self
+    }
+
     /// Adds a horizontal reference line.
     pub fn hline(mut self, y: f64, label: &str) -> Self {
         self.hlines.push((y, label.into()));
@@ -105,6 +127,26 @@ impl Panel {
 pub const WIDTH: u32 = 640;
 /// Pixel height of a panel.
 pub const HEIGHT: u32 = 300;
+
+/// Decades (factor `10^LOG_DECADES` between the largest and smallest value) beyond which an
+/// axis is logarithmic.
+pub const LOG_DECADES: f64 = 2.0;
+
+/// Whether an axis over `values` is logarithmic: every finite value is positive and the
+/// largest is more than `10^LOG_DECADES` (100) times the smallest. A parameter swept as
+/// `[1e-3, 1e-2, 1e-1, 1]` gets a log axis; `[0, 1e-2, 1]` (a zero) and `[1, 50]` do not.
+pub fn log_axis(values: impl IntoIterator<Item = f64>) -> bool {
+    let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0usize);
+    for v in values.into_iter().filter(|v| v.is_finite()) {
+        if v <= 0.0 {
+            return false;
+        }
+        lo = lo.min(v);
+        hi = hi.max(v);
+        n += 1;
+    }
+    n >= 2 && hi / lo > 10f64.powf(LOG_DECADES)
+}
 
 /// Compact tick labels: `0`, `0.25`, `1.5e-10`, `2e4`.
 pub fn tick(v: f64) -> String {
@@ -132,6 +174,87 @@ mod tests {
         assert_eq!(tick(100.0), "100");
         assert_eq!(tick(1.5e-10), "1.5e-10");
         assert_eq!(tick(-2e6), "-2e6");
+    }
+
+    /// `(x, y, width, height)` of the legend's frame: the rect plotters strokes in the
+    /// legend's border colour.
+    fn legend_frame(svg: &str) -> (f64, f64, f64, f64) {
+        let r = svg
+            .split("<rect")
+            .skip(1)
+            .find(|r| r.to_ascii_lowercase().contains("stroke=\"#b4b4b4\""))
+            .expect("a legend");
+        let attr = |name: &str| -> f64 {
+            let at = r.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            r[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        (attr("x"), attr("y"), attr("width"), attr("height"))
+    }
+
+    /// Every polyline vertex of an SVG, and points every pixel along its segments.
+    fn line_samples(svg: &str) -> Vec<(f64, f64)> {
+        let mut out = Vec::new();
+        for p in svg.split("<polyline").skip(1) {
+            let at = p.find(" points=\"").unwrap() + 9;
+            let pts: Vec<(f64, f64)> = p[at..]
+                .split('"')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(|xy| {
+                    let (x, y) = xy.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            for w in pts.windows(2) {
+                let n = ((w[1].0 - w[0].0).hypot(w[1].1 - w[0].1).ceil() as usize).max(1);
+                for k in 0..=n {
+                    let t = k as f64 / n as f64;
+                    out.push((
+                        w[0].0 + t * (w[1].0 - w[0].0),
+                        w[0].1 + t * (w[1].1 - w[0].1),
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// A diagonal from lower left to upper right and a thrust that is 0 along the bottom but
+    /// for one pulse: only the upper left corner is empty, and the legend goes there, covering
+    /// no sample of any line.
+    #[test]
+    fn the_legend_takes_the_emptiest_corner() {
+        let diag: Vec<(f64, f64)> = (0..=100).map(|i| (i as f64, i as f64)).collect();
+        let step = vec![
+            (0.0, 0.0),
+            (50.0, 0.0),
+            (50.0, 10.0),
+            (51.0, 10.0),
+            (51.0, 0.0),
+            (100.0, 0.0),
+        ];
+        let p = Panel::new("t", "t (s)", "y")
+            .with(Series::line("diagonal line", diag))
+            .with(Series::step("thrust", step));
+        let svg = render(&p);
+        let (x, y, w, h) = legend_frame(&svg);
+        let lines = line_samples(&svg);
+        assert!(lines.len() > 500);
+        let inside: Vec<&(f64, f64)> = lines
+            .iter()
+            .filter(|(px, py)| *px >= x && *px <= x + w && *py >= y && *py <= y + h)
+            .collect();
+        // The legend's own sample lines (18 px each) are the only lines inside its frame.
+        assert!(
+            inside.len() <= 2 * 19,
+            "{} samples under the legend",
+            inside.len()
+        );
+        assert!(
+            x < f64::from(WIDTH) / 2.0 && y < f64::from(HEIGHT) / 2.0,
+            "upper left: {x}, {y}"
+        );
     }
 
     #[test]
