@@ -5,6 +5,7 @@
 
 mod commands;
 mod exit;
+mod malloc;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -45,6 +46,9 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "merged")]
         out: PathBuf,
+        /// Replace a sweep already in the output directory (never one of the inputs).
+        #[arg(long)]
+        force: bool,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
@@ -83,6 +87,8 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    // Before any thread exists: glibc sizes its malloc arenas then.
+    malloc::cap_arenas();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
@@ -113,6 +119,11 @@ fn main() -> ExitCode {
             quiet,
         } => commands::compare::compare(&scenarios, out, quiet),
         Command::Sweep(args) => commands::sweep::sweep(args),
-        Command::Merge { dirs, out, quiet } => commands::merge::merge(&dirs, &out, quiet),
+        Command::Merge {
+            dirs,
+            out,
+            force,
+            quiet,
+        } => commands::merge::merge(&dirs, &out, force, quiet),
     }
 }

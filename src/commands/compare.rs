@@ -19,6 +19,9 @@ pub fn compare(paths: &[PathBuf], out: Option<PathBuf>, quiet: bool) -> ExitCode
         return ExitCode::from(exit::USAGE);
     }
     let out = out.unwrap_or_else(|| PathBuf::from("compare"));
+    let Some(_lock) = super::paper::claim_report_dir(&out) else {
+        return ExitCode::from(exit::USAGE);
+    };
     let bar = super::paper::progress(scenarios.len(), quiet);
     let result = oosim_report::compare::compare(&scenarios, &|label| {
         bar.set_message(label.to_string());

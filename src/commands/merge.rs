@@ -7,9 +7,9 @@ use oosim_report::sweep;
 
 use crate::exit;
 
-/// Merges `dirs` into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
-    let meta = match sweep::merge(dirs, out) {
+/// Merges `dirs` into `out`; `force` replaces a sweep already in `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, quiet: bool) -> ExitCode {
+    let meta = match sweep::merge_with(dirs, out, force) {
         Ok(m) => m,
         Err(e @ sweep::MergeError::Write(_)) => {
             eprintln!("error: {e}");

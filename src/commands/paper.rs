@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use oosim_scenario::run::{claim, DirLock, Layout};
 use oosim_scenario::Scenario;
 
 use crate::exit;
@@ -52,6 +53,30 @@ pub fn load_dir(dir: &Path) -> Option<Vec<Scenario>> {
     ok.then_some(out)
 }
 
+/// What `paper` and `compare` write into their directory (the report's own temporary names
+/// are `NAME.tmp`).
+const REPORT_LAYOUT: Layout<'static> = Layout {
+    files: &[
+        "report.md",
+        "report.html",
+        "report.md.tmp",
+        "report.html.tmp",
+    ],
+    dirs: &["figures"],
+};
+
+/// Claims the report directory `out` before anything is run (see
+/// `oosim_scenario::run::claim`); on failure prints why and returns `None`.
+pub fn claim_report_dir(out: &Path) -> Option<DirLock> {
+    match claim(out, REPORT_LAYOUT) {
+        Ok(lock) => Some(lock),
+        Err(e) => {
+            eprintln!("error: {e}; nothing was run");
+            None
+        }
+    }
+}
+
 /// Writes a report document and tells where; the exit status from its failed runs.
 pub fn finish(
     doc: &oosim_report::doc::Document,
@@ -88,6 +113,9 @@ pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> E
     let dir = scenarios.unwrap_or_else(|| PathBuf::from("scenarios/paper"));
     let out = out.unwrap_or_else(|| PathBuf::from("report"));
     let Some(loaded) = load_dir(&dir) else {
+        return ExitCode::from(exit::USAGE);
+    };
+    let Some(_lock) = claim_report_dir(&out) else {
         return ExitCode::from(exit::USAGE);
     };
     let start = Instant::now();

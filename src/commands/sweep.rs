@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Arc;
+use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use oosim_report::sweep::{self, ExecOptions, RunDone, Shard, Sweep};
-use oosim_scenario::run::{run_to_dir, RunOptions};
+use oosim_scenario::run::{claim, run_in, Layout, RunError, RunOptions, Storage, RUN_FILES};
 
 use crate::exit;
 
@@ -41,9 +42,23 @@ pub struct SweepArgs {
     /// Print the scenario TOML of run K and exit.
     #[arg(long, value_name = "K", conflicts_with_all = ["shard", "resume"])]
     pub emit: Option<u64>,
+    /// Wall-clock limit per run (s): a run still going after this long is stopped and
+    /// recorded with status `timeout`, and the sweep goes on.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_timeout)]
+    pub run_timeout: Option<Duration>,
     /// Print nothing but errors (and no progress bar).
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A positive, finite number of seconds.
+fn parse_timeout(text: &str) -> Result<Duration, String> {
+    let bad = || format!("`{text}` is not a number of seconds > 0 (e.g. 60 or 2.5)");
+    let s: f64 = text.trim().parse().map_err(|_| bad())?;
+    if !(s > 0.0) {
+        return Err(bad());
+    }
+    Duration::try_from_secs_f64(s).map_err(|_| bad())
 }
 
 fn load(path: &Path) -> Option<Sweep> {
@@ -148,12 +163,18 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
         jobs: args.jobs,
         shard,
         resume: args.resume,
+        run_timeout: args.run_timeout,
+        storage: Storage::disk(),
     };
     let result = sweep::execute(&sw, &dir, &opts, &stop, &on_done);
     bar.finish_and_clear();
     let outcome = match result {
         Ok(o) => o,
-        Err(e @ (sweep::ExecError::Exists { .. } | sweep::ExecError::Mismatch { .. })) => {
+        Err(
+            e @ (sweep::ExecError::Exists { .. }
+            | sweep::ExecError::Mismatch { .. }
+            | sweep::ExecError::OutputDir(_)),
+        ) => {
             eprintln!("error: {e}");
             return ExitCode::from(exit::USAGE);
         }
@@ -183,7 +204,7 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
     };
     if !args.quiet {
         println!(
-            "{}: {} runs ({} this time, {} resumed) on {} threads in {:.2} s ({:.1} runs/s); {} failed part-way, {} invalid",
+            "{}: {} runs ({} this time, {} resumed) on {} threads in {:.2} s ({:.1} runs/s); {} failed part-way, {} invalid{}",
             sw.name,
             done,
             outcome.ran,
@@ -192,7 +213,11 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
             outcome.wall_seconds,
             if outcome.wall_seconds > 0.0 { outcome.ran as f64 / outcome.wall_seconds } else { 0.0 },
             outcome.failed,
-            outcome.invalid
+            outcome.invalid,
+            match outcome.timed_out {
+                0 => String::new(),
+                n => format!(", {n} stopped at --run-timeout"),
+            }
         );
         println!(
             "wrote {}, {}, {}",
@@ -219,7 +244,26 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
         stream: sw.noise_stream(&spec),
         reproducible: true,
     };
-    match run_to_dir(&scenario, dir, options) {
+    if let Err(e) = oosim_scenario::assemble::ClosedLoop::from_scenario(&scenario, options.stream) {
+        eprintln!("error: run {k}: {e}");
+        return ExitCode::from(exit::USAGE);
+    }
+    let mut files: Vec<&str> = RUN_FILES.to_vec();
+    files.extend(["scenario.toml", ".scenario.toml.tmp"]);
+    let lock = match claim(
+        dir,
+        Layout {
+            files: &files,
+            dirs: &[],
+        },
+    ) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: run {k}: {e}; nothing was simulated");
+            return ExitCode::from(exit::USAGE);
+        }
+    };
+    match run_in(&scenario, &lock, options, &Storage::disk()) {
         Ok((result, files)) => {
             if let Ok(text) = sw.scenario_text(&spec, true) {
                 let path = dir.join("scenario.toml");
@@ -247,6 +291,10 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
                     ExitCode::from(exit::RUN_FAILED)
                 }
             }
+        }
+        Err(e @ RunError::Write { .. }) => {
+            eprintln!("error: run {k}: {e}");
+            ExitCode::from(exit::RUN_FAILED)
         }
         Err(e) => {
             eprintln!("error: run {k}: {e}");

@@ -1,22 +1,49 @@
 //! Running a sweep: a rayon pool, one row appended and flushed per finished run, resume,
-//! a stop flag for Ctrl-C, and the deterministic rewrite at the end.
+//! a stop flag for Ctrl-C, a wall-clock limit per run, and the deterministic rewrite at the
+//! end.
 
+use std::cell::Cell;
 use std::collections::HashSet;
-use std::fs::{File, OpenOptions};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
-use oosim_scenario::run::{simulate, NullSink, RunOptions};
+use oosim_scenario::run::{
+    claim, simulate, Layout, NullSink, OutputDirError, RunFailure, RunOptions, Sink, Storage,
+    StorageFile,
+};
 use rayon::prelude::*;
 use serde::Serialize;
 
 use super::meta::{Shard, SweepMeta};
 use super::plan::RunSpec;
+use super::resume::checked_runs;
 use super::rows::{header, row, RunsTable, Status};
 use super::spec::Sweep;
+
+/// The files a sweep writes into its directory (temporary names included).
+pub const SWEEP_FILES: &[&str] = &[
+    "runs.csv",
+    "sweep.json",
+    "timing.json",
+    "report.md",
+    "report.html",
+    ".runs.csv.tmp",
+    ".sweep.json.tmp",
+    ".timing.json.tmp",
+    ".report.md.tmp",
+    ".report.html.tmp",
+];
+
+/// The subdirectories a sweep writes (its report's plots).
+pub const SWEEP_DIRS: &[&str] = &["plots"];
+
+/// What a sweep writes, for [`claim`].
+pub(crate) const SWEEP_LAYOUT: Layout<'static> = Layout {
+    files: SWEEP_FILES,
+    dirs: SWEEP_DIRS,
+};
 
 /// How to run a sweep.
 #[derive(Debug, Clone, Default)]
@@ -27,6 +54,11 @@ pub struct ExecOptions {
     pub shard: Option<Shard>,
     /// Continue the runs.csv in the directory, skipping its rows.
     pub resume: bool,
+    /// Wall-clock limit per run: a run still going after this long is stopped and recorded
+    /// with status `timeout` (no metrics), and the sweep goes on. `None`: no limit.
+    pub run_timeout: Option<Duration>,
+    /// Where the files go (the disk; a byte budget in tests of the disk-full path).
+    pub storage: Storage,
 }
 
 /// Why a sweep could not run.
@@ -47,6 +79,10 @@ pub enum ExecError {
         /// What differs.
         reason: String,
     },
+    /// The output directory cannot be used (in use by another oosim process, an output name
+    /// taken by a directory, ...); nothing was run.
+    #[error("{0}; nothing was run")]
+    OutputDir(#[from] OutputDirError),
     /// A file could not be read or written.
     #[error("{0}")]
     Io(String),
@@ -85,6 +121,8 @@ pub struct ExecOutcome {
     pub failed: u64,
     /// Rows of this call whose scenario was rejected.
     pub invalid: u64,
+    /// Rows of this call stopped at the wall-clock limit.
+    pub timed_out: u64,
     /// Whether the stop flag ended it early (runs.csv then holds the finished rows, unsorted).
     pub interrupted: bool,
     /// Wall time of this call's runs (s).
@@ -105,6 +143,17 @@ struct Timing<'a> {
 
 /// Runs one run of the sweep: its row, and the seconds it took.
 pub fn run_one(sweep: &Sweep, spec: &RunSpec) -> (Vec<String>, Status, f64) {
+    run_one_within(sweep, spec, None)
+}
+
+/// [`run_one`], stopped after `limit` of wall-clock time: the row then has status `timeout`,
+/// a message saying so and no metrics (how far a stopped run got depends on the machine, and
+/// runs.csv does not).
+pub fn run_one_within(
+    sweep: &Sweep,
+    spec: &RunSpec,
+    limit: Option<Duration>,
+) -> (Vec<String>, Status, f64) {
     let start = Instant::now();
     let (status, error, summary) = match sweep.scenario(spec, false) {
         Err(e) => (Status::Invalid, Some(e), None),
@@ -113,10 +162,16 @@ pub fn run_one(sweep: &Sweep, spec: &RunSpec) -> (Vec<String>, Status, f64) {
                 stream: sweep.noise_stream(spec),
                 reproducible: true,
             };
-            match simulate(&scenario, options, &mut NullSink) {
+            let mut sink = Deadline {
+                at: limit.map(|l| start + l),
+                limit,
+                tripped: Cell::new(false),
+            };
+            match simulate(&scenario, options, &mut sink) {
                 Err(e) => (Status::Invalid, Some(e.to_string()), None),
                 Ok(r) => match r.failure {
                     None => (Status::Ok, None, Some(r.summary)),
+                    Some(RunFailure::Stopped(msg)) => (Status::Timeout, Some(msg), None),
                     Some(f) => (Status::Failed, Some(f.to_string()), Some(r.summary)),
                 },
             }
@@ -124,6 +179,39 @@ pub fn run_one(sweep: &Sweep, spec: &RunSpec) -> (Vec<String>, Status, f64) {
     };
     let r = row(sweep, spec, status, error.as_deref(), summary.as_ref());
     (r, status, start.elapsed().as_secs_f64())
+}
+
+/// A sink that keeps no rows and asks the run to stop once its wall-clock limit has passed.
+struct Deadline {
+    at: Option<Instant>,
+    limit: Option<Duration>,
+    tripped: Cell<bool>,
+}
+
+impl Sink for Deadline {
+    fn trajectory(&mut self, _: &oosim_scenario::run::TrajectoryRow) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn event(&mut self, _: &oosim_scenario::run::EventRow) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn keeps_rows(&self) -> bool {
+        NullSink.keeps_rows()
+    }
+    fn should_stop(&self) -> bool {
+        let late = self.at.is_some_and(|at| Instant::now() >= at);
+        if late {
+            self.tripped.set(true);
+        }
+        late
+    }
+    fn stop_reason(&self) -> Option<String> {
+        let limit = self.limit.filter(|_| self.tripped.get())?;
+        Some(format!(
+            "stopped at the wall-clock limit of {} s per run (--run-timeout): re-run it alone with `oosim sweep SWEEP --only K` to see how far it gets",
+            limit.as_secs_f64()
+        ))
+    }
 }
 
 /// Runs the sweep (or its slice) into `dir`: `sweep.json` first, then one row of
@@ -137,7 +225,8 @@ pub fn execute(
     stop: &AtomicBool,
     on_done: &(dyn Fn(&RunDone) + Sync),
 ) -> Result<ExecOutcome, ExecError> {
-    std::fs::create_dir_all(dir).map_err(io(dir))?;
+    let _lock = claim(dir, SWEEP_LAYOUT)?;
+    let storage = &opts.storage;
     let csv_path = dir.join("runs.csv");
     let mut meta = SweepMeta::new(sweep, opts.shard);
     let head = header(sweep);
@@ -174,13 +263,17 @@ pub fn execute(
                 reason: "runs.csv has other columns".to_owned(),
             });
         }
-        done = table
-            .run_indices()
-            .map_err(ExecError::Io)?
+        done = checked_runs(sweep, opts.shard, &table)
+            .map_err(|reason| ExecError::Mismatch {
+                dir: dir.to_owned(),
+                reason,
+            })?
             .into_iter()
             .collect();
         // Drop a partial last line before appending.
-        table.write_atomic(&csv_path).map_err(io(&csv_path))?;
+        table
+            .write_atomic_on(storage, &csv_path)
+            .map_err(io(&csv_path))?;
     } else if csv_path.exists() {
         return Err(ExecError::Exists {
             dir: dir.to_owned(),
@@ -190,10 +283,10 @@ pub fn execute(
             header: head.clone(),
             rows: Vec::new(),
         }
-        .write_atomic(&csv_path)
+        .write_atomic_on(storage, &csv_path)
         .map_err(io(&csv_path))?;
     }
-    meta.write(dir).map_err(io(dir))?;
+    meta.write_on(storage, dir).map_err(io(dir))?;
 
     let planned: Vec<u64> = (0..sweep.runs())
         .filter(|&k| opts.shard.is_none_or(|s| s.contains(k)))
@@ -203,17 +296,14 @@ pub fn execute(
         .copied()
         .filter(|k| !done.contains(k))
         .collect();
-    let file = OpenOptions::new()
-        .append(true)
-        .open(&csv_path)
-        .map_err(io(&csv_path))?;
-    let writer: Mutex<csv::Writer<File>> = Mutex::new(
+    let file = storage.append(&csv_path).map_err(io(&csv_path))?;
+    let writer: Mutex<csv::Writer<StorageFile>> = Mutex::new(
         csv::WriterBuilder::new()
             .has_headers(false)
             .from_writer(file),
     );
     let write_error: Mutex<Option<String>> = Mutex::new(None);
-    let counts = [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)];
+    let counts = Status::ALL.map(|_| AtomicU64::new(0));
     let seconds: Mutex<(f64, f64)> = Mutex::new((0.0, 0.0));
 
     let mut builder = rayon::ThreadPoolBuilder::new();
@@ -232,7 +322,7 @@ pub fn execute(
                 return;
             }
             let spec = sweep.spec(k);
-            let (r, status, secs) = run_one(sweep, &spec);
+            let (r, status, secs) = run_one_within(sweep, &spec, opts.run_timeout);
             {
                 let mut w = writer.lock().expect("writer lock");
                 let res = w
@@ -247,11 +337,7 @@ pub fn execute(
                     return;
                 }
             }
-            let c = match status {
-                Status::Ok => 0,
-                Status::Failed => 1,
-                Status::Invalid => 2,
-            };
+            let c = Status::ALL.iter().position(|&s| s == status).unwrap_or(0);
             counts[c].fetch_add(1, Ordering::Relaxed);
             {
                 let mut s = seconds.lock().expect("lock");
@@ -283,6 +369,7 @@ pub fn execute(
         ran,
         failed: counts[1].load(Ordering::Relaxed),
         invalid: counts[2].load(Ordering::Relaxed),
+        timed_out: counts[3].load(Ordering::Relaxed),
         interrupted: (ran as usize) < todo.len(),
         wall_seconds: wall,
         jobs,
@@ -297,15 +384,19 @@ pub fn execute(
     let mut t = serde_json::to_string_pretty(&timing).map_err(|e| ExecError::Io(e.to_string()))?;
     t.push('\n');
     let timing_path = dir.join("timing.json");
-    super::write_atomic(&timing_path, t.as_bytes()).map_err(io(&timing_path))?;
+    storage
+        .write_atomic(&timing_path, t.as_bytes())
+        .map_err(io(&timing_path))?;
     if outcome.interrupted {
         return Ok(outcome);
     }
     let mut table = RunsTable::read(&csv_path).map_err(ExecError::Io)?;
     table.sort().map_err(ExecError::Io)?;
-    table.write_atomic(&csv_path).map_err(io(&csv_path))?;
+    table
+        .write_atomic_on(storage, &csv_path)
+        .map_err(io(&csv_path))?;
     meta.complete = true;
-    meta.write(dir).map_err(io(dir))?;
+    meta.write_on(storage, dir).map_err(io(dir))?;
     Ok(outcome)
 }
 
@@ -315,16 +406,8 @@ fn shard_text(s: Option<Shard>) -> String {
     })
 }
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
+/// Writes `bytes` to `path` through a temporary file in the same directory and a rename;
+/// on failure the temporary file is removed and `path` left as it was.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let name = path
-        .file_name()
-        .map_or("out".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
-    {
-        let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, path)
+    Storage::disk().write_atomic(path, bytes)
 }

@@ -3,6 +3,9 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use oosim_scenario::run::{claim, lock_input, OutputDirError};
+
+use super::exec::{SWEEP_DIRS, SWEEP_FILES, SWEEP_LAYOUT};
 use super::meta::SweepMeta;
 use super::rows::RunsTable;
 
@@ -38,6 +41,27 @@ pub enum MergeError {
         /// What to do about it.
         hint: String,
     },
+    /// `--out` is one of the directories being merged: never written over, even with
+    /// `--force`.
+    #[error("--out {} is one of the directories being merged ({}): merging never writes over an input; choose another --out", out.display(), input.display())]
+    OntoInput {
+        /// The output directory.
+        out: PathBuf,
+        /// The input it is.
+        input: PathBuf,
+    },
+    /// `--out` already holds a sweep (its runs.csv or sweep.json) and `--force` was not given.
+    #[error("{} already holds a sweep ({}): pass --force to replace it (its runs.csv, sweep.json, timing.json, report and plots), or choose another --out", dir.display(), what)]
+    Exists {
+        /// The output directory.
+        dir: PathBuf,
+        /// What is there.
+        what: String,
+    },
+    /// The output directory, or an input, cannot be used (in use by another oosim process,
+    /// an output name taken by a directory, ...); nothing was written.
+    #[error("{0}; nothing was merged")]
+    OutputDir(#[from] OutputDirError),
     /// Writing the merged files failed.
     #[error("{0}")]
     Write(String),
@@ -89,8 +113,48 @@ pub(crate) fn ranges(v: &[u64]) -> String {
 
 /// Joins the runs.csv of `dirs` (shards of one sweep) into `out/runs.csv` sorted by run
 /// index, with `out/sweep.json` saying it is the complete sweep. Refuses different sweeps,
-/// duplicate runs and missing runs, naming them.
+/// duplicate runs and missing runs, naming them; refuses an `out` that already holds a sweep
+/// (see [`merge_with`]).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepMeta, MergeError> {
+    merge_with(dirs, out, false)
+}
+
+/// [`merge`]; with `force`, an `out` that holds a sweep is replaced: its runs.csv and
+/// sweep.json are rewritten and the files of its old report (timing.json, report.md,
+/// report.html, plots/*.svg) removed, so nothing of the old sweep stays beside the new data.
+/// `out` is never one of `dirs` (the same directory by any path), `force` or not. Every input
+/// and `out` are locked for the duration, so a shard still being written is refused.
+pub fn merge_with(dirs: &[PathBuf], out: &Path, force: bool) -> Result<SweepMeta, MergeError> {
+    if let Ok(o) = out.canonicalize() {
+        if let Some(input) = dirs.iter().find(|d| d.canonicalize().is_ok_and(|d| d == o)) {
+            return Err(MergeError::OntoInput {
+                out: out.to_path_buf(),
+                input: input.clone(),
+            });
+        }
+    }
+    let existing: Vec<&str> = ["runs.csv", "sweep.json"]
+        .into_iter()
+        .filter(|f| out.join(f).exists())
+        .collect();
+    if !existing.is_empty() && !force {
+        return Err(MergeError::Exists {
+            dir: out.to_path_buf(),
+            what: existing.join(" and "),
+        });
+    }
+    let mut locks = Vec::new();
+    for dir in dirs {
+        locks.extend(lock_input(dir)?);
+    }
+    let out_lock = claim(out, SWEEP_LAYOUT)?;
+    let meta = merge_locked(dirs, out, force)?;
+    drop(out_lock);
+    drop(locks);
+    Ok(meta)
+}
+
+fn merge_locked(dirs: &[PathBuf], out: &Path, force: bool) -> Result<SweepMeta, MergeError> {
     let mut first: Option<(PathBuf, SweepMeta, Vec<String>)> = None;
     let mut rows: BTreeMap<u64, (PathBuf, Vec<String>)> = BTreeMap::new();
     let mut dup: BTreeMap<u64, Vec<PathBuf>> = BTreeMap::new();
@@ -156,8 +220,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepMeta, MergeError> {
             hint,
         });
     }
-    std::fs::create_dir_all(out)
-        .map_err(|e| MergeError::Write(format!("{}: {e}", out.display())))?;
+    if force {
+        remove_old_report(out)?;
+    }
     let table = RunsTable {
         header,
         rows: rows.into_values().map(|(_, r)| r).collect(),
@@ -171,4 +236,33 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepMeta, MergeError> {
     meta.write(out)
         .map_err(|e| MergeError::Write(format!("{}: {e}", out.display())))?;
     Ok(meta)
+}
+
+/// Removes what a sweep's report wrote into `out` (the merge writes runs.csv and sweep.json
+/// over the old ones; the report is written afresh after it).
+fn remove_old_report(out: &Path) -> Result<(), MergeError> {
+    let werr = |p: &Path, e: std::io::Error| MergeError::Write(format!("{}: {e}", p.display()));
+    for name in SWEEP_FILES
+        .iter()
+        .filter(|n| !matches!(**n, "runs.csv" | "sweep.json"))
+    {
+        let p = out.join(name);
+        match std::fs::remove_file(&p) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(werr(&p, e)),
+            _ => {}
+        }
+    }
+    for sub in SWEEP_DIRS {
+        let plots = out.join(sub);
+        let Ok(entries) = std::fs::read_dir(&plots) else {
+            continue;
+        };
+        for e in entries.flatten() {
+            let p = e.path();
+            if p.extension().is_some_and(|x| x == "svg") {
+                std::fs::remove_file(&p).map_err(|e| werr(&p, e))?;
+            }
+        }
+    }
+    Ok(())
 }

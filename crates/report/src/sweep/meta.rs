@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use oosim_scenario::run::Storage;
 use serde::{Deserialize, Serialize};
 
 use super::spec::{Mode, Sweep};
@@ -108,8 +109,13 @@ impl SweepMeta {
 
     /// Writes `dir/sweep.json` atomically.
     pub fn write(&self, dir: &Path) -> std::io::Result<()> {
+        self.write_on(&Storage::disk(), dir)
+    }
+
+    /// [`SweepMeta::write`] through `storage`.
+    pub fn write_on(&self, storage: &Storage, dir: &Path) -> std::io::Result<()> {
         let mut text = serde_json::to_string_pretty(self).map_err(std::io::Error::other)?;
         text.push('\n');
-        super::write_atomic(&dir.join("sweep.json"), text.as_bytes())
+        storage.write_atomic(&dir.join("sweep.json"), text.as_bytes())
     }
 }

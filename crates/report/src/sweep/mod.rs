@@ -14,12 +14,16 @@ mod path;
 mod plan;
 mod plot;
 mod report;
+mod resume;
 mod rows;
 mod spec;
 
 pub use error::{InvalidSweep, SweepError};
-pub use exec::{execute, run_one, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone};
-pub use merge::{merge, MergeError};
+pub use exec::{
+    execute, run_one, run_one_within, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone,
+    SWEEP_DIRS, SWEEP_FILES,
+};
+pub use merge::{merge, merge_with, MergeError};
 pub use meta::{Shard, SweepMeta};
 pub use path::{KeyPath, PathError, Segment};
 pub use plan::{format_value, RunSpec, PARAM_STREAM};

@@ -77,7 +77,7 @@ impl Data<'_> {
     }
     fn ok_rows<'s>(&'s self, base: &'s str) -> impl Iterator<Item = &'s Vec<String>> + 's {
         self.rows_of(base)
-            .filter(|r| self.field(r, "status") != "invalid")
+            .filter(|r| !matches!(self.field(r, "status"), "invalid" | "timeout"))
     }
     fn params_text(&self, row: &[String]) -> String {
         self.meta
@@ -99,6 +99,8 @@ impl Data<'_> {
 /// Writes `dir/report.md`, `dir/plots/*.svg` and `dir/report.html` from `dir/sweep.json` and
 /// `dir/runs.csv`; returns the path of the HTML file.
 pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
+    let _lock =
+        oosim_scenario::run::claim(dir, super::exec::SWEEP_LAYOUT).map_err(|e| e.to_string())?;
     let meta = SweepMeta::read(dir)?;
     let table = RunsTable::read(&dir.join("runs.csv"))?;
     let blocks = build(&Data {
@@ -167,7 +169,8 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
                     continue;
                 }
                 let file = plots.join(format!("{name}.svg"));
-                std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
+                super::write_atomic(&file, svg.as_bytes())
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
                 let _ = writeln!(md, "![{name}](plots/{name}.svg)\n");
                 if !in_plots {
                     html.push_str("<div class=\"plots\">\n");
@@ -226,7 +229,7 @@ fn build(d: &Data<'_>) -> Vec<Block> {
         None => "grid".to_owned(),
     };
     b.push(Block::P(format!(
-        "{mode}; {} runs of `{}` over {} base{} ({}); parameters: {}. Status: {} ok, {} failed part-way, {} invalid. Fingerprint `{}`.",
+        "{mode}; {} runs of `{}` over {} base{} ({}); parameters: {}. Status: {} ok, {} failed part-way, {} invalid{}. Fingerprint `{}`.",
         d.t.rows.len(),
         m.sweep_file,
         m.bases.len(),
@@ -236,6 +239,10 @@ fn build(d: &Data<'_>) -> Vec<Block> {
         count("ok"),
         count("failed"),
         count("invalid"),
+        match count("timeout") {
+            0 => String::new(),
+            n => format!(", {n} stopped at the wall-clock limit"),
+        },
         m.fingerprint,
     )));
     if d.t.rows.len() as u64 != m.runs_total {

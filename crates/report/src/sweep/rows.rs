@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use oosim_scenario::run::{csv_number, Summary};
+use oosim_scenario::run::{csv_number, Storage, Summary};
 
 use super::plan::{format_value, RunSpec};
 use super::spec::Sweep;
@@ -97,15 +97,22 @@ pub enum Status {
     Failed,
     /// Its scenario was rejected (a drawn value out of range, ...): no metrics.
     Invalid,
+    /// Stopped at the sweep's wall-clock limit per run (`--run-timeout`): no metrics, since
+    /// how far it got depends on the machine.
+    Timeout,
 }
 
 impl Status {
+    /// Every status, in the order of the report's counts.
+    pub const ALL: [Status; 4] = [Status::Ok, Status::Failed, Status::Invalid, Status::Timeout];
+
     /// As written in runs.csv.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Failed => "failed",
             Status::Invalid => "invalid",
+            Status::Timeout => "timeout",
         }
     }
 }
@@ -218,12 +225,17 @@ impl RunsTable {
 
     /// Writes the table to `path` atomically (a temporary file, then a rename).
     pub fn write_atomic(&self, path: &Path) -> std::io::Result<()> {
+        self.write_atomic_on(&Storage::disk(), path)
+    }
+
+    /// [`RunsTable::write_atomic`] through `storage`.
+    pub fn write_atomic_on(&self, storage: &Storage, path: &Path) -> std::io::Result<()> {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(&self.header)?;
         for r in &self.rows {
             w.write_record(r)?;
         }
         let bytes = w.into_inner().map_err(|e| e.into_error())?;
-        super::write_atomic(path, &bytes)
+        storage.write_atomic(path, &bytes)
     }
 }

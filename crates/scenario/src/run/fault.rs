@@ -61,6 +61,7 @@ pub fn explain(
     let e = match failure {
         RunFailure::Integrator(e) => e,
         RunFailure::Io(msg) => return format!("writing outputs failed: {msg}"),
+        RunFailure::Stopped(msg) => return msg.clone(),
     };
     let s = &scenario.solver;
     let last = last_event

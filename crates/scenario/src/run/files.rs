@@ -3,13 +3,15 @@
 //! looks finished. A run that fails part-way keeps `trajectory.partial.csv` and
 //! `events.partial.csv`, and its `summary.json` says `"status": "failed"`.
 
-use std::fs::{self, File};
+use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::csv_number as num;
+use super::outdir::{claim, DirLock, Layout, OutputDirError, RUN_FILES};
 use super::rows::{EventRow, TrajectoryRow};
-use super::{simulate, RunOptions, RunResult, Sink};
+use super::storage::{tmp_name, Storage, StorageFile};
+use super::{simulate, RunFailure, RunOptions, RunResult, Sink};
 use crate::assemble::{AssembleError, ClosedLoop};
 use crate::config::{PlantConfig, Scenario};
 
@@ -20,7 +22,8 @@ pub enum RunError {
     /// The scenario does not assemble into a closed loop.
     #[error(transparent)]
     Assemble(#[from] AssembleError),
-    /// The output directory cannot be used; nothing was simulated.
+    /// The output directory cannot be used (see [`claim`](super::claim)); nothing was
+    /// simulated.
     #[error("output directory `{}` {problem}: {source}; nothing was simulated", path.display())]
     OutputDir {
         /// The directory.
@@ -53,16 +56,26 @@ pub struct OutputFiles {
 
 /// Streams rows into two CSV files.
 pub struct CsvSink {
-    events: BufWriter<File>,
-    trajectory: BufWriter<File>,
+    events: BufWriter<StorageFile>,
+    trajectory: BufWriter<StorageFile>,
     free_flyers: bool,
 }
 
 impl CsvSink {
     /// Creates both files with their headers. `free_flyers` selects the column set.
     pub fn create(events: &Path, trajectory: &Path, free_flyers: bool) -> io::Result<Self> {
-        let mut ev = BufWriter::new(File::create(events)?);
-        let mut tr = BufWriter::new(File::create(trajectory)?);
+        Self::create_on(&Storage::disk(), events, trajectory, free_flyers)
+    }
+
+    /// [`CsvSink::create`] through `storage`.
+    pub fn create_on(
+        storage: &Storage,
+        events: &Path,
+        trajectory: &Path,
+        free_flyers: bool,
+    ) -> io::Result<Self> {
+        let mut ev = BufWriter::new(storage.create(events)?);
+        let mut tr = BufWriter::new(storage.create(trajectory)?);
         if free_flyers {
             writeln!(ev, "t,kind,actuator,value,x0,v0,x1,v1,x2,v2")?;
             writeln!(tr, "t,x0,v0,x1,v1,x2,v2,x_des,e0,d1,d2,u1,u2,u10,u02")?;
@@ -77,12 +90,18 @@ impl CsvSink {
         })
     }
 
-    /// Flushes both files.
+    /// Flushes both files to the device; the first error, after trying both (so that each
+    /// file holds every byte that fits).
     pub fn finish(mut self) -> io::Result<()> {
-        self.events.flush()?;
-        self.trajectory.flush()?;
-        self.events.get_ref().sync_all()?;
-        self.trajectory.get_ref().sync_all()
+        let ev = self
+            .events
+            .flush()
+            .and_then(|()| self.events.get_ref().sync_all());
+        let tr = self
+            .trajectory
+            .flush()
+            .and_then(|()| self.trajectory.get_ref().sync_all());
+        ev.and(tr)
     }
 }
 
@@ -131,90 +150,96 @@ impl Sink for CsvSink {
     }
 }
 
-/// Checks that `dir` exists or can be made, and is writable, before anything is simulated.
-/// Writability is probed with a file of a name no other process uses, created and removed.
-pub fn prepare_dir(dir: &Path) -> Result<(), RunError> {
-    let err = |problem, source| RunError::OutputDir {
-        path: dir.to_path_buf(),
-        problem,
-        source,
-    };
-    if dir.exists() && !dir.is_dir() {
-        let source = io::Error::new(io::ErrorKind::AlreadyExists, "a file of that name exists");
-        return Err(err("is not a directory", source));
+impl From<OutputDirError> for RunError {
+    fn from(e: OutputDirError) -> Self {
+        RunError::OutputDir {
+            path: e.path,
+            problem: e.problem,
+            source: e.source,
+        }
     }
-    fs::create_dir_all(dir).map_err(|e| {
-        let problem = if e.kind() == io::ErrorKind::NotADirectory {
-            "cannot be created: a component of its path is a file, not a directory"
-        } else {
-            "cannot be created"
-        };
-        err(problem, e)
-    })?;
-    let probe = dir.join(format!(".oosim-write-probe-{}", std::process::id()));
-    fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&probe)
-        .map_err(|e| err("is not writable", e))?;
-    fs::remove_file(&probe).map_err(|e| err("is not writable", e))?;
-    Ok(())
 }
 
-/// Writes `bytes` to `path` through a temporary name in the same directory.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), RunError> {
-    let tmp = tmp_name(path);
-    let werr = |source| RunError::Write {
-        path: path.to_path_buf(),
-        source,
-    };
-    {
-        let mut f = File::create(&tmp).map_err(werr)?;
-        f.write_all(bytes).map_err(werr)?;
-        f.sync_all().map_err(werr)?;
-    }
-    fs::rename(&tmp, path).map_err(werr)
-}
+/// Bytes reserved in `.summary.json.tmp` before the run, so that the summary of a run whose
+/// disk filled up can still be written: a summary is about 1.5 KiB, its error message at most
+/// a few hundred bytes more.
+pub const SUMMARY_RESERVE: usize = 16 * 1024;
 
-fn tmp_name(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp"))
-}
-
-/// Runs `scenario` and writes its outputs into `dir` (created if needed).
-///
-/// Order of work, so that nothing on disk ever looks finished when it is not:
-/// 1. assemble the closed loop (a scenario that cannot be assembled leaves no directory);
-/// 2. check the directory and create both CSV files under temporary names
-///    (`.events.csv.tmp`, `.trajectory.csv.tmp`): any failure here is [`RunError::OutputDir`],
-///    before anything is simulated;
-/// 3. simulate, streaming rows into the temporary files;
-/// 4. remove the outputs of an earlier run that this one contradicts (its `summary.json`,
-///    and its `events.csv`/`trajectory.csv` if this run failed, or its partial files if it
-///    did not), then rename the CSV files to their final names (`*.partial.csv` for a failed
-///    run) and write `summary.json` last, through a temporary name too.
+/// Runs `scenario` and writes its outputs into `dir` (created if needed), on the real disk.
+/// See [`run_to_dir_on`].
 pub fn run_to_dir(
     scenario: &Scenario,
     dir: &Path,
     options: RunOptions,
 ) -> Result<(RunResult, OutputFiles), RunError> {
+    run_to_dir_on(scenario, dir, options, &Storage::disk())
+}
+
+/// [`run_to_dir`] with every byte written through `storage` (a [`Storage::full_after`] in
+/// tests of the disk-full path). Assembles the closed loop, then [claims](super::claim) `dir`
+/// for [`RUN_FILES`] (its lock is held until the outputs are in place); see [`run_in`].
+pub fn run_to_dir_on(
+    scenario: &Scenario,
+    dir: &Path,
+    options: RunOptions,
+    storage: &Storage,
+) -> Result<(RunResult, OutputFiles), RunError> {
     ClosedLoop::from_scenario(scenario, options.stream)?;
-    prepare_dir(dir)?;
+    let lock = claim(
+        dir,
+        Layout {
+            files: RUN_FILES,
+            dirs: &[],
+        },
+    )?;
+    run_in(scenario, &lock, options, storage)
+}
+
+/// Runs `scenario` into the directory claimed by `lock`.
+///
+/// Order of work, so that nothing on disk ever looks finished when it is not, also when a
+/// write fails (a full disk) at any point:
+/// 1. create both CSV files under temporary names (`.events.csv.tmp`,
+///    `.trajectory.csv.tmp`) and reserve [`SUMMARY_RESERVE`] bytes in `.summary.json.tmp`:
+///    any failure here is [`RunError::OutputDir`], before anything is simulated, and an
+///    earlier run's outputs are left as they were;
+/// 2. simulate, streaming rows into the temporary files; a failed write stops the run, which
+///    then counts as failed ([`RunFailure::Io`]), as does a failure to flush at the end;
+/// 3. remove the outputs of an earlier run that this one contradicts (its `summary.json`,
+///    and its `events.csv`/`trajectory.csv` if this run failed, or its partial files if it
+///    did not), then rename the CSV files to their final names (`*.partial.csv` for a failed
+///    run, holding every row that reached the disk) and write `summary.json` last, into the
+///    reserved bytes, so that it can be written on a full disk.
+pub fn run_in(
+    scenario: &Scenario,
+    lock: &DirLock,
+    options: RunOptions,
+    storage: &Storage,
+) -> Result<(RunResult, OutputFiles), RunError> {
+    let dir = lock.dir();
     let free_flyers = matches!(scenario.plant, PlantConfig::FreeFlyers(_));
     let final_events = dir.join("events.csv");
     let final_traj = dir.join("trajectory.csv");
     let partial_events = dir.join("events.partial.csv");
     let partial_traj = dir.join("trajectory.partial.csv");
-    let (tmp_events, tmp_traj) = (tmp_name(&final_events), tmp_name(&final_traj));
+    let summary = dir.join("summary.json");
+    let (tmp_events, tmp_traj, tmp_summary) = (
+        tmp_name(&final_events),
+        tmp_name(&final_traj),
+        tmp_name(&summary),
+    );
     let remove_tmp = || {
-        let _ = fs::remove_file(&tmp_events);
-        let _ = fs::remove_file(&tmp_traj);
+        for t in [&tmp_events, &tmp_traj, &tmp_summary] {
+            let _ = fs::remove_file(t);
+        }
     };
-    let mut sink = match CsvSink::create(&tmp_events, &tmp_traj, free_flyers) {
-        Ok(sink) => sink,
+    let prepared = CsvSink::create_on(storage, &tmp_events, &tmp_traj, free_flyers).and_then(|s| {
+        let mut reserve = storage.create(&tmp_summary)?;
+        reserve.write_all(&[b' '; SUMMARY_RESERVE])?;
+        Ok((s, reserve))
+    });
+    let (mut sink, mut reserve) = match prepared {
+        Ok(p) => p,
         Err(source) => {
             remove_tmp();
             return Err(RunError::OutputDir {
@@ -228,7 +253,7 @@ pub fn run_to_dir(
         let path = path.to_path_buf();
         move |source| RunError::Write { path, source }
     };
-    let result = match simulate(scenario, options, &mut sink) {
+    let mut result = match simulate(scenario, options, &mut sink) {
         Ok(r) => r,
         Err(e) => {
             drop(sink);
@@ -237,10 +262,13 @@ pub fn run_to_dir(
         }
     };
     if let Err(e) = sink.finish() {
-        remove_tmp();
-        return Err(werr(&final_traj)(e));
+        if result.failure.is_none() {
+            let failure = RunFailure::Io(e.to_string());
+            result.summary.status = "failed";
+            result.summary.error = Some(format!("writing outputs failed: {failure}"));
+            result.failure = Some(failure);
+        }
     }
-    let summary = dir.join("summary.json");
     let (events, trajectory, stale) = if result.failure.is_some() {
         (partial_events, partial_traj, [final_events, final_traj])
     } else {
@@ -262,7 +290,14 @@ pub fn run_to_dir(
     let mut json =
         serde_json::to_string_pretty(&result.summary).expect("a summary always serialises");
     json.push('\n');
-    write_atomic(&summary, json.as_bytes())?;
+    let written = reserve
+        .overwrite(json.as_bytes())
+        .and_then(|()| reserve.sync_all())
+        .and_then(|()| fs::rename(&tmp_summary, &summary));
+    if let Err(e) = written {
+        let _ = fs::remove_file(&tmp_summary);
+        return Err(werr(&summary)(e));
+    }
     Ok((
         result,
         OutputFiles {

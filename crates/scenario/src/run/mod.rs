@@ -4,8 +4,10 @@
 mod fault;
 mod files;
 mod number;
+mod outdir;
 mod recorder;
 mod rows;
+mod storage;
 mod summary;
 
 use std::time::Instant;
@@ -13,10 +15,14 @@ use std::time::Instant;
 use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
 pub use fault::component_name;
-pub use files::{run_to_dir, CsvSink, OutputFiles, RunError};
+pub use files::{
+    run_in, run_to_dir, run_to_dir_on, CsvSink, OutputFiles, RunError, SUMMARY_RESERVE,
+};
 pub use number::csv_number;
+pub use outdir::{claim, lock_input, DirLock, Layout, OutputDirError, LOCK_FILE, RUN_FILES};
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
+pub use storage::{tmp_name, Storage, StorageFile};
 pub use summary::Summary;
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
@@ -52,6 +58,9 @@ pub enum RunFailure {
     /// Writing an output failed.
     #[error("writing outputs: {0}")]
     Io(String),
+    /// The sink stopped the run ([`Sink::should_stop`]), e.g. at a wall-clock limit.
+    #[error("{0}")]
+    Stopped(String),
 }
 
 /// Runs `scenario` and feeds its rows to `sink`.
@@ -80,7 +89,8 @@ pub fn simulate<S: Sink>(
             recorder
                 .io_error
                 .take()
-                .map(|e| RunFailure::Io(e.to_string())),
+                .map(|e| RunFailure::Io(e.to_string()))
+                .or_else(|| recorder.stop_reason().map(RunFailure::Stopped)),
         ),
         Err(e) => (e.time().unwrap_or(0.0), Some(RunFailure::Integrator(e))),
     };

@@ -19,6 +19,15 @@ pub trait Sink {
     fn keeps_rows(&self) -> bool {
         true
     }
+    /// Whether the run should stop now (checked after every accepted step; default: never).
+    /// A sink with a wall-clock limit says yes once it has passed.
+    fn should_stop(&self) -> bool {
+        false
+    }
+    /// Why [`Sink::should_stop`] said yes: the run is then a failure with this message.
+    fn stop_reason(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Keeps every row in memory (for reports and tests).
@@ -107,6 +116,11 @@ impl<'s, S: Sink> Recorder<'s, S> {
             io_error: None,
             sink_time: Duration::ZERO,
         }
+    }
+
+    /// Why the sink stopped the run, if it did.
+    pub fn stop_reason(&self) -> Option<String> {
+        self.sink.stop_reason()
     }
 
     fn note(&mut self, r: io::Result<()>) {
@@ -266,6 +280,6 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
     }
 
     fn should_stop(&self) -> bool {
-        self.io_error.is_some()
+        self.io_error.is_some() || self.sink.should_stop()
     }
 }
