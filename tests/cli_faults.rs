@@ -333,11 +333,13 @@ fn a_read_only_output_dir_is_bad_input() {
 
 #[test]
 fn an_output_dir_whose_temporary_name_is_taken_is_bad_input() {
-    // A directory where the temporary file should go: creating it fails for root as well.
+    // A directory where the temporary file should go: found before any file is created
+    // (tests/cli_outdir.rs checks every output name of every command).
     let out = fresh_dir("tmp-taken");
     std::fs::create_dir_all(out.join(".trajectory.csv.tmp")).unwrap();
-    assert_unusable(&out, "cannot hold the temporary output files");
-    // The other temporary file was removed again; the obstacle is untouched.
+    let err = assert_unusable(&out, "cannot hold its outputs");
+    assert!(err.contains("`.trajectory.csv.tmp` is a directory"), "{err}");
+    // No temporary file was created; the obstacle is untouched.
     assert_eq!(names_in(&out), [".trajectory.csv.tmp"]);
 }
 
