@@ -338,7 +338,10 @@ fn an_output_dir_whose_temporary_name_is_taken_is_bad_input() {
     let out = fresh_dir("tmp-taken");
     std::fs::create_dir_all(out.join(".trajectory.csv.tmp")).unwrap();
     let err = assert_unusable(&out, "cannot hold its outputs");
-    assert!(err.contains("`.trajectory.csv.tmp` is a directory"), "{err}");
+    assert!(
+        err.contains("`.trajectory.csv.tmp` is a directory"),
+        "{err}"
+    );
     // No temporary file was created; the obstacle is untouched.
     assert_eq!(names_in(&out), [".trajectory.csv.tmp"]);
 }

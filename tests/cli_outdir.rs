@@ -90,12 +90,23 @@ fn regression_a_second_run_into_a_directory_in_use_is_refused_and_a_killed_run_s
     first.kill().unwrap();
     first.wait().unwrap();
     let mut rest = String::new();
-    first.stderr.take().unwrap().read_to_string(&mut rest).unwrap();
-    assert!(out.join(LOCK_FILE).exists(), "a killed process leaves its lock file");
+    first
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut rest)
+        .unwrap();
+    assert!(
+        out.join(LOCK_FILE).exists(),
+        "a killed process leaves its lock file"
+    );
     let again = oosim(&["run", GOOD, "--out", out.to_str().unwrap(), "-q"]);
     assert_eq!(again.status.code(), Some(0), "{}", stderr(&again));
     assert_eq!(status_of(&out), "ok");
-    assert!(!out.join(LOCK_FILE).exists(), "a finished run removes its lock file");
+    assert!(
+        !out.join(LOCK_FILE).exists(),
+        "a finished run removes its lock file"
+    );
 }
 
 #[test]
@@ -221,13 +232,20 @@ fn regression_a_full_disk_at_any_write_keeps_partial_outputs_and_no_stale_ok_res
                 refused += 1;
             }
             Ok((r, out)) if r.failure.is_some() => {
-                assert!(matches!(r.failure, Some(RunFailure::Io(_))), "budget {budget}");
+                assert!(
+                    matches!(r.failure, Some(RunFailure::Io(_))),
+                    "budget {budget}"
+                );
                 assert_eq!(status_of(&dir), "failed", "budget {budget}");
                 let error = r.summary.error.unwrap();
                 assert!(error.contains("No space left on device"), "{error}");
                 assert_eq!(
                     names_in(&dir),
-                    ["events.partial.csv", "summary.json", "trajectory.partial.csv"],
+                    [
+                        "events.partial.csv",
+                        "summary.json",
+                        "trajectory.partial.csv"
+                    ],
                     "budget {budget}"
                 );
                 // Every byte that reached the disk is the complete run's.
@@ -239,13 +257,19 @@ fn regression_a_full_disk_at_any_write_keeps_partial_outputs_and_no_stale_ok_res
             }
             Ok((r, _)) => {
                 assert!(budget >= total, "budget {budget} < {total} finished: {r:?}");
-                assert_eq!(std::fs::read(dir.join("trajectory.csv")).unwrap(), full_traj);
+                assert_eq!(
+                    std::fs::read(dir.join("trajectory.csv")).unwrap(),
+                    full_traj
+                );
                 finished += 1;
             }
             Err(e) => panic!("budget {budget}: {e}"),
         }
     }
-    assert!(refused >= 2 && failed >= 30 && finished >= 1, "{refused} {failed} {finished}");
+    assert!(
+        refused >= 2 && failed >= 30 && finished >= 1,
+        "{refused} {failed} {finished}"
+    );
 }
 
 /// A 64 KiB tmpfs at a fresh mount point, unmounted on drop; `None` (after saying why) where
@@ -309,7 +333,11 @@ fn regression_a_run_that_fills_a_small_tmpfs_fails_with_partial_outputs() {
     assert!(err.contains("events.partial.csv"), "{err}");
     assert_eq!(
         names_in(&out),
-        ["events.partial.csv", "summary.json", "trajectory.partial.csv"]
+        [
+            "events.partial.csv",
+            "summary.json",
+            "trajectory.partial.csv"
+        ]
     );
     assert_eq!(status_of(&out), "failed");
 }

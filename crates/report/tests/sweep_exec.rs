@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use oosim_report::sweep::{
-    execute, merge, ExecError, ExecOptions, MergeError, RunsTable, Shard, Sweep,
+    execute, merge, merge_with, ExecError, ExecOptions, MergeError, RunsTable, Shard, Sweep,
 };
+use oosim_scenario::run::Storage;
 use sweep_support::{dir_with, mc, read};
 
 const RUNS: u64 = 12;
@@ -32,7 +33,7 @@ fn run(
     let opts = ExecOptions {
         jobs: Some(jobs),
         shard,
-        resume: false,
+        ..ExecOptions::default()
     };
     execute(s, out, &opts, &AtomicBool::new(false), &|_| {}).unwrap()
 }
@@ -265,4 +266,223 @@ fn the_report_lists_quantiles_worst_runs_and_rerun_commands() {
     let before = read(&out.join("report.md"));
     oosim_report::sweep::write_report(&out).unwrap();
     assert_eq!(before, read(&out.join("report.md")));
+}
+
+/// Resumes `out` after replacing its runs.csv by `text`; the error message.
+fn resume_error(s: &Sweep, out: &Path, shard: Option<Shard>, text: &str) -> String {
+    std::fs::write(out.join("runs.csv"), text).unwrap();
+    let opts = ExecOptions {
+        jobs: Some(1),
+        shard,
+        resume: true,
+        ..ExecOptions::default()
+    };
+    match execute(s, out, &opts, &AtomicBool::new(false), &|_| {}) {
+        Err(e @ ExecError::Mismatch { .. }) => e.to_string(),
+        other => panic!("resumed a runs.csv the plan does not give: {other:?}"),
+    }
+}
+
+#[test]
+fn regression_resume_refuses_rows_the_plan_does_not_give() {
+    // Before: a duplicated row or one beyond the plan was kept, and the "complete" sweep had
+    // more rows than runs.
+    let (dir, s) = setup();
+    let out = dir.join("out");
+    run(&s, &out, 2, None);
+    let full = read(&out.join("runs.csv"));
+    let lines: Vec<&str> = full.lines().collect();
+    let join = |ls: &[&str]| ls.iter().map(|l| format!("{l}\n")).collect::<String>();
+    // Run 3 twice (line 5 is run 3; the copy becomes line 6).
+    let mut dup = lines[..5].to_vec();
+    dup.push(lines[4]);
+    let e = resume_error(&s, &out, None, &join(&dup));
+    assert!(
+        e.contains("line 6: run 3 appears twice (lines 5 and 6)"),
+        "{e}"
+    );
+    assert!(e.contains("nothing was run"), "{e}");
+    // A run index beyond the plan.
+    let beyond = lines[2].replacen("1,", &format!("{RUNS},"), 1);
+    let e = resume_error(&s, &out, None, &join(&[lines[0], &beyond]));
+    assert!(
+        e.contains(&format!(
+            "line 2: run {RUNS} is beyond the plan's {RUNS} runs (0 to {})",
+            RUNS - 1
+        )),
+        "{e}"
+    );
+    // A parameter value that is not the plan's for that index.
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let c = header.iter().position(|h| *h == "body_mass_error").unwrap();
+    let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
+    let old = f[c].clone();
+    f[c] = "0.5".into();
+    let e = resume_error(&s, &out, None, &join(&[lines[0], &f.join(",")]));
+    assert!(
+        e.contains(&format!(
+            "line 2: run 0 has `body_mass_error` = `0.5`, the plan gives `{old}`"
+        )),
+        "{e}"
+    );
+    // A row of another shard.
+    let half = Shard { index: 1, count: 2 };
+    let shard_dir = dir.join("half");
+    run(&s, &shard_dir, 1, Some(half));
+    let e = resume_error(&s, &shard_dir, Some(half), &join(&[lines[0], lines[2]]));
+    assert!(e.contains("line 2: run 1 is not in shard 1/2"), "{e}");
+    // A row as the plan writes it resumes (and the file is left as it was meant).
+    std::fs::write(out.join("runs.csv"), join(&lines[..4])).unwrap();
+    let opts = ExecOptions {
+        jobs: Some(1),
+        resume: true,
+        ..ExecOptions::default()
+    };
+    execute(&s, &out, &opts, &AtomicBool::new(false), &|_| {}).unwrap();
+    assert_eq!(read(&out.join("runs.csv")), full);
+}
+
+#[test]
+fn regression_a_full_disk_during_a_sweep_leaves_resumable_rows_and_no_temporaries() {
+    let (dir, s) = setup();
+    run(&s, &dir.join("full"), 1, None);
+    let full = read(&dir.join("full/runs.csv"));
+    let full_rows = RunsTable::read(&dir.join("full/runs.csv")).unwrap().rows;
+    let total = (full.len() + read(&dir.join("full/sweep.json")).len()) as u64;
+    let mut failures = 0;
+    for i in 0..=12 {
+        let budget = i * total / 6;
+        let out = dir.join(format!("b{i}"));
+        let opts = ExecOptions {
+            jobs: Some(2),
+            storage: Storage::full_after(budget),
+            ..ExecOptions::default()
+        };
+        let r = execute(&s, &out, &opts, &AtomicBool::new(false), &|_| {});
+        let names: Vec<String> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert!(
+            names
+                .iter()
+                .all(|n| !n.ends_with(".tmp") && !n.starts_with(".oosim")),
+            "budget {budget}: {names:?}"
+        );
+        let Err(e) = r else { continue };
+        failures += 1;
+        assert!(e.to_string().contains("No space left on device"), "{e}");
+        // Never marked complete; every complete row is the full sweep's row.
+        if out.join("sweep.json").exists() {
+            assert!(read(&out.join("sweep.json")).contains("\"complete\": false"));
+        }
+        let Ok(table) = RunsTable::read(&out.join("runs.csv")) else {
+            continue;
+        };
+        for r in &table.rows {
+            assert!(full_rows.contains(r), "budget {budget}: {r:?}");
+        }
+        // And on a disk with room, resume finishes with the same bytes.
+        if out.join("sweep.json").exists() {
+            let opts = ExecOptions {
+                jobs: Some(2),
+                resume: true,
+                ..ExecOptions::default()
+            };
+            execute(&s, &out, &opts, &AtomicBool::new(false), &|_| {}).unwrap();
+            assert_eq!(read(&out.join("runs.csv")), full, "budget {budget}");
+        }
+    }
+    assert!(failures >= 6, "{failures} budgets failed");
+}
+
+#[test]
+fn regression_a_runaway_run_stops_at_the_run_timeout_and_the_sweep_goes_on() {
+    // One run of 20000 s sampled at 50 Hz (a million samples) among 8 s runs: with a limit
+    // of 2 s it is a `timeout` row with no metrics, and the other rows are as without it.
+    let sweep = "base = \"short_robust.toml\"\n\n[[param]]\nkey = \"duration\"\nvalues = [8.0, 20000.0, 8.5]\n";
+    let dir = dir_with(&[("grid.toml", sweep)]);
+    let s = Sweep::from_path(&dir.join("grid.toml")).unwrap();
+    let opts = ExecOptions {
+        jobs: Some(2),
+        run_timeout: Some(std::time::Duration::from_secs(2)),
+        ..ExecOptions::default()
+    };
+    let out = dir.join("limited");
+    let o = execute(&s, &out, &opts, &AtomicBool::new(false), &|_| {}).unwrap();
+    assert_eq!(
+        (o.ran, o.timed_out, o.failed, o.interrupted),
+        (3, 1, 0, false)
+    );
+    let t = RunsTable::read(&out.join("runs.csv")).unwrap();
+    let st = t.column("status").unwrap();
+    let err = t.column("error").unwrap();
+    let t_end = t.column("t_end").unwrap();
+    assert_eq!(t.rows[1][st], "timeout");
+    assert!(
+        t.rows[1][err].contains("wall-clock limit of 2 s per run"),
+        "{:?}",
+        t.rows[1]
+    );
+    assert_eq!(t.rows[1][t_end], "", "no machine-dependent metrics");
+    assert_eq!(
+        (t.rows[0][st].as_str(), t.rows[2][st].as_str()),
+        ("ok", "ok")
+    );
+    // The rows that finished are the bytes of the same runs without a limit.
+    let short = dir_with(&[("grid.toml", &sweep.replace(", 20000.0", ""))]);
+    let s2 = Sweep::from_path(&short.join("grid.toml")).unwrap();
+    run(&s2, &short.join("out"), 1, None);
+    let t2 = RunsTable::read(&short.join("out/runs.csv")).unwrap();
+    assert_eq!(t.rows[0][st..], t2.rows[0][st..]);
+    assert_eq!(t.rows[2][st..], t2.rows[1][st..]);
+}
+
+#[test]
+fn regression_merge_refuses_an_existing_sweep_without_force_and_never_writes_over_an_input() {
+    // Before: a merge onto a complete sweep or onto one of its own shards overwrote it, and
+    // the old timing.json and plots stayed beside the new data.
+    let (dir, s) = setup();
+    let shards: Vec<PathBuf> = (1..=2).map(|k| dir.join(format!("s{k}"))).collect();
+    for (k, d) in shards.iter().enumerate() {
+        run(
+            &s,
+            d,
+            1,
+            Some(Shard {
+                index: k as u64 + 1,
+                count: 2,
+            }),
+        );
+    }
+    let all = dir.join("all");
+    run(&s, &all, 2, None);
+    std::fs::create_dir_all(all.join("plots")).unwrap();
+    std::fs::write(all.join("plots/old.svg"), "<svg/>").unwrap();
+    std::fs::write(all.join("report.md"), "old report").unwrap();
+    let before = read(&all.join("runs.csv"));
+    match merge(&shards, &all) {
+        Err(e @ MergeError::Exists { .. }) => {
+            assert!(e.to_string().contains("pass --force"), "{e}")
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(read(&all.join("report.md")), "old report", "untouched");
+    merge_with(&shards, &all, true).unwrap();
+    assert_eq!(read(&all.join("runs.csv")), before);
+    for stale in ["timing.json", "report.md", "plots/old.svg"] {
+        assert!(!all.join(stale).exists(), "{stale} of the old sweep stayed");
+    }
+    // Onto an input, by any path, even with force: refused, the shard untouched.
+    let shard1 = read(&shards[0].join("runs.csv"));
+    let same = dir.join("s2/../s1");
+    for force in [false, true] {
+        match merge_with(&shards, &same, force) {
+            Err(e @ MergeError::OntoInput { .. }) => {
+                assert!(e.to_string().contains("never writes over an input"), "{e}")
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    assert_eq!(read(&shards[0].join("runs.csv")), shard1);
 }

@@ -143,9 +143,15 @@ pub fn merge_with(dirs: &[PathBuf], out: &Path, force: bool) -> Result<SweepMeta
             what: existing.join(" and "),
         });
     }
+    // Each input once (a directory given twice is reported as duplicate runs below).
     let mut locks = Vec::new();
+    let mut locked: Vec<PathBuf> = Vec::new();
     for dir in dirs {
-        locks.extend(lock_input(dir)?);
+        let id = dir.canonicalize().unwrap_or_else(|_| dir.clone());
+        if !locked.contains(&id) {
+            locks.extend(lock_input(dir)?);
+            locked.push(id);
+        }
     }
     let out_lock = claim(out, SWEEP_LAYOUT)?;
     let meta = merge_locked(dirs, out, force)?;
