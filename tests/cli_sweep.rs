@@ -1,6 +1,7 @@
 //! `oosim sweep` and `oosim merge` end to end: thread-count independence, shards merged
 //! back to the same bytes, `--only` and `--emit`, bad sweep files (exit 2 with the line and
-//! the closest key), and Ctrl-C followed by `--resume`.
+//! the closest key), Ctrl-C followed by `--resume`, a second sweep or merge into a directory
+//! in use, output names taken by directories, `merge --force`, and `--run-timeout`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -216,4 +217,163 @@ fn ctrl_c_stops_cleanly_and_resume_finishes_with_the_same_bytes() {
     ));
     ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "fresh", "-q"]));
     assert_eq!(read(csv), read(dir.join("fresh/runs.csv")));
+}
+
+/// Spawns `oosim sweep mc.toml --out out` in `dir` and waits until rows appear (it then holds
+/// the lock of `out`).
+fn spawn_sweep(dir: &Path) -> std::process::Child {
+    let child = Command::new(env!("CARGO_BIN_EXE_oosim"))
+        .current_dir(dir)
+        .args(["sweep", "mc.toml", "--out", "out", "--jobs", "1", "-q"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let csv = dir.join("out/runs.csv");
+    let start = Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no rows appeared"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
+#[cfg(unix)]
+#[test]
+fn regression_a_second_sweep_or_merge_into_a_directory_in_use_is_refused_with_exit_2() {
+    // Before: the loser of two sweeps into one --out exited 1 with "runs.csv: No such file
+    // or directory", after both had written into it.
+    let dir = temp_dir(&sweep_text(300));
+    let mut first = spawn_sweep(&dir);
+    let held = format!("process {} holds the lock", first.id());
+    for args in [
+        &["sweep", "mc.toml", "--out", "out"][..],
+        &["sweep", "mc.toml", "--out", "out", "--resume"],
+        &["merge", "out", "--out", "merged"],
+        &["run", "base.toml", "--out", "out"],
+    ] {
+        let o = oosim(&dir, &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("is in use by another oosim process") && err.contains(&held),
+            "{args:?}: {err}"
+        );
+    }
+    assert!(!dir.join("merged/runs.csv").exists());
+    assert!(
+        !dir.join("out/summary.json").exists(),
+        "the run wrote nothing"
+    );
+    Command::new("kill")
+        .args(["-INT", &first.id().to_string()])
+        .status()
+        .unwrap();
+    assert_eq!(first.wait().unwrap().code(), Some(130));
+    // The interrupted sweep resumes to the bytes of an undisturbed one.
+    ok(&oosim(
+        &dir,
+        &["sweep", "mc.toml", "--out", "out", "--resume", "-q"],
+    ));
+    ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "fresh", "-q"]));
+    assert_eq!(
+        read(dir.join("out/runs.csv")),
+        read(dir.join("fresh/runs.csv"))
+    );
+}
+
+#[test]
+fn regression_sweep_and_merge_output_names_taken_by_the_wrong_kind_are_refused_up_front() {
+    let dir = temp_dir(&sweep_text(4));
+    ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "src", "-q"]));
+    for (name, is_dir) in [
+        ("runs.csv", true),
+        ("sweep.json", true),
+        ("report.html", true),
+        (".runs.csv.tmp", true),
+        ("plots", false),
+    ] {
+        for cmd in ["sweep", "merge"] {
+            let out = dir.join(format!("{cmd}-{name}"));
+            std::fs::create_dir_all(&out).unwrap();
+            if is_dir {
+                std::fs::create_dir_all(out.join(name)).unwrap();
+            } else {
+                std::fs::write(out.join(name), "").unwrap();
+            }
+            let o = match cmd {
+                "sweep" => oosim(&dir, &["sweep", "mc.toml", "--out", out.to_str().unwrap()]),
+                _ => oosim(&dir, &["merge", "src", "--out", out.to_str().unwrap()]),
+            };
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{cmd} {name}: {err}");
+            assert!(
+                err.contains(&format!("cannot hold its outputs: `{name}` is a")),
+                "{err}"
+            );
+            let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
+            assert_eq!(left.len(), 1, "{cmd} {name}: {left:?}");
+        }
+    }
+}
+
+#[test]
+fn regression_merge_needs_force_over_a_sweep_and_never_writes_over_an_input() {
+    let dir = temp_dir(&sweep_text(4));
+    ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "all", "-q"]));
+    for k in 1..=2 {
+        let (shard, out) = (format!("{k}/2"), format!("s{k}"));
+        ok(&oosim(
+            &dir,
+            &["sweep", "mc.toml", "--shard", &shard, "--out", &out, "-q"],
+        ));
+    }
+    let before = read(dir.join("s1/runs.csv"));
+    let o = oosim(&dir, &["merge", "s1", "s2", "--out", "all"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("already holds a sweep"));
+    assert!(dir.join("all/timing.json").exists(), "refused: untouched");
+    ok(&oosim(
+        &dir,
+        &["merge", "s1", "s2", "--out", "all", "--force", "-q"],
+    ));
+    assert!(
+        !dir.join("all/timing.json").exists(),
+        "the old sweep's timing is gone"
+    );
+    assert!(dir.join("all/report.html").exists(), "a fresh report");
+    for out in ["s1", "./s2/../s1"] {
+        let o = oosim(&dir, &["merge", "s1", "s2", "--out", out, "--force"]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&o.stderr).contains("never writes over an input"));
+    }
+    assert_eq!(read(dir.join("s1/runs.csv")), before);
+}
+
+#[test]
+fn run_timeout_must_be_a_positive_number_of_seconds() {
+    let dir = temp_dir(&sweep_text(2));
+    for bad in ["0", "-1", "nan", "inf", "soon"] {
+        let arg = format!("--run-timeout={bad}");
+        let o = oosim(&dir, &["sweep", "mc.toml", &arg]);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("is not a number of seconds > 0"));
+    }
+    ok(&oosim(
+        &dir,
+        &[
+            "sweep",
+            "mc.toml",
+            "--run-timeout",
+            "60",
+            "--out",
+            "t",
+            "-q",
+        ],
+    ));
+    ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "u", "-q"]));
+    assert_eq!(read(dir.join("t/runs.csv")), read(dir.join("u/runs.csv")));
 }

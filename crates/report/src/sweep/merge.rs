@@ -135,7 +135,7 @@ pub fn merge_with(dirs: &[PathBuf], out: &Path, force: bool) -> Result<SweepMeta
     }
     let existing: Vec<&str> = ["runs.csv", "sweep.json"]
         .into_iter()
-        .filter(|f| out.join(f).exists())
+        .filter(|f| out.join(f).is_file())
         .collect();
     if !existing.is_empty() && !force {
         return Err(MergeError::Exists {
