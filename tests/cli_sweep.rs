@@ -255,7 +255,7 @@ fn regression_a_second_sweep_or_merge_into_a_directory_in_use_is_refused_with_ex
         &["merge", "out", "--out", "merged"],
         &["run", "base.toml", "--out", "out"],
     ] {
-        let o = oosim(&dir, &args);
+        let o = oosim(&dir, args);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(

@@ -55,7 +55,7 @@ pub struct SweepArgs {
 fn parse_timeout(text: &str) -> Result<Duration, String> {
     let bad = || format!("`{text}` is not a number of seconds > 0 (e.g. 60 or 2.5)");
     let s: f64 = text.trim().parse().map_err(|_| bad())?;
-    if !(s > 0.0) {
+    if s.is_nan() || s <= 0.0 {
         return Err(bad());
     }
     Duration::try_from_secs_f64(s).map_err(|_| bad())
