@@ -10,8 +10,7 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use oosim_scenario::run::{
-    claim, simulate, Layout, NullSink, OutputDirError, RunFailure, RunOptions, Sink, Storage,
-    StorageFile,
+    claim, simulate, Layout, OutputDirError, RunFailure, RunOptions, Sink, Storage, StorageFile,
 };
 use rayon::prelude::*;
 use serde::Serialize;
@@ -196,7 +195,7 @@ impl Sink for Deadline {
         Ok(())
     }
     fn keeps_rows(&self) -> bool {
-        NullSink.keeps_rows()
+        false
     }
     fn should_stop(&self) -> bool {
         let late = self.at.is_some_and(|at| Instant::now() >= at);
