@@ -37,7 +37,7 @@ macro_rules! metric {
     };
 }
 
-/// Every metric column, in order (the definitions of shared/MODEL.md, "Metrics"; arrays are
+/// Every metric column, in order (the definitions of docs/outputs.md, "summary.json"; arrays are
 /// split into `_1`, `_2`). `solver_seconds` is not here: it is not reproducible, and goes to
 /// timing.json.
 pub const METRICS: &[Metric] = &[

@@ -1,4 +1,4 @@
-//! `summary.json`: the run's figures, as defined in shared/MODEL.md ("Metrics").
+//! `summary.json`: the run's figures, as defined in docs/outputs.md ("summary.json").
 
 use serde::Serialize;
 
