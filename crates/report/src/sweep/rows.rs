@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use oosim_scenario::run::{csv_number, Summary};
+use oosim_scenario::run::{csv_number, Storage, Summary};
 
 use super::plan::{format_value, RunSpec};
 use super::spec::Sweep;
@@ -37,7 +37,7 @@ macro_rules! metric {
     };
 }
 
-/// Every metric column, in order (the definitions of docs/outputs.md, summary.json; arrays are
+/// Every metric column, in order (the definitions of docs/outputs.md, "summary.json"; arrays are
 /// split into `_1`, `_2`). `solver_seconds` is not here: it is not reproducible, and goes to
 /// timing.json.
 pub const METRICS: &[Metric] = &[
@@ -97,15 +97,22 @@ pub enum Status {
     Failed,
     /// Its scenario was rejected (a drawn value out of range, ...): no metrics.
     Invalid,
+    /// Stopped at the sweep's wall-clock limit per run (`--run-timeout`): no metrics, since
+    /// how far it got depends on the machine.
+    Timeout,
 }
 
 impl Status {
+    /// Every status, in the order of the report's counts.
+    pub const ALL: [Status; 4] = [Status::Ok, Status::Failed, Status::Invalid, Status::Timeout];
+
     /// As written in runs.csv.
     pub fn as_str(self) -> &'static str {
         match self {
             Status::Ok => "ok",
             Status::Failed => "failed",
             Status::Invalid => "invalid",
+            Status::Timeout => "timeout",
         }
     }
 }
@@ -218,12 +225,17 @@ impl RunsTable {
 
     /// Writes the table to `path` atomically (a temporary file, then a rename).
     pub fn write_atomic(&self, path: &Path) -> std::io::Result<()> {
+        self.write_atomic_on(&Storage::disk(), path)
+    }
+
+    /// [`RunsTable::write_atomic`] through `storage`.
+    pub fn write_atomic_on(&self, storage: &Storage, path: &Path) -> std::io::Result<()> {
         let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(&self.header)?;
         for r in &self.rows {
             w.write_record(r)?;
         }
         let bytes = w.into_inner().map_err(|e| e.into_error())?;
-        super::write_atomic(path, &bytes)
+        storage.write_atomic(path, &bytes)
     }
 }

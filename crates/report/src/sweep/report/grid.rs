@@ -34,7 +34,7 @@ pub(super) fn heatmaps(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
     for (k, o) in OUTPUTS.iter().enumerate() {
         let cell = |i: usize, j: usize| -> Option<f64> {
             rows.iter()
-                .filter(|r| d.field(r, "status") != "invalid")
+                .filter(|r| !matches!(d.field(r, "status"), "invalid" | "timeout"))
                 .find(|r| d.field(r, p) == xs[i] && d.field(r, q) == ys[j])
                 .and_then(|r| (o.of)(d, r))
                 .filter(|v| v.is_finite())

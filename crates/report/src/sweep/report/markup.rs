@@ -23,6 +23,8 @@ pub(super) enum Block {
 /// Writes `dir/report.md`, `dir/plots/*.svg` and `dir/report.html` from `dir/sweep.json` and
 /// `dir/runs.csv`; returns the path of the HTML file.
 pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
+    let _lock = oosim_scenario::run::claim(dir, crate::sweep::exec::SWEEP_LAYOUT)
+        .map_err(|e| e.to_string())?;
     let meta = SweepMeta::read(dir)?;
     let table = RunsTable::read(&dir.join("runs.csv"))?;
     let blocks = build(&Data {
@@ -91,7 +93,8 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, String> {
                     continue;
                 }
                 let file = plots.join(format!("{name}.svg"));
-                std::fs::write(&file, svg).map_err(|e| format!("{}: {e}", file.display()))?;
+                crate::sweep::write_atomic(&file, svg.as_bytes())
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
                 let _ = writeln!(md, "![{name}](plots/{name}.svg)\n");
                 if !in_plots {
                     html.push_str("<div class=\"plots\">\n");

@@ -63,7 +63,7 @@ impl Data<'_> {
     /// The rows of `base` that started (status `ok` or `failed`).
     fn ok_rows<'s>(&'s self, base: &'s str) -> impl Iterator<Item = &'s Vec<String>> + 's {
         self.rows_of(base)
-            .filter(|r| self.field(r, "status") != "invalid")
+            .filter(|r| !matches!(self.field(r, "status"), "invalid" | "timeout"))
     }
     fn params_text(&self, row: &[String]) -> String {
         self.meta
@@ -97,7 +97,7 @@ fn build(d: &Data<'_>) -> Vec<Block> {
         None => "grid".to_owned(),
     };
     b.push(Block::P(format!(
-        "{mode}; {} runs of `{}` over {} base{} ({}); parameters: {}. Status: {} ok, {} failed part-way, {} invalid. Fingerprint `{}`.",
+        "{mode}; {} runs of `{}` over {} base{} ({}); parameters: {}. Status: {} ok, {} failed part-way, {} invalid{}. Fingerprint `{}`.",
         d.t.rows.len(),
         m.sweep_file,
         m.bases.len(),
@@ -107,6 +107,10 @@ fn build(d: &Data<'_>) -> Vec<Block> {
         count("ok"),
         count("failed"),
         count("invalid"),
+        match count("timeout") {
+            0 => String::new(),
+            n => format!(", {n} stopped at the wall-clock limit"),
+        },
         m.fingerprint,
     )));
     if d.t.rows.len() as u64 != m.runs_total {
