@@ -1,0 +1,136 @@
+"""``oosim.run`` and ``Run``: one simulation, its summary and its rows as DataFrames."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Dict, List, Optional, Union
+
+import numpy as np
+
+from . import _oosim
+from ._html import run_html
+from ._oosim import RunError, Scenario
+
+try:  # pandas is optional: without it, tables are dicts of numpy arrays.
+    import pandas as _pd
+except ImportError:  # pragma: no cover - exercised only where pandas is absent
+    _pd = None
+
+PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _columns(raw: Dict[str, Any]) -> Dict[str, np.ndarray]:
+    """The numeric columns of a raw table: one read-only float64 view per column."""
+    names: List[str] = raw["names"]
+    rows: int = raw["rows"]
+    data = np.frombuffer(raw["data"], dtype="<f8").reshape(len(names), rows)
+    return {name: data[i] for i, name in enumerate(names)}
+
+
+class Run:
+    """The result of :func:`run`.
+
+    Attributes:
+        scenario: the :class:`Scenario` that ran.
+        summary: the figures of ``summary.json`` (dict; SI units, see docs/outputs.md).
+        failure: why the run stopped part-way, or ``None`` (then ``summary["status"]`` is
+            ``"failed"`` and :func:`run` raised :class:`RunError` with this run attached).
+    """
+
+    def __init__(self, scenario: Scenario, raw: Dict[str, Any], stream: int, reproducible: bool):
+        self.scenario = scenario
+        self.summary: Dict[str, Any] = raw["summary"]
+        self.failure: Optional[str] = raw["failure"]
+        self._raw = raw
+        self._stream = stream
+        self._reproducible = reproducible
+        self._events = None
+        self._trajectory = None
+
+    @property
+    def trajectory(self):
+        """trajectory.csv as a DataFrame (dict of numpy arrays without pandas).
+
+        Columns (s, m, m/s, N): ``t``, the plant state (``x0, v0, x1, v1, x2, v2`` or
+        ``x, v``), ``x_des``, ``e0``, ``d1, d2`` (free flyers), ``u1, u2`` (thrust),
+        ``u10, u02`` (manipulator forces, free flyers). Rows on the ``output.step`` grid and
+        on both sides of every event.
+        """
+        if self._trajectory is None:
+            cols = _columns(self._raw["trajectory"])
+            self._trajectory = _pd.DataFrame(cols, copy=False) if _pd is not None else cols
+        return self._trajectory
+
+    @property
+    def events(self):
+        """events.csv as a DataFrame (dict of numpy arrays without pandas).
+
+        Columns: ``t`` (s), ``kind`` (``thruster_on``, ``sliding_start``, ...), ``actuator``,
+        ``value`` (kind-specific: N, a duty fraction or m; NaN where none), then the plant
+        state just after the event (m, m/s).
+        """
+        if self._events is None:
+            raw = self._raw["events"]
+            num = _columns(raw)
+            cols: Dict[str, Any] = {"t": num.pop("t")}
+            cols["kind"] = np.array(raw["kind"], dtype=object)
+            cols["actuator"] = np.array(raw["actuator"], dtype=object)
+            cols.update(num)
+            self._events = _pd.DataFrame(cols, copy=False) if _pd is not None else cols
+        return self._events
+
+    def to_dir(self, path: PathLike) -> Dict[str, str]:
+        """Writes the CLI's files into ``path``, exactly as ``oosim run --out path`` does:
+        ``events.csv``, ``trajectory.csv``, ``summary.json`` (``*.partial.csv`` for a run
+        that failed part-way), each complete or absent.
+
+        The rows are produced again by the Rust writer from the same scenario and noise
+        stream (the integrator is deterministic); the figures written are checked against
+        :attr:`summary`. Returns the paths written, by name.
+        """
+        summary, _failure, files = _oosim.run_to_dir(
+            self.scenario, os.fspath(path), self._stream, self._reproducible
+        )
+        mine = {k: v for k, v in self.summary.items() if k != "solver_seconds"}
+        theirs = {k: v for k, v in summary.items() if k != "solver_seconds"}
+        if mine != theirs:  # pragma: no cover - would mean a non-deterministic integrator
+            raise RuntimeError(f"the run written to {path} differs from this run")
+        return {os.path.basename(str(f)): str(f) for f in files}
+
+    def _repr_html_(self) -> str:
+        return run_html(self)
+
+    def __repr__(self) -> str:
+        s = self.summary
+        return (
+            f"Run({s['name']!r}, status={s['status']!r}, t_end={s['t_end']} s, "
+            f"max_abs_body_error={s['max_abs_body_error']:.6g} m, "
+            f"thruster_impulse={s['thruster_impulse']:.6g} N s)"
+        )
+
+
+def run(
+    scenario: Union[Scenario, PathLike],
+    *,
+    stream: int = 0,
+    reproducible: bool = False,
+) -> Run:
+    """Runs a scenario (a :class:`Scenario` or the path of a scenario file) in memory.
+
+    The GIL is released while the integrator runs, so threads run scenarios in parallel.
+    ``stream`` picks the velocity-noise stream (a sweep's run index; 0 as ``oosim run``);
+    ``reproducible`` writes ``solver_seconds = 0`` (as ``oosim run --reproducible``).
+
+    Raises :class:`ScenarioError` for a scenario that cannot be assembled and
+    :class:`RunError` (with ``.run``, the partial run) for one that fails part-way.
+    """
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario.from_file(os.fspath(scenario))
+    raw = _oosim.simulate(scenario, stream, reproducible)
+    result = Run(scenario, raw, stream, reproducible)
+    if result.failure is not None:
+        err = RunError(f"{scenario.file}: the run failed at t = {result.summary['t_end']} s: {result.failure}")
+        err.run = result
+        err.message = result.failure
+        raise err
+    return result
