@@ -17,9 +17,10 @@ from __future__ import annotations
 
 from ._oosim import RunError, ScenarioError, Scenario, SweepPlan, __version__
 from ._run import Run, run
-from ._sweep import paper, read_runs, sweep, sweep_csv
+from ._sweep import READ_CSV_EXACT, paper, read_runs, sweep, sweep_csv
 
 __all__ = [
+    "READ_CSV_EXACT",
     "Run",
     "RunError",
     "Scenario",

@@ -129,8 +129,10 @@ def run(
     raw = _oosim.simulate(scenario, stream, reproducible)
     result = Run(scenario, raw, stream, reproducible)
     if result.failure is not None:
-        err = RunError(f"{scenario.file}: the run failed at t = {result.summary['t_end']} s: {result.failure}")
+        why = result.summary.get("error") or result.failure
+        # The line `oosim run` prints for it, after its "error: ".
+        err = RunError(f"{scenario.file}: the run failed: {why}")
         err.run = result
-        err.message = result.failure
+        err.message = why
         raise err
     return result

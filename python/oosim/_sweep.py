@@ -17,6 +17,12 @@ try:
 except ImportError:  # pragma: no cover - exercised only where pandas is absent
     _pd = None
 
+# pandas.read_csv options that read every number back to the exact f64 written: pandas 3
+# parses exactly by default (and deprecates the option); older versions need "round_trip".
+READ_CSV_EXACT: Dict[str, Any] = {}
+if _pd is not None and int(_pd.__version__.split(".")[0]) < 3:
+    READ_CSV_EXACT["float_precision"] = "round_trip"
+
 PathLike = Union[str, "os.PathLike[str]"]
 SweepLike = Union[SweepPlan, PathLike, Dict[str, Any]]
 
@@ -50,7 +56,7 @@ def read_runs(source: str):
         with open(source, encoding="utf-8") as f:
             text = f.read()
     if _pd is not None:
-        return _pd.read_csv(io.StringIO(text), float_precision="round_trip")
+        return _pd.read_csv(io.StringIO(text), **READ_CSV_EXACT)
     rows = list(csv.reader(io.StringIO(text)))
     header, body = rows[0], rows[1:]
     out: Dict[str, np.ndarray] = {}
