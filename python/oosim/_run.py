@@ -19,12 +19,17 @@ except ImportError:  # pragma: no cover - exercised only where pandas is absent
 PathLike = Union[str, "os.PathLike[str]"]
 
 
+def _block(raw: Dict[str, Any]) -> np.ndarray:
+    """The numeric columns of a raw table as one read-only (columns, rows) float64 array: a
+    view of the bytes the extension made, no copy."""
+    names: List[str] = raw["names"]
+    return np.frombuffer(raw["data"], dtype="<f8").reshape(len(names), raw["rows"])
+
+
 def _columns(raw: Dict[str, Any]) -> Dict[str, np.ndarray]:
     """The numeric columns of a raw table: one read-only float64 view per column."""
-    names: List[str] = raw["names"]
-    rows: int = raw["rows"]
-    data = np.frombuffer(raw["data"], dtype="<f8").reshape(len(names), rows)
-    return {name: data[i] for i, name in enumerate(names)}
+    data = _block(raw)
+    return {name: data[i] for i, name in enumerate(raw["names"])}
 
 
 class Run:
@@ -57,8 +62,12 @@ class Run:
         on both sides of every event.
         """
         if self._trajectory is None:
-            cols = _columns(self._raw["trajectory"])
-            self._trajectory = _pd.DataFrame(cols, copy=False) if _pd is not None else cols
+            raw = self._raw["trajectory"]
+            if _pd is not None:
+                # One float block, as pandas stores it: no copy, no per-column work.
+                self._trajectory = _pd.DataFrame(_block(raw).T, columns=raw["names"], copy=False)
+            else:
+                self._trajectory = _columns(raw)
         return self._trajectory
 
     @property

@@ -25,6 +25,7 @@ fn _oosim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<sweep::SweepPlan>()?;
     m.add_function(wrap_pyfunction!(run::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_to_dir, m)?)?;
+    m.add_function(wrap_pyfunction!(run::rust_run_seconds, m)?)?;
     m.add_function(wrap_pyfunction!(paper::paper, m)?)?;
     m.add_function(wrap_pyfunction!(convert::to_toml, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -1,11 +1,13 @@
 //! One run: `oosim_scenario::run::simulate` into memory with the GIL released, the rows
-//! handed to Python as columns (raw little-endian `f64` buffers that numpy wraps without a
-//! copy per value), and `run_to_dir` for the CLI's files.
+//! kept as columns and handed to Python as raw little-endian `f64` bytes that numpy wraps
+//! without a copy, and `run_to_dir` for the CLI's files.
 
 use std::path::PathBuf;
 
 use oosim_scenario::config::PlantConfig;
-use oosim_scenario::run::{self, MemorySink, RunOptions, Summary};
+use std::io;
+
+use oosim_scenario::run::{self, EventRow, MemorySink, RunOptions, Sink, Summary, TrajectoryRow};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
@@ -25,90 +27,86 @@ const EVENT_FREE_FLYERS: &[&str] = &["t", "value", "x0", "v0", "x1", "v1", "x2",
 /// Numeric event columns of the rigid body.
 const EVENT_RIGID: &[&str] = &["t", "value", "x", "v"];
 
-/// Columns stored one after the other (column-major), each `rows` long.
-struct Columns {
-    names: &'static [&'static str],
-    data: Vec<f64>,
-    rows: usize,
+/// A [`Sink`] that keeps the rows as columns, ready for numpy: one `Vec<f64>` per numeric
+/// column (no allocation per row), the event kinds and actuators as static strings.
+struct ColumnSink {
+    free_flyers: bool,
+    trajectory: Vec<Vec<f64>>,
+    events: Vec<Vec<f64>>,
+    kinds: Vec<&'static str>,
+    actuators: Vec<&'static str>,
 }
 
-impl Columns {
-    fn new(names: &'static [&'static str], rows: usize) -> Self {
+impl ColumnSink {
+    fn new(free_flyers: bool) -> Self {
+        let (traj, ev) = if free_flyers {
+            (TRAJ_FREE_FLYERS, EVENT_FREE_FLYERS)
+        } else {
+            (TRAJ_RIGID, EVENT_RIGID)
+        };
         Self {
-            names,
-            data: vec![0.0; names.len() * rows],
-            rows,
+            free_flyers,
+            trajectory: vec![Vec::new(); traj.len()],
+            events: vec![Vec::new(); ev.len()],
+            kinds: Vec::new(),
+            actuators: Vec::new(),
         }
     }
-
-    fn set(&mut self, col: usize, row: usize, v: f64) {
-        self.data[col * self.rows + row] = v;
-    }
-
-    fn to_py<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        d.set_item("names", self.names.to_vec())?;
-        d.set_item("rows", self.rows)?;
-        let bytes: Vec<u8> = self.data.iter().flat_map(|v| v.to_le_bytes()).collect();
-        d.set_item("data", PyBytes::new(py, &bytes))?;
-        Ok(d)
-    }
 }
 
-fn trajectory_columns(sink: &MemorySink, free_flyers: bool) -> Columns {
-    let names = if free_flyers {
-        TRAJ_FREE_FLYERS
-    } else {
-        TRAJ_RIGID
-    };
-    let mut c = Columns::new(names, sink.trajectory.len());
-    for (i, r) in sink.trajectory.iter().enumerate() {
+impl Sink for ColumnSink {
+    fn trajectory(&mut self, r: &TrajectoryRow) -> io::Result<()> {
         let s = &r.signals;
-        let mut col = 0;
-        let mut push = |v: f64| {
-            c.set(col, i, v);
-            col += 1;
-        };
+        let mut cols = self.trajectory.iter_mut();
+        let mut push = |v: f64| cols.next().expect("one column per value").push(v);
         push(r.t);
         r.state.iter().for_each(|&v| push(v));
         push(s.x_des);
         push(s.e0);
-        if free_flyers {
+        if self.free_flyers {
             push(s.distances[0]);
             push(s.distances[1]);
         }
         push(s.thrust[0]);
         push(s.thrust[1]);
-        if free_flyers {
+        if self.free_flyers {
             push(s.manipulators[0]);
             push(s.manipulators[1]);
         }
+        Ok(())
     }
-    c
+
+    fn event(&mut self, r: &EventRow) -> io::Result<()> {
+        self.events[0].push(r.t);
+        self.events[1].push(r.value);
+        for (col, &v) in self.events[2..].iter_mut().zip(&r.state) {
+            col.push(v);
+        }
+        self.kinds.push(r.kind.name());
+        self.actuators.push(r.actuator);
+        Ok(())
+    }
 }
 
-fn event_columns(
-    sink: &MemorySink,
-    free_flyers: bool,
-) -> (Columns, Vec<&'static str>, Vec<&'static str>) {
-    let names = if free_flyers {
-        EVENT_FREE_FLYERS
-    } else {
-        EVENT_RIGID
-    };
-    let mut c = Columns::new(names, sink.events.len());
-    let mut kinds = Vec::with_capacity(sink.events.len());
-    let mut actuators = Vec::with_capacity(sink.events.len());
-    for (i, r) in sink.events.iter().enumerate() {
-        c.set(0, i, r.t);
-        c.set(1, i, r.value);
-        for (k, &v) in r.state.iter().enumerate() {
-            c.set(2 + k, i, v);
+/// Columns as a dict for Python: `names`, `rows`, and `data`, the columns one after the
+/// other as little-endian `f64` bytes.
+fn columns_to_py<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    cols: &[Vec<f64>],
+) -> PyResult<Bound<'py, PyDict>> {
+    let rows = cols.first().map_or(0, Vec::len);
+    let d = PyDict::new(py);
+    d.set_item("names", names.to_vec())?;
+    d.set_item("rows", rows)?;
+    let bytes = PyBytes::new_with(py, 8 * rows * cols.len(), |buf| {
+        for (chunk, v) in buf.chunks_exact_mut(8).zip(cols.iter().flatten()) {
+            chunk.copy_from_slice(&v.to_le_bytes());
         }
-        kinds.push(r.kind.name());
-        actuators.push(r.actuator);
-    }
-    (c, kinds, actuators)
+        Ok(())
+    })?;
+    d.set_item("data", bytes)?;
+    Ok(d)
 }
 
 /// The summary as a dict with the keys and `f64` values of summary.json.
@@ -146,26 +144,28 @@ pub fn simulate<'py>(
     };
     let sc = &scenario.scenario;
     let free_flyers = matches!(sc.plant, PlantConfig::FreeFlyers(_));
-    let (result, traj, (events, kinds, actuators)) = py
+    let (result, sink) = py
         .detach(|| {
-            let mut sink = MemorySink::default();
-            run::simulate(sc, options, &mut sink).map(|r| {
-                (
-                    r,
-                    trajectory_columns(&sink, free_flyers),
-                    event_columns(&sink, free_flyers),
-                )
-            })
+            let mut sink = ColumnSink::new(free_flyers);
+            run::simulate(sc, options, &mut sink).map(|r| (r, sink))
         })
         .map_err(|e| assemble_error(scenario, e))?;
+    let (traj_names, event_names) = if free_flyers {
+        (TRAJ_FREE_FLYERS, EVENT_FREE_FLYERS)
+    } else {
+        (TRAJ_RIGID, EVENT_RIGID)
+    };
     let d = PyDict::new(py);
     d.set_item("summary", summary_dict(py, &result.summary)?)?;
     d.set_item("failure", result.failure.map(|f| f.to_string()))?;
     d.set_item("free_flyers", free_flyers)?;
-    d.set_item("trajectory", traj.to_py(py)?)?;
-    let ev = events.to_py(py)?;
-    ev.set_item("kind", kinds)?;
-    ev.set_item("actuator", actuators)?;
+    d.set_item(
+        "trajectory",
+        columns_to_py(py, traj_names, &sink.trajectory)?,
+    )?;
+    let ev = columns_to_py(py, event_names, &sink.events)?;
+    ev.set_item("kind", sink.kinds)?;
+    ev.set_item("actuator", sink.actuators)?;
     d.set_item("events", ev)?;
     Ok(d)
 }
@@ -196,4 +196,36 @@ pub fn run_to_dir(
         Err(e @ run::RunError::Assemble(_)) => Err(assemble_error(scenario, e)),
         Err(e) => Err(PyOSError::new_err(e.to_string())),
     }
+}
+
+/// The reference of the overhead benchmark (python/bench/overhead.py): the wall time (s) of
+/// each of `repeats` calls of `oosim_scenario::run::simulate` from Rust, rows kept in a
+/// `MemorySink` (`keep_rows`) or discarded (`NullSink`), with no Python object built.
+#[pyfunction]
+#[pyo3(signature = (scenario, repeats, keep_rows = true))]
+pub fn rust_run_seconds(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    repeats: usize,
+    keep_rows: bool,
+) -> PyResult<Vec<f64>> {
+    let sc = &scenario.scenario;
+    py.detach(|| {
+        (0..repeats)
+            .map(|_| {
+                let start = std::time::Instant::now();
+                let r = if keep_rows {
+                    let mut sink = MemorySink::default();
+                    let r = run::simulate(sc, RunOptions::default(), &mut sink);
+                    std::hint::black_box(&sink);
+                    r
+                } else {
+                    run::simulate(sc, RunOptions::default(), &mut run::NullSink)
+                };
+                std::hint::black_box(&r);
+                r.map(|_| start.elapsed().as_secs_f64())
+            })
+            .collect::<Result<Vec<f64>, _>>()
+    })
+    .map_err(|e| assemble_error(scenario, e))
 }
