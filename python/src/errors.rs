@@ -9,7 +9,7 @@ use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
 create_exception!(
-    _oosim,
+    oosim,
     ScenarioError,
     PyValueError,
     "Bad input: a scenario or sweep file (or a `set`) that the loader rejects. Attributes: \
@@ -17,7 +17,7 @@ create_exception!(
      allowed, suggestion, report (the full diagnostic as the CLI prints it)."
 );
 create_exception!(
-    _oosim,
+    oosim,
     RunError,
     PyRuntimeError,
     "A run that started but failed part-way (non-finite state, step underflow, Zeno, ...). \

@@ -158,3 +158,15 @@ def test_run_fault_raises_run_error_with_the_partial_run(tmp_path, oosim_bin):
 
 def test_root_is_the_repository():
     assert (ROOT / "Cargo.toml").is_file()
+
+
+def test_scenario_error_survives_pickling_as_dask_sends_it():
+    import pickle
+
+    with pytest.raises(oosim.ScenarioError) as info:
+        oosim.Scenario.from_toml(BROKEN["out_of_range"][0], name="bad.toml")
+    e = pickle.loads(pickle.dumps(info.value))
+    assert type(e) is oosim.ScenarioError and type(e).__module__ == "oosim"
+    assert (str(e), e.file, e.line, e.column, e.key) == (
+        str(info.value), "bad.toml", 2, 12, "duration"
+    )

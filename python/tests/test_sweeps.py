@@ -54,7 +54,7 @@ def test_dask_local_cluster_gives_the_rows_of_oosim_sweep(mc200):
             text = run_sweep_csv(path, client, batch_size=16)
             frame = run_sweep(path, client)
     assert text == expected
-    assert len(frame) == 200 and (frame["run"] == range(200)).all()
+    assert frame["run"].tolist() == list(range(200))
     pd.testing.assert_frame_equal(frame, oosim.read_runs(expected))
     assert (frame["status"] == "ok").sum() > 0
 

@@ -1,0 +1,68 @@
+"""The rest of the API: set and get, to_toml round trip, the numpy fallback without pandas,
+the HTML of a run."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import oosim
+from oosim import _run
+
+from conftest import PAPER
+
+TRAPEZOID = PAPER / "fig05_06_trapezoid.toml"
+
+
+def test_set_integers_for_floats_and_get_back():
+    sc = oosim.Scenario.from_file(TRAPEZOID).set("controller.gains", [1, 2, 3])
+    assert sc.get("controller.gains") == [1.0, 2.0, 3.0]
+    assert all(isinstance(g, float) for g in sc.get("controller.gains"))
+    assert sc.get("thrusters.trigger") == 40.0
+    assert sc.get("thrusters.isp") is None  # optional and unset
+
+
+def test_set_changes_the_run_as_editing_the_file_does(tmp_path):
+    edited = TRAPEZOID.read_text().replace("trigger = 40.0", "trigger = 30.0")
+    assert edited != TRAPEZOID.read_text()
+    by_hand = tmp_path / "t30.toml"
+    by_hand.write_text(edited)
+    a = oosim.run(oosim.Scenario.from_file(TRAPEZOID).set("thrusters.trigger", 30.0), reproducible=True)
+    b = oosim.run(by_hand, reproducible=True)
+    assert {k: v for k, v in a.summary.items()} == {k: v for k, v in b.summary.items()}
+    assert a.summary != oosim.run(TRAPEZOID, reproducible=True).summary
+
+
+def test_to_toml_round_trips_to_the_same_scenario_and_run():
+    sc = oosim.Scenario.from_file(TRAPEZOID)
+    again = oosim.Scenario.from_toml(sc.to_toml(), name="again.toml")
+    assert again == sc and again.file == "again.toml"
+    assert oosim.run(again, reproducible=True).summary == oosim.run(sc, reproducible=True).summary
+
+
+def test_without_pandas_tables_are_numpy_arrays(monkeypatch):
+    monkeypatch.setattr(_run, "_pd", None)
+    run = oosim.run(TRAPEZOID)
+    traj, ev = run.trajectory, run.events
+    assert isinstance(traj, dict) and isinstance(traj["e0"], np.ndarray)
+    assert traj["t"][0] == 0.0 and traj["t"][-1] == run.summary["t_end"]
+    assert list(ev)[:4] == ["t", "kind", "actuator", "value"]
+    assert len(ev["kind"]) == len(ev["t"]) > 0
+
+
+def test_repr_html_shows_the_summary_and_an_svg_of_the_body_error():
+    run = oosim.run(TRAPEZOID)
+    page = run._repr_html_()
+    assert "<svg" in page and "<polyline" in page and "body error e0 (m)" in page
+    assert f"{run.summary['thruster_impulse']:.6g}" in page
+    # With output.step = 0 the run records no trajectory: the table, and a note instead of a plot.
+    no_rows = oosim.run(oosim.Scenario.from_file(TRAPEZOID).set("output.step", 0.0))
+    assert len(no_rows.trajectory) == 0
+    page = no_rows._repr_html_()
+    assert "no trajectory recorded" in page and "<svg" not in page and "max_abs_body_error" in page
+
+
+def test_paper_writes_the_report(tmp_path):
+    out = oosim.paper(tmp_path / "report", PAPER)
+    assert out["failed"] == [] and out["runs"] >= 6
+    html = (tmp_path / "report" / "report.html").read_text()
+    assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
