@@ -5,9 +5,11 @@ from Rust in the same process (`oosim._oosim.rust_run_seconds`: `simulate` into 
 
     python python/bench/overhead.py [REPEATS]
 
-Prints the median and the minimum of each, and the ratio of the medians. The two are
-interleaved, one Rust call then one Python call, so that load from other processes falls on
-both alike.
+Prints the median and the minimum of each, by the wall clock and by the calling thread's CPU
+time (which leaves out the time the thread waits for a core on a loaded machine; the run
+happens on the calling thread in both cases), and the ratios. The calls are interleaved, so
+that load from other processes falls on all alike. Both are timed from Python, the Rust call
+through its one-line binding.
 """
 
 from __future__ import annotations
@@ -28,21 +30,37 @@ def main(repeats: int) -> None:
     for _ in range(3):  # warm caches, allocator, pandas' first-call imports
         r = oosim.run(sc)
         r.trajectory, r.events
-    rust, python, null = [], [], []
-    for _ in range(repeats):
-        rust += _oosim.rust_run_seconds(sc, 1)
-        null += _oosim.rust_run_seconds(sc, 1, False)
-        t = time.perf_counter()
+    wall = {"rust": [], "null": [], "python": []}
+    cpu = {"rust": [], "null": [], "python": []}
+
+    def timed(name, f):
+        c, t = time.thread_time(), time.perf_counter()
+        out = f()
+        wall[name].append(time.perf_counter() - t)
+        cpu[name].append(time.thread_time() - c)
+        return out
+
+    def python_run():
         r = oosim.run(sc)
-        traj, ev = r.trajectory, r.events
-        python.append(time.perf_counter() - t)
-    rows = len(traj), len(ev)
-    m_rust, m_py, m_null = (statistics.median(x) for x in (rust, python, null))
-    print(f"paper trapezoid, {repeats} repeats, {rows[0]} trajectory rows, {rows[1]} events")
-    print(f"  Rust simulate, rows kept (MemorySink): median {m_rust * 1e3:.3f} ms  min {min(rust) * 1e3:.3f} ms")
-    print(f"  Rust simulate, no rows (NullSink):     median {m_null * 1e3:.3f} ms  min {min(null) * 1e3:.3f} ms")
-    print(f"  oosim.run + DataFrames:                median {m_py * 1e3:.3f} ms  min {min(python) * 1e3:.3f} ms")
-    print(f"  overhead: {100 * (m_py / m_rust - 1):+.1f} % of the Rust call (median), {100 * (min(python) / min(rust) - 1):+.1f} % (min)")
+        return r, r.trajectory, r.events
+
+    for _ in range(repeats):
+        timed("rust", lambda: _oosim.rust_run_seconds(sc, 1))
+        timed("null", lambda: _oosim.rust_run_seconds(sc, 1, False))
+        _, traj, ev = timed("python", python_run)
+    print(f"paper trapezoid, {repeats} repeats, {len(traj)} trajectory rows, {len(ev)} events")
+    labels = {
+        "rust": "Rust simulate, rows kept (MemorySink)",
+        "null": "Rust simulate, no rows (NullSink)    ",
+        "python": "oosim.run + both DataFrames          ",
+    }
+    for clock, data in [("wall", wall), ("cpu", cpu)]:
+        for k, label in labels.items():
+            x = data[k]
+            print(f"  {clock:4s} {label}: median {statistics.median(x) * 1e3:.3f} ms  min {min(x) * 1e3:.3f} ms")
+        ratio_med = statistics.median(data["python"]) / statistics.median(data["rust"]) - 1
+        ratio_min = min(data["python"]) / min(data["rust"]) - 1
+        print(f"  {clock:4s} overhead of the Python call: {100 * ratio_med:+.1f} % (medians), {100 * ratio_min:+.1f} % (minima)")
 
 
 if __name__ == "__main__":
