@@ -2,11 +2,10 @@
 //! kept as columns and handed to Python as raw little-endian `f64` bytes that numpy wraps
 //! without a copy, and `run_to_dir` for the CLI's files.
 
+use std::io;
 use std::path::PathBuf;
 
 use oosim_scenario::config::PlantConfig;
-use std::io;
-
 use oosim_scenario::run::{self, EventRow, MemorySink, RunOptions, Sink, Summary, TrajectoryRow};
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
