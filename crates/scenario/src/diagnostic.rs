@@ -72,6 +72,14 @@ pub enum WarningClass {
     /// The robots start at rest relative to a body whose reference starts moving, or other
     /// initial mismatches the controller has to absorb with thrusters.
     ReferenceStartsMoving,
+    /// `thrusters.min_on_time` is not shorter than the run.
+    MinOnTimeTooLong,
+    /// A `thrusters.lag` is not shorter than the run: that thruster never acts.
+    LagTooLong,
+    /// The trapezoid reference starts at or after the end of the run.
+    ReferenceStartsAfterEnd,
+    /// The trapezoid reference is still moving at the end of the run.
+    ReferenceEndsAfterRun,
 }
 
 impl WarningClass {
@@ -82,6 +90,10 @@ impl WarningClass {
             WarningClass::ReferenceTooFast => "reference_too_fast",
             WarningClass::OutputStepTooLong => "output_step_too_long",
             WarningClass::ReferenceStartsMoving => "reference_starts_moving",
+            WarningClass::MinOnTimeTooLong => "min_on_time_too_long",
+            WarningClass::LagTooLong => "lag_too_long",
+            WarningClass::ReferenceStartsAfterEnd => "reference_starts_after_end",
+            WarningClass::ReferenceEndsAfterRun => "reference_ends_after_run",
         }
     }
 }

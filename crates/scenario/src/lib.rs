@@ -19,6 +19,8 @@ pub mod assemble;
 pub mod config;
 mod diagnostic;
 mod load;
+mod out_name;
+mod read;
 pub mod run;
 mod validate;
 
@@ -28,4 +30,6 @@ pub use diagnostic::{
     ScenarioError, Warning, WarningClass,
 };
 pub use load::Loaded;
+pub use out_name::{name_fault, out_dir_under, MAX_NAME_BYTES, PLAIN_NAME};
+pub use read::{read_input_file, utf8_text, Utf8Fault, MAX_INPUT_BYTES};
 pub use validate::{G0, MAX_TRAJECTORY_ROWS, RTOL_RANGE};
