@@ -13,7 +13,16 @@ pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -
     let Some(scenario) = super::load::load(path) else {
         return ExitCode::from(exit::USAGE);
     };
-    let dir = out.unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let dir = match out {
+        Some(dir) => dir,
+        None => match oosim_scenario::out_dir_under(Path::new("out"), &scenario.name) {
+            Ok(dir) => dir,
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                return ExitCode::from(exit::USAGE);
+            }
+        },
+    };
     match run_to_dir(
         &scenario,
         &dir,

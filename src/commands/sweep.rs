@@ -90,7 +90,13 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
             }
         };
     }
-    let base_dir = Path::new("out").join("sweeps").join(&sw.name);
+    let base_dir = match oosim_scenario::out_dir_under(&Path::new("out").join("sweeps"), &sw.name) {
+        Ok(dir) => dir,
+        Err(e) => {
+            eprintln!("error: {}: {e}", args.sweep.display());
+            return ExitCode::from(exit::USAGE);
+        }
+    };
     if let Some(k) = args.only {
         let dir = args
             .out

@@ -7,7 +7,8 @@ use oosim_scenario::{ErrorClass, Scenario};
 use toml::{Spanned, Value};
 
 use super::error::InvalidSweep;
-use super::spec::{Base, Ctx, Domain, Mode, NormalToml, RangeToml, Target, UniformToml};
+use super::schema::{NormalToml, RangeToml, UniformToml};
+use super::spec::{Base, Ctx, Domain, Mode, Target};
 
 // Errors are built once per bad file: their size does not matter.
 #[allow(clippy::too_many_arguments, clippy::result_large_err)]
@@ -86,11 +87,29 @@ pub(super) fn domain(
                     .err(kspan, key, format!("`{kind}` is empty"))
                     .allowed("at least one value"));
             }
-            if kind == "values" {
+            let d = if kind == "values" {
                 Domain::Values(v)
             } else {
                 Domain::Choice(v)
+            };
+            let shapes = probes(&d).len();
+            if shapes > super::limits::MAX_SHAPES {
+                return Err(cx
+                    .err(
+                        kspan,
+                        key,
+                        format!(
+                            "`{kind}` holds {shapes} values of distinct types, lengths or strings, more than the {} \
+                             that are each checked against the base scenarios",
+                            super::limits::MAX_SHAPES
+                        ),
+                    )
+                    .allowed(format!(
+                        "at most {} distinct kinds of value (any number of numbers)",
+                        super::limits::MAX_SHAPES
+                    )));
             }
+            d
         }
         "range" => {
             let r = range.expect("given").into_inner();
@@ -105,21 +124,25 @@ pub(super) fn domain(
                     )
                     .allowed(">= 1"));
             }
-            let n = r.count as usize;
-            Domain::Values(
-                (0..n)
-                    .map(|i| {
-                        let x = if n == 1 {
-                            r.start
-                        } else if i + 1 == n {
-                            r.stop
-                        } else {
-                            r.start + (r.stop - r.start) * i as f64 / (n - 1) as f64
-                        };
-                        Value::Float(x)
-                    })
-                    .collect(),
-            )
+            if r.count as u64 > super::limits::MAX_RUNS {
+                return Err(cx
+                    .err(
+                        kspan,
+                        format!("{key}.count"),
+                        format!(
+                            "`count = {}` is more values than a sweep may run (at most {} runs)",
+                            r.count,
+                            super::limits::MAX_RUNS
+                        ),
+                    )
+                    .allowed(format!("1 <= count <= {}", super::limits::MAX_RUNS)));
+            }
+            // Computed on demand (`Domain::value`), never stored.
+            Domain::Range {
+                start: r.start,
+                stop: r.stop,
+                count: r.count as u64,
+            }
         }
         "uniform" => {
             let u = uniform.expect("given").into_inner();
@@ -172,11 +195,44 @@ pub(super) fn domain(
     })
 }
 
-/// Representative values to check a target with: every listed value, a bound of a
-/// distribution.
+/// What of a value can decide whether the scenario loader accepts its structure: its type,
+/// the sign of an integer (unsigned keys), a string's text (a `kind`), an array's length and
+/// elements, a table's keys. Two floats never differ here: neither do the runs they give,
+/// structurally (their ranges are the runs' business).
+fn shape_key(v: &Value) -> String {
+    match v {
+        Value::Float(_) => "f".to_owned(),
+        Value::Integer(i) if *i < 0 => "i-".to_owned(),
+        Value::Integer(_) => "i+".to_owned(),
+        Value::Boolean(_) => "b".to_owned(),
+        Value::Datetime(_) => "d".to_owned(),
+        Value::String(s) => format!("s{s:?}"),
+        Value::Array(a) => format!(
+            "[{}]",
+            a.iter().map(shape_key).collect::<Vec<_>>().join(",")
+        ),
+        Value::Table(t) => format!(
+            "{{{}}}",
+            t.iter()
+                .map(|(k, v)| format!("{k:?}={}", shape_key(v)))
+                .collect::<Vec<_>>()
+                .join(",")
+        ),
+    }
+}
+
+/// Representative values to check a target with: one value of each distinct shape
+/// ([`shape_key`]) of a list, both ends of a range, a bound of a distribution.
 pub(super) fn probes(d: &Domain) -> Vec<Value> {
     match d {
-        Domain::Values(v) | Domain::Choice(v) => v.clone(),
+        Domain::Values(v) | Domain::Choice(v) => {
+            let mut seen = std::collections::HashSet::new();
+            v.iter()
+                .filter(|x| seen.insert(shape_key(x)))
+                .cloned()
+                .collect()
+        }
+        Domain::Range { start, stop, .. } => vec![Value::Float(*start), Value::Float(*stop)],
         Domain::Uniform { low, .. } => vec![Value::Float(*low)],
         Domain::Normal {
             mean, low, high, ..

@@ -8,6 +8,7 @@
 mod check;
 mod error;
 mod exec;
+mod limits;
 mod merge;
 mod meta;
 mod path;
@@ -15,10 +16,12 @@ mod plan;
 mod plot;
 mod report;
 mod rows;
+mod schema;
 mod spec;
 
 pub use error::{InvalidSweep, SweepError};
 pub use exec::{execute, run_one, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone};
+pub use limits::{MAX_RUNS, MAX_SHAPES};
 pub use merge::{merge, MergeError};
 pub use meta::{Shard, SweepMeta};
 pub use path::{KeyPath, PathError, Segment};

@@ -36,10 +36,7 @@ impl Sweep {
             Mode::Grid => self
                 .params
                 .iter()
-                .map(|p| match &p.domain {
-                    Domain::Values(v) => v.len() as u64,
-                    _ => 1,
-                })
+                .map(|p| super::limits::grid_len(&p.domain))
                 .product(),
             Mode::MonteCarlo { runs, .. } => runs,
         }
@@ -61,11 +58,8 @@ impl Sweep {
                 let mut rest = sample;
                 let mut vals = vec![Value::Boolean(false); self.params.len()];
                 for (i, p) in self.params.iter().enumerate().rev() {
-                    let Domain::Values(v) = &p.domain else {
-                        unreachable!("grid parameters have values")
-                    };
-                    let n = v.len() as u64;
-                    vals[i] = v[(rest % n) as usize].clone();
+                    let n = super::limits::grid_len(&p.domain);
+                    vals[i] = p.domain.value(rest % n);
                     rest /= n;
                 }
                 Ok(vals)
@@ -170,9 +164,31 @@ pub(crate) fn set_noise_seed(tree: &mut Table, seed: u64) {
     }
 }
 
+impl Domain {
+    /// Value `i` of a grid parameter (`i` below its number of values): the `i`-th listed
+    /// value, or `start + (stop - start) i / (count - 1)` of a range, exactly `stop` at its
+    /// end. A distribution has no indexed values: its first bound stands in.
+    pub fn value(&self, i: u64) -> Value {
+        match self {
+            Domain::Values(v) | Domain::Choice(v) => v[(i as usize).min(v.len() - 1)].clone(),
+            Domain::Range { start, stop, count } => Value::Float(if *count == 1 {
+                *start
+            } else if i + 1 >= *count {
+                *stop
+            } else {
+                start + (stop - start) * i as f64 / (count - 1) as f64
+            }),
+            Domain::Uniform { low, .. } => Value::Float(*low),
+            Domain::Normal {
+                mean, low, high, ..
+            } => Value::Float(mean.clamp(*low, *high)),
+        }
+    }
+}
+
 fn draw(d: &Domain, rng: &mut ChaCha8Rng) -> Result<Value, String> {
     Ok(match d {
-        Domain::Values(v) => v[0].clone(),
+        Domain::Values(_) | Domain::Range { .. } => d.value(0),
         Domain::Uniform { low, high } => {
             let u: f64 = rng.random();
             Value::Float((low + (high - low) * u).min(*high))

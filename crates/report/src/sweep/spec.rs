@@ -4,79 +4,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use oosim_scenario::Scenario;
-use serde::Deserialize;
 use toml::{Spanned, Table, Value};
 
-use super::check::{check_target, domain, fnv1a64, probes, serde_error};
+use super::check::{check_target, domain, fnv1a64, probes};
 use super::error::{InvalidSweep, SweepError};
+use super::limits::{check_name, check_plan_size, check_targets_disjoint, grid_len, Claim};
 use super::path::{describe, KeyPath};
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct SweepToml {
-    name: Option<String>,
-    #[serde(default)]
-    description: String,
-    base: Option<Spanned<String>>,
-    bases: Option<Spanned<Vec<Spanned<BaseToml>>>>,
-    runs: Option<Spanned<i64>>,
-    seed: Option<Spanned<i64>>,
-    #[serde(default)]
-    param: Vec<Spanned<ParamToml>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct BaseToml {
-    label: Spanned<String>,
-    scenario: Spanned<String>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ParamToml {
-    name: Option<Spanned<String>>,
-    key: Option<Spanned<String>>,
-    set: Option<Spanned<Vec<Spanned<TargetToml>>>>,
-    values: Option<Spanned<Vec<Value>>>,
-    range: Option<Spanned<RangeToml>>,
-    uniform: Option<Spanned<UniformToml>>,
-    normal: Option<Spanned<NormalToml>>,
-    choice: Option<Spanned<Vec<Value>>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TargetToml {
-    key: Spanned<String>,
-    base: Option<Spanned<String>>,
-    scale: Option<f64>,
-    power: Option<f64>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RangeToml {
-    pub(super) start: f64,
-    pub(super) stop: f64,
-    pub(super) count: i64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct UniformToml {
-    pub(super) low: f64,
-    pub(super) high: f64,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(super) struct NormalToml {
-    pub(super) mean: f64,
-    pub(super) std: f64,
-    pub(super) low: Option<f64>,
-    pub(super) high: Option<f64>,
-}
+use super::schema::{parse, utf8_error};
 
 /// Grid or Monte Carlo.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,8 +30,18 @@ pub enum Mode {
 /// Where a parameter's values come from.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Domain {
-    /// Grid: these values, in order (`values = [...]` or `range = {start, stop, count}`).
+    /// Grid: these values, in order (`values = [...]`).
     Values(Vec<Value>),
+    /// Grid: `count` evenly spaced floats from `start` to `stop` (both included), computed
+    /// when asked for ([`Domain::value`]), never stored.
+    Range {
+        /// First value.
+        start: f64,
+        /// Last value (the only value if `count` = 1).
+        stop: f64,
+        /// Number of values (>= 1).
+        count: u64,
+    },
     /// Monte Carlo: uniform on `[low, high]`.
     Uniform {
         /// Lower bound.
@@ -229,16 +173,37 @@ impl Sweep {
     /// Reads and checks the sweep file at `path` and its base scenarios (paths relative to
     /// the sweep file).
     pub fn from_path(path: &Path) -> Result<Self, SweepError> {
-        let src = std::fs::read_to_string(path).map_err(|source| SweepError::Read {
-            path: path.to_owned(),
-            source,
-        })?;
+        let read = |p: &Path| {
+            oosim_scenario::read_input_file(p).map_err(|source| SweepError::Read {
+                path: p.to_owned(),
+                source,
+            })
+        };
+        let bytes = read(path)?;
+        let src = oosim_scenario::utf8_text(&bytes)
+            .map_err(|f| utf8_error(&path.display().to_string(), &f))?;
         let dir = path.parent().unwrap_or(Path::new(""));
-        Self::from_toml_str(&src, path, |p| {
+        Self::from_toml_str(src, path, |p| {
             let full = dir.join(p);
-            std::fs::read_to_string(&full)
-                .map(|text| (full.clone(), text))
-                .map_err(|source| SweepError::Read { path: full, source })
+            let bytes = read(&full)?;
+            match String::from_utf8(bytes) {
+                Ok(text) => Ok((full, text)),
+                Err(e) => {
+                    let name = full.display().to_string();
+                    Err(Scenario::from_toml_bytes(e.as_bytes(), &name)
+                        .err()
+                        .map_or_else(
+                            || SweepError::Read {
+                                path: full,
+                                source: std::io::Error::new(
+                                    std::io::ErrorKind::InvalidData,
+                                    "not UTF-8",
+                                ),
+                            },
+                            SweepError::Base,
+                        ))
+                }
+            }
         })
     }
 
@@ -254,7 +219,8 @@ impl Sweep {
             file: &file_name,
             src: Arc::from(src),
         };
-        let doc: SweepToml = toml::from_str(src).map_err(|e| serde_error(&cx, &e))?;
+        let doc = parse(&cx, src)?;
+        let name = check_name(&cx, doc.name.as_ref(), file)?;
         let whole = 0..0;
 
         // Bases.
@@ -355,10 +321,15 @@ impl Sweep {
                     Some(s) => *s.get_ref() as u64,
                     None => 1,
                 };
-                Mode::MonteCarlo {
-                    runs: *runs.get_ref() as u64,
-                    seed,
-                }
+                let n = *runs.get_ref() as u64;
+                check_plan_size(
+                    &cx,
+                    runs.span(),
+                    "runs",
+                    n.checked_mul(bases.len() as u64),
+                    &format!("`runs = {n}` draws times {} bases", bases.len()),
+                )?;
+                Mode::MonteCarlo { runs: n, seed }
             }
             (None, Some(s)) => {
                 return Err(cx
@@ -375,6 +346,9 @@ impl Sweep {
 
         // Parameters.
         let mut params: Vec<Param> = Vec::new();
+        let mut claimed: Vec<Claim> = Vec::new();
+        let labels: Vec<String> = bases.iter().map(|b| b.label.clone()).collect();
+        let mut grid_samples: Option<u64> = Some(1);
         for (i, p) in doc.param.into_iter().enumerate() {
             let span = p.span();
             let p = p.into_inner();
@@ -458,6 +432,19 @@ impl Sweep {
                 p.normal,
                 p.choice,
             )?;
+            if mode == Mode::Grid {
+                grid_samples = grid_samples.and_then(|g| g.checked_mul(grid_len(&domain)));
+                check_plan_size(
+                    &cx,
+                    span.clone(),
+                    &at,
+                    grid_samples.and_then(|g| g.checked_mul(bases.len() as u64)),
+                    &format!(
+                        "the grid of the parameters up to `{at}` times {} bases",
+                        bases.len()
+                    ),
+                )?;
+            }
 
             let mut targets = Vec::new();
             for (key, base, scale, power) in targets_src {
@@ -529,7 +516,12 @@ impl Sweep {
                             .into());
                     }
                 }
+                check_targets_disjoint(&cx, &at, key.span(), &claimed, &target, &labels)?;
                 check_target(&cx, &at, key.span(), &bases, &target, &domain, &mode)?;
+                claimed.push(Claim {
+                    target: target.clone(),
+                    at: at.clone(),
+                });
                 targets.push(target);
             }
             params.push(Param {
@@ -539,10 +531,6 @@ impl Sweep {
             });
         }
 
-        let name = doc.name.unwrap_or_else(|| {
-            file.file_stem()
-                .map_or("sweep".to_owned(), |s| s.to_string_lossy().into_owned())
-        });
         Ok(Sweep {
             name,
             description: doc.description,
