@@ -112,6 +112,15 @@ impl<'a> Document<'a> {
     /// Re-deserializes a tagged section (`plant`, `controller`, `reference`) as the struct of
     /// its `kind`: serde buffers internally tagged enums, which loses the spans inside them.
     pub(super) fn refine_tagged(&self, section: &[Seg]) -> Option<toml::de::Error> {
+        self.tagged_as_struct(section)?.err()
+    }
+
+    /// A tagged section deserialized as the struct of its `kind` (without the buffering of
+    /// the enum) and serialized back: the value tree the schema makes of it, or serde's error.
+    pub(super) fn tagged_as_struct(
+        &self,
+        section: &[Seg],
+    ) -> Option<Result<toml::Table, toml::de::Error>> {
         let [Seg::Key(name)] = section else {
             return None;
         };
@@ -132,8 +141,13 @@ impl<'a> Document<'a> {
             .map(|(k, v)| (k.clone(), v.clone()))
             .collect();
         let de = ValueDeserializer::from(Spanned::new(node.value.span(), DeValue::Table(rest)));
-        fn probe<'de, T: Deserialize<'de>>(de: ValueDeserializer<'de>) -> Option<toml::de::Error> {
-            T::deserialize(de).err()
+        fn probe<'de, T: Deserialize<'de> + serde::Serialize>(
+            de: ValueDeserializer<'de>,
+        ) -> Option<Result<toml::Table, toml::de::Error>> {
+            match T::deserialize(de) {
+                Ok(v) => toml::Table::try_from(&v).ok().map(Ok),
+                Err(e) => Some(Err(e)),
+            }
         }
         match (name.as_str(), kind.as_str()) {
             ("plant", "free_flyers") => probe::<FreeFlyersConfig>(de),

@@ -100,7 +100,14 @@ impl Document<'_> {
             let expected = rest
                 .split_once("expected ")
                 .and_then(|(_, e)| leading_number(e.trim_start_matches("an array of length ")));
-            // Serde reports a too-long array at the enclosing table: find the array there.
+            // Serde reports a too-long array in a tagged section at the section: the section
+            // deserialized as its kind's struct says which array it is.
+            if self.is_table(&at) {
+                if let Some(e) = self.tagged_shape(&at) {
+                    return e;
+                }
+            }
+            // Otherwise, find an array of that length in the enclosing table.
             let at = if self.is_table(&at) {
                 self.array_of_len(&at, found).unwrap_or(at)
             } else {

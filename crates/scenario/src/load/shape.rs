@@ -93,6 +93,19 @@ impl Document<'_> {
         self.compare_table(self.root.get_ref(), &out, &mut path)
     }
 
+    /// The shape mismatch inside a tagged section (an array longer than its meaning), found
+    /// by deserializing the section as the struct of its `kind`.
+    pub(super) fn tagged_shape(&self, section: &[Seg]) -> Option<InvalidScenario> {
+        let Ok(schema) = self.tagged_as_struct(section)? else {
+            return None;
+        };
+        let DeValue::Table(file) = self.node(section)?.value.get_ref() else {
+            return None;
+        };
+        let mut path = section.to_vec();
+        self.compare_table(file, &schema, &mut path)
+    }
+
     fn compare_table(
         &self,
         file: &DeTable<'_>,

@@ -97,9 +97,15 @@ pub(super) fn utf8_error(fault: &crate::read::Utf8Fault, file: &str) -> InvalidS
         .chars()
         .next()
         .map_or(fault.offset, |c| fault.offset + c.len_utf8());
-    let location = Location::new(&fault.lossy, "", fault.offset..end);
+    let path = syntax_path(&fault.lossy, fault.offset);
+    let location = Location::new(&fault.lossy, path, fault.offset..end);
+    let at = if location.path.is_empty() {
+        String::new()
+    } else {
+        format!(" in `{}`", location.path)
+    };
     let message = format!(
-        "invalid UTF-8 at byte {}: a TOML file is UTF-8 text (the bad bytes are shown as U+FFFD)",
+        "invalid UTF-8{at} at byte {}: a TOML file is UTF-8 text (the bad bytes are shown as U+FFFD)",
         fault.offset
     );
     InvalidScenario::new(
