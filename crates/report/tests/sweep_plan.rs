@@ -173,3 +173,130 @@ fn emitted_scenario_text_loads_to_the_run_s_scenario() {
     let loaded = oosim_scenario::Scenario::from_toml_str(&text, "run_2.toml").unwrap();
     assert_eq!(loaded.scenario, s.scenario(&spec, true).unwrap());
 }
+
+fn invalid(text: &str) -> oosim_report::sweep::InvalidSweep {
+    let dir = dir_with(&[("s.toml", text)]);
+    match Sweep::from_path(&dir.join("s.toml")) {
+        Err(oosim_report::sweep::SweepError::Invalid(e)) => *e,
+        other => panic!("expected an invalid sweep, got {other:?}"),
+    }
+}
+
+const MAX: u64 = oosim_report::sweep::MAX_RUNS;
+
+#[test]
+fn monte_carlo_plans_above_the_limit_are_refused_at_runs() {
+    let mc = |runs: u64, bases: &str| {
+        format!("runs = {runs}\n{bases}[[param]]\nkey = \"thrusters.trigger\"\nuniform = {{ low = 30.0, high = 40.0 }}\n")
+    };
+    let one = "base = \"short_robust.toml\"\n";
+    assert_eq!(load(&mc(MAX, one)).runs(), MAX);
+    for runs in [MAX + 1, 1_000_000_000_000, i64::MAX as u64] {
+        let e = invalid(&mc(runs, one));
+        assert_eq!((e.key.as_str(), e.line), ("runs", 1), "{e}");
+        assert!(
+            e.message.contains(&format!("more than the limit of {MAX}")),
+            "{e}"
+        );
+    }
+    // Two bases double the runs: half the draws plus one is too many.
+    let two = "[[bases]]\nlabel = \"a\"\nscenario = \"short_robust.toml\"\n\
+               [[bases]]\nlabel = \"b\"\nscenario = \"short_robust.toml\"\n";
+    assert_eq!(load(&mc(MAX / 2, two)).runs(), MAX);
+    assert_eq!(invalid(&mc(MAX / 2 + 1, two)).key, "runs");
+}
+
+#[test]
+fn grid_plans_above_the_limit_are_refused_at_the_parameter_that_exceeds_it() {
+    let range = |key: &str, count: u64| {
+        format!(
+            "[[param]]\nkey = \"{key}\"\nrange = {{ start = 1.0, stop = 2.0, count = {count} }}\n"
+        )
+    };
+    let base = "base = \"short_robust.toml\"\n";
+    // One range: its count alone, at the count.
+    let e = invalid(&format!(
+        "{base}{}",
+        range("thrusters.trigger", 100_000_000_000)
+    ));
+    assert_eq!(e.key, "param[0].range.count", "{e}");
+    // Four ranges of a million: the product passes the limit at the second, however many
+    // values follow (no overflow either).
+    let keys = [
+        "thrusters.trigger",
+        "thrusters.force",
+        "controller.gains[0]",
+        "controller.gains[1]",
+    ];
+    let text: String = std::iter::once(base.to_owned())
+        .chain(keys.iter().map(|k| range(k, 1_000_000)))
+        .collect();
+    let e = invalid(&text);
+    assert_eq!(e.key, "param[1]", "{e}");
+    assert!(e.message.contains("1000000000000 runs"), "{e}");
+    // Exactly the limit is a valid plan, loaded without computing its values.
+    let text = format!(
+        "{base}{}{}",
+        range("thrusters.trigger", 10_000),
+        range("thrusters.force", MAX / 10_000)
+    );
+    assert_eq!(load(&text).runs(), MAX);
+}
+
+#[test]
+fn range_values_are_computed_on_demand_and_match_the_closed_form() {
+    let s = load(
+        "base = \"short_robust.toml\"\n[[param]]\nkey = \"thrusters.trigger\"\n\
+         range = { start = 30.0, stop = 40.0, count = 7 }\n",
+    );
+    let oosim_report::sweep::Domain::Range { start, stop, count } = s.params[0].domain else {
+        panic!("{:?}", s.params[0].domain)
+    };
+    assert_eq!((start, stop, count), (30.0, 40.0, 7));
+    for k in 0..7u64 {
+        let v = s.spec(k).values.unwrap()[0].as_float().unwrap();
+        let want = if k == 6 {
+            40.0
+        } else {
+            30.0 + 10.0 * k as f64 / 6.0
+        };
+        assert_eq!(v, want, "run {k}");
+    }
+    // The last value is the stop exactly, even where the formula would round.
+    let s = load(
+        "base = \"short_robust.toml\"\n[[param]]\nkey = \"thrusters.trigger\"\n\
+         range = { start = 0.1, stop = 0.7, count = 3 }\n",
+    );
+    assert_eq!(s.spec(2).values.unwrap()[0].as_float(), Some(0.7));
+}
+
+#[test]
+fn long_value_lists_are_checked_by_shape_and_distinct_shapes_are_bounded() {
+    // A hundred thousand numbers are one shape: loaded at once.
+    let many: Vec<String> = (0..100_000).map(|i| format!("{}.5", 30 + i % 10)).collect();
+    let s = load(&format!(
+        "base = \"short_robust.toml\"\n[[param]]\nkey = \"thrusters.trigger\"\nvalues = [{}]\n",
+        many.join(", ")
+    ));
+    assert_eq!(s.runs(), 100_000);
+    // A bad shape anywhere in the list is still found at load.
+    let mut mixed = many.clone();
+    mixed[77_777] = "\"x\"".to_owned();
+    let e = invalid(&format!(
+        "base = \"short_robust.toml\"\n[[param]]\nkey = \"thrusters.trigger\"\nvalues = [{}]\n",
+        mixed.join(", ")
+    ));
+    assert!(e.message.contains("thrusters.trigger"), "{e}");
+    // More distinct strings than MAX_SHAPES: refused at the list.
+    let n = oosim_report::sweep::MAX_SHAPES + 1;
+    let strings: Vec<String> = (0..n).map(|i| format!("\"d{i}\"")).collect();
+    let e = invalid(&format!(
+        "base = \"short_robust.toml\"\n[[param]]\nkey = \"description\"\nvalues = [{}]\n",
+        strings.join(", ")
+    ));
+    assert_eq!(e.key, "param[0].values", "{e}");
+    assert!(
+        e.message.contains(&format!("{n} values of distinct")),
+        "{e}"
+    );
+}
