@@ -76,6 +76,15 @@ pub(super) fn check_plan_size(
         )))
 }
 
+/// "1 base", "2 bases".
+pub(super) fn bases_word(n: usize) -> String {
+    if n == 1 {
+        "1 base".to_owned()
+    } else {
+        format!("{n} bases")
+    }
+}
+
 /// The number of values of a grid parameter.
 pub(super) fn grid_len(d: &Domain) -> u64 {
     match d {

@@ -8,7 +8,9 @@ use toml::{Spanned, Table, Value};
 
 use super::check::{check_target, domain, fnv1a64, probes};
 use super::error::{InvalidSweep, SweepError};
-use super::limits::{check_name, check_plan_size, check_targets_disjoint, grid_len, Claim};
+use super::limits::{
+    bases_word, check_name, check_plan_size, check_targets_disjoint, grid_len, Claim,
+};
 use super::path::{describe, KeyPath};
 use super::schema::{parse, utf8_error};
 
@@ -327,7 +329,7 @@ impl Sweep {
                     runs.span(),
                     "runs",
                     n.checked_mul(bases.len() as u64),
-                    &format!("`runs = {n}` draws times {} bases", bases.len()),
+                    &format!("`runs = {n}` draws times {}", bases_word(bases.len())),
                 )?;
                 Mode::MonteCarlo { runs: n, seed }
             }
@@ -440,8 +442,8 @@ impl Sweep {
                     &at,
                     grid_samples.and_then(|g| g.checked_mul(bases.len() as u64)),
                     &format!(
-                        "the grid of the parameters up to `{at}` times {} bases",
-                        bases.len()
+                        "the grid of the parameters up to `{at}` times {}",
+                        bases_word(bases.len())
                     ),
                 )?;
             }
