@@ -698,7 +698,11 @@ fn a_sweep_name_that_leaves_out_sweeps_is_refused_and_nothing_is_written() {
         .unwrap();
         let o = oosim_in(&cwd, &["sweep", "-q", "s.toml"]);
         assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
-        assert!(stderr(&o).contains("cannot name the output directory"), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("cannot name the output directory"),
+            "{}",
+            stderr(&o)
+        );
         let want = BTreeSet::from(["b.toml".to_owned(), "s.toml".to_owned()]);
         assert_eq!(names_in(&cwd), want, "{name}");
         assert!(!cwd.join("../x").exists() && !cwd.parent().unwrap().join("x").exists());
