@@ -8,6 +8,7 @@
 mod check;
 mod error;
 mod exec;
+mod limits;
 mod merge;
 mod meta;
 mod path;
@@ -16,6 +17,7 @@ mod plot;
 mod report;
 mod resume;
 mod rows;
+mod schema;
 mod spec;
 
 pub use error::{InvalidSweep, SweepError};
@@ -23,6 +25,7 @@ pub use exec::{
     execute, run_one, run_one_within, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone,
     SWEEP_DIRS, SWEEP_FILES,
 };
+pub use limits::{MAX_RUNS, MAX_SHAPES};
 pub use merge::{merge, merge_with, MergeError};
 pub use meta::{Shard, SweepMeta};
 pub use path::{KeyPath, PathError, Segment};
