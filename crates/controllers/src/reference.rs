@@ -242,6 +242,52 @@ impl Reference {
         }
     }
 
+    /// The smooth piece of the reference at `t` (s) as a linear exosystem (see [`Exosystem`]),
+    /// with its state at `t`. The piece is selected as in [`Reference::derivatives`] (at a
+    /// corner of the trapezoid, the piece starting there), so for every `t`,
+    /// `exosystem(t).derivatives()` equals `derivatives(t)` up to rounding.
+    pub fn exosystem(&self, t: f64) -> Exosystem {
+        match *self {
+            Self::Trapezoid { .. } | Self::Hold { .. } => {
+                // Polynomial pieces: w = [xd, xd'] (m, m/s), w1' = w2, w2' = a (the piece's
+                // constant acceleration, m/s^2).
+                let [x, v, a, _] = self.derivatives(t);
+                Exosystem {
+                    state: [x, v],
+                    matrix: [[0.0, 1.0, 0.0], [0.0, 0.0, a]],
+                    outputs: [
+                        [1.0, 0.0, 0.0],
+                        [0.0, 1.0, 0.0],
+                        [0.0, 0.0, a],
+                        [0.0, 0.0, 0.0],
+                    ],
+                }
+            }
+            Self::Sine {
+                amplitude,
+                omega,
+                phase,
+                offset,
+            } => {
+                // A harmonic oscillator: w = [sin(omega t + phase), cos(omega t + phase)]
+                // (dimensionless), w1' = omega w2, w2' = -omega w1. The output coefficients are
+                // formed as in `derivatives`, so both give the same products.
+                let (sin, cos) = (omega * t + phase).sin_cos();
+                let w2 = omega * omega;
+                Exosystem {
+                    state: [sin, cos],
+                    matrix: [[0.0, omega, 0.0], [-omega, 0.0, 0.0]],
+                    outputs: [
+                        [amplitude, 0.0, offset],
+                        [0.0, amplitude * omega, 0.0],
+                        [-amplitude * w2, 0.0, 0.0],
+                        [0.0, -amplitude * w2 * omega, 0.0],
+                    ],
+                }
+            }
+        }
+    }
+
     /// The first corner strictly after `t` (s) where the acceleration jumps, or `None`.
     /// The integrator should stop there exactly (a time event) and re-evaluate any command
     /// that depends on `ad`. A trapezoid whose cruise is zero long has one corner there, not two.
@@ -257,6 +303,36 @@ impl Reference {
                 .find(|&c| c > t),
             Self::Sine { .. } | Self::Hold { .. } => None,
         }
+    }
+}
+
+/// One smooth piece of a reference as a linear exosystem: a state `w` of two components
+/// whose flow and outputs are affine in `[w1, w2, 1]`,
+///
+/// ```text
+/// w' = matrix [w1, w2, 1]^T,    [xd, xd', xd'', xd''']^T = outputs [w1, w2, 1]^T
+/// ```
+///
+/// so that a closed loop that is affine in `xd` and its derivatives is linear in a state
+/// augmented with `w` and a constant 1. Trapezoid and hold: `w = [xd, xd']` (m, m/s),
+/// polynomial pieces with the piece's constant acceleration in the matrix. Sine:
+/// `w = [sin(omega t + phase), cos(omega t + phase)]` (dimensionless), a harmonic oscillator
+/// at `omega` (rad/s). The piece is valid until [`Reference::next_breakpoint`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Exosystem {
+    /// `w` at the instant the piece was taken for (units of the components, see above).
+    pub state: [f64; 2],
+    /// Rows of `w1'` and `w2'` over `[w1, w2, 1]` (units of `w` per second).
+    pub matrix: [[f64; 3]; 2],
+    /// Rows of `xd` (m), `xd'` (m/s), `xd''` (m/s^2) and `xd'''` (m/s^3) over `[w1, w2, 1]`.
+    pub outputs: [[f64; 3]; 4],
+}
+
+impl Exosystem {
+    /// `[xd, xd', xd'', xd''']` (m, m/s, m/s^2, m/s^3) at the exosystem's state.
+    pub fn derivatives(&self) -> [f64; 4] {
+        let [w1, w2] = self.state;
+        self.outputs.map(|r| r[0] * w1 + r[1] * w2 + r[2])
     }
 }
 
@@ -372,6 +448,40 @@ mod tests {
             [d.position, d.velocity, d.acceleration],
             r.derivatives(t)[..3]
         );
+    }
+
+    /// The exosystem's outputs are the reference's derivatives, and its flow is their
+    /// derivative (`d/dt (outputs [w; 1]) = outputs [w'; 0]` is the next derivative), checked
+    /// against the closed forms on every kind of piece, corners included.
+    #[test]
+    fn exosystem_reproduces_the_derivatives_and_their_rates() {
+        let refs = [
+            Reference::sine(5.0, 0.07, 0.3, 1.0).unwrap(),
+            Reference::trapezoid(0.05, 10.0, 40.0, 0.0, 0.0).unwrap(),
+            Reference::trapezoid(-0.3, 1.7, 0.9, 0.35, -2.0).unwrap(),
+            Reference::hold(3.0).unwrap(),
+        ];
+        for r in refs {
+            for &t in &[-1.0, 0.0, 0.35, 3.3, 10.0, 17.0, 55.5, 71.0] {
+                let e = r.exosystem(t);
+                let d = r.derivatives(t);
+                let got = e.derivatives();
+                for k in 0..4 {
+                    let tol = 1e-14 * (1.0 + d[k].abs());
+                    assert!((got[k] - d[k]).abs() <= tol, "{r:?} t={t} k={k}");
+                }
+                let z = [e.state[0], e.state[1], 1.0];
+                let dw = e
+                    .matrix
+                    .map(|row| row[0] * z[0] + row[1] * z[1] + row[2] * z[2]);
+                for k in 0..3 {
+                    let row = e.outputs[k];
+                    let rate = row[0] * dw[0] + row[1] * dw[1];
+                    let tol = 1e-14 * (1.0 + d[k + 1].abs());
+                    assert!((rate - d[k + 1]).abs() <= tol, "{r:?} t={t} k={k}");
+                }
+            }
+        }
     }
 
     #[test]

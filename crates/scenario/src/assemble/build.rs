@@ -144,7 +144,9 @@ pub(super) fn build(
             })
             .collect(),
     };
+    let rows = super::describe::ControlRows::new(&plant, &law);
     let model = ClosedLoop {
+        rows,
         plant,
         law,
         reference,

@@ -7,15 +7,21 @@
 //! solver's tolerance, and the kinks of their integrands (`|u v|`, `max(P, 0)`) are kink guards,
 //! so no step straddles one.
 
+mod affine;
+mod branches;
 mod build;
+mod describe;
 mod guards;
+mod lin;
 mod mode;
 mod model;
+mod state;
 
+pub use affine::NotAffine;
 pub use build::AssembleError;
 pub use guards::GuardId;
 pub use mode::{Held, LoopMode};
-pub use model::Signals;
+pub use state::Signals;
 
 use oosim_controllers::{Backstepping, Manipulator, OnOffPd, Reference, VelocityNoise};
 use oosim_plants::{FreeFlyers, RigidBody};
@@ -112,6 +118,8 @@ pub struct ClosedLoop {
     cut_kinks: bool,
     /// Indices of the kink guards, saturation first (the power depends on the delivered force).
     kinks: Kinks,
+    /// The controller's and the plant's coefficients, read off once (see [`describe`]).
+    rows: describe::ControlRows,
 }
 
 /// Indices of the kink guards of a closed loop (at most 6).

@@ -1,0 +1,154 @@
+//! The closed loop as an [`AffineModel`]: the description of [`super::describe`] evaluated on
+//! coefficient rows.
+//!
+//! Augmented state (`N` components):
+//!
+//! ```text
+//! z = [plant state in the reference's frame (6 or 2: m, m/s);
+//!      the reference's exosystem state w (2, see oosim_controllers::Exosystem);
+//!      held commands [u10, u02, c1, c2] (4, N; sampled control only);
+//!      1]
+//! ```
+//!
+//! Within a mode `z' = M z`: the plant rows are eq. 5 (or 2) under the mode's forces, the
+//! exosystem rows the reference piece's generator, the held commands have zero derivative
+//! (so `M` is the same for every sample interval of a mode), and the constant stays 1. Every
+//! guard is one affine factor, or two for the reach guards `d (xm - d)` and the saturation
+//! margins `(limit - f)(limit + f) / (2 limit)`.
+
+use oosim_hybrid::{AffineModel, GuardRows};
+
+use super::describe::Inputs;
+use super::lin::{slot, Row};
+use super::model::VELOCITY_NOISE;
+use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
+
+/// Why a closed loop is not affine within its modes, if it is not.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct NotAffine(pub &'static str);
+
+impl ClosedLoop {
+    /// Whether the loop is affine within each mode on its augmented state (so the exact
+    /// engine can propagate it), decided from what was assembled: the plant, the law and the
+    /// reference kind. Every plant, law and reference the builder assembles today is affine;
+    /// the match has no catch-all, so a new (nonlinear) kind must say which it is.
+    pub fn affine(&self) -> Result<(), NotAffine> {
+        let plant = match self.plant {
+            Plant::FreeFlyers(_) | Plant::Rigid(_) => Ok(()),
+        };
+        let law = match self.law {
+            Law::Backstepping { .. } | Law::Pd(_) => Ok(()),
+        };
+        let reference = match self.reference {
+            oosim_controllers::Reference::Trapezoid { .. }
+            | oosim_controllers::Reference::Sine { .. }
+            | oosim_controllers::Reference::Hold { .. } => Ok(()),
+        };
+        plant.and(law).and(reference)
+    }
+
+    /// The slot of each augmented component, in order.
+    fn layout(&self) -> ([usize; slot::COUNT], usize) {
+        let mut map = [0; slot::COUNT];
+        let mut n = 0;
+        let mut push = |s: usize| {
+            map[n] = s;
+            n += 1;
+        };
+        for i in 0..self.plant_dim() {
+            push(slot::PLANT + i);
+        }
+        push(slot::EXO);
+        push(slot::EXO + 1);
+        if self.sample_period > 0.0 {
+            for k in 0..4 {
+                push(slot::HELD + k);
+            }
+        }
+        push(slot::ONE);
+        (map, n)
+    }
+
+    /// The description's inputs as rows, on the mode's reference piece at `t`.
+    fn row_inputs(&self, t: f64, mode: &LoopMode) -> Inputs<Row> {
+        let exo = self.reference.exosystem(self.piece_time(t, mode));
+        Inputs {
+            plant: std::array::from_fn(|i| Row::unit(slot::PLANT + i)),
+            ad: Row::exo(exo.outputs[2]),
+            vd: Row::exo(exo.outputs[1]),
+            held: (self.sample_period > 0.0)
+                .then(|| std::array::from_fn(|k| Row::unit(slot::HELD + k))),
+        }
+    }
+}
+
+impl AffineModel for ClosedLoop {
+    fn augmented_dim(&self) -> usize {
+        self.layout().1
+    }
+
+    fn lift(&self, t: f64, x: &[f64], mode: &LoopMode, z: &mut [f64]) {
+        let (map, n) = self.layout();
+        let exo = self.reference.exosystem(self.piece_time(t, mode));
+        let held = mode.held.map_or([0.0; 4], |h| {
+            [
+                h.manipulators[0],
+                h.manipulators[1],
+                h.commands[0],
+                h.commands[1],
+            ]
+        });
+        for (zi, &s) in z[..n].iter_mut().zip(&map[..n]) {
+            *zi = match s {
+                slot::ONE => 1.0,
+                s if s >= slot::HELD => held[s - slot::HELD],
+                s if s >= slot::EXO => exo.state[s - slot::EXO],
+                s => x[s],
+            };
+        }
+    }
+
+    fn flow_matrix(&self, t: f64, mode: &LoopMode, m: &mut [f64]) {
+        let (map, n) = self.layout();
+        let inputs = self.row_inputs(t, mode);
+        let a = self.describe(mode, &inputs);
+        let exo = self.reference.exosystem(self.piece_time(t, mode));
+        let mut rows = [Row([0.0; slot::COUNT]); slot::COUNT];
+        // Plant: position' = velocity (in the reference's frame), velocity' = a - ad.
+        for k in 0..self.plant_dim() / 2 {
+            rows[slot::PLANT + 2 * k] = Row::unit(slot::PLANT + 2 * k + 1);
+            rows[slot::PLANT + 2 * k + 1] = a.accelerations[k];
+        }
+        rows[slot::EXO] = Row::exo(exo.matrix[0]);
+        rows[slot::EXO + 1] = Row::exo(exo.matrix[1]);
+        // Held commands and the constant: zero rows.
+        for (r, &sr) in map[..n].iter().enumerate() {
+            for (c, &sc) in map[..n].iter().enumerate() {
+                m[r * n + c] = rows[sr].0[sc];
+            }
+        }
+    }
+
+    fn guard_rows(&self, i: usize, t: f64, mode: &LoopMode, out: &mut GuardRows) {
+        let (map, n) = self.layout();
+        let inputs = self.row_inputs(t, mode);
+        let a = self.describe(mode, &inputs);
+        let (f1, f2) = self.guard_factors(i, mode, &inputs, &a);
+        out.factors = 1 + usize::from(f2.is_some());
+        for (k, f) in [Some(f1), f2].into_iter().enumerate() {
+            if let Some(f) = f {
+                out.rows[k].resize(n, 0.0);
+                for (c, &sc) in map[..n].iter().enumerate() {
+                    out.rows[k][c] = f.0[sc];
+                }
+            }
+        }
+    }
+
+    fn guard_band(&self, i: usize) -> f64 {
+        match self.guards[i] {
+            GuardId::VelocityKink(_) | GuardId::BodyErrorExtremum => VELOCITY_NOISE,
+            _ => 0.0,
+        }
+    }
+}
