@@ -1,0 +1,228 @@
+//! The closed loop's affine description against its DP5 flow and guards: for every scenario
+//! file (and variants with the features no file uses: force limits, lag, noise, the
+//! consistent law, proportional thrusters), at states, times and modes reached during a DP5
+//! run, `flow(t, x, mode)[..q]` equals `(M z)[..q]` and every active guard equals the product
+//! of its rows on `z = lift(t, x, mode)`; within a mode the matrix of a sampled loop is the
+//! same at every sample interval.
+
+mod common;
+
+use std::collections::HashMap;
+
+use oosim_hybrid::{AffineModel, GuardRows, HybridModel, Observer, Simulator, StepView};
+use oosim_scenario::assemble::{ClosedLoop, LoopMode};
+use oosim_scenario::config::{ControllerConfig, ThrustLaw};
+use oosim_scenario::Scenario;
+
+/// Relative bound on each comparison, to the sum of the magnitudes of the terms of `M z` (or
+/// of the guard's rows on `z`) plus [`FLOOR`].
+const RTOL: f64 = 1e-12;
+/// Floor of the scale (units of the compared quantity: m/s, m/s^2, N): a coefficient of `M`
+/// that is analytically zero can be a rounding residual (the body's acceleration sums the two
+/// manipulator rows, whose `xm/2` terms cancel to 1e-17 m/s^2), where the flow computes an
+/// exact zero; 1e-12 of 1e-3 units is 1e-15 absolute.
+const FLOOR: f64 = 1e-3;
+
+#[derive(Default)]
+struct Checker {
+    checked: usize,
+    worst: f64,
+    failures: Vec<String>,
+    /// Sampled loops: the matrix of each discrete state seen.
+    matrices: HashMap<(bool, bool, [i8; 2], u64), Vec<f64>>,
+    distinct_intervals: usize,
+}
+
+impl Checker {
+    fn check(&mut self, m: &ClosedLoop, t: f64, x: &[f64], mode: &LoopMode) {
+        let n = m.augmented_dim();
+        let q = m.quadrature_start();
+        let mut z = vec![0.0; n];
+        m.lift(t, x, mode, &mut z);
+        assert_eq!(z[n - 1], 1.0, "the constant comes last");
+        assert_eq!(
+            &z[..q],
+            &x[..q],
+            "the plant state leads the augmented state"
+        );
+        let mut mat = vec![0.0; n * n];
+        m.flow_matrix(t, mode, &mut mat);
+        assert!(
+            mat[(n - 1) * n..].iter().all(|&v| v == 0.0),
+            "the constant's row is zero"
+        );
+        let mut dx = vec![0.0; m.dim()];
+        m.flow(t, x, mode, &mut dx);
+        for i in 0..q {
+            let terms = (0..n).map(|j| mat[i * n + j] * z[j]);
+            let (mz, scale) = terms.fold((0.0, 0.0), |(s, a), v| (s + v, a + v.abs()));
+            self.compare(
+                format!("{} t={t} flow[{i}]", m.plant_dim()),
+                dx[i],
+                mz,
+                scale,
+            );
+        }
+        let mut rows = GuardRows::new(n);
+        for i in 0..m.guard_count() {
+            if m.guard_spec(i, mode).is_none() {
+                continue;
+            }
+            m.guard_rows(i, t, mode, &mut rows);
+            let dot = |r: &[f64]| {
+                r.iter()
+                    .zip(&z)
+                    .fold((0.0, 0.0), |(s, a), (c, v)| (s + c * v, a + (c * v).abs()))
+            };
+            let (v1, s1) = dot(&rows.rows[0]);
+            let (value, scale) = if rows.factors == 2 {
+                let (v2, s2) = dot(&rows.rows[1]);
+                (v1 * v2, s1 * s2.max(v2.abs()) + s2 * v1.abs())
+            } else {
+                (v1, s1)
+            };
+            let g = m.guard(i, t, x, mode);
+            let band = m.guard_band(i);
+            if g == 0.0 && value.abs() <= band {
+                continue;
+            }
+            self.compare(
+                format!("t={t} guard {}", m.guard_id(i).name()),
+                g,
+                value,
+                scale,
+            );
+        }
+        if m.sample_period() > 0.0 {
+            let key = (
+                mode.thrusters[0].is_firing(),
+                mode.thrusters[1].is_firing(),
+                mode.saturation,
+                mode.segment_end.to_bits(),
+            );
+            match self.matrices.get(&key) {
+                Some(prev) => {
+                    assert_eq!(
+                        prev, &mat,
+                        "t={t}: the matrix of a mode changes with the sample"
+                    );
+                    self.distinct_intervals += 1;
+                }
+                None => {
+                    self.matrices.insert(key, mat);
+                }
+            }
+        }
+        self.checked += 1;
+    }
+
+    fn compare(&mut self, what: String, a: f64, b: f64, scale: f64) {
+        let scale = scale + FLOOR;
+        let err = (a - b).abs() / scale;
+        self.worst = self.worst.max(err);
+        if err > RTOL && self.failures.len() < 10 {
+            self.failures
+                .push(format!("{what}: {a:e} vs {b:e} (scale {scale:e})"));
+        }
+    }
+}
+
+/// Checks at each step's end and at two interior points of its dense output (not while
+/// sliding: the flow there is the integrator's Filippov combination, no mode's).
+struct Probe(Checker);
+
+impl Observer<ClosedLoop> for Probe {
+    fn wants_steps(&self) -> bool {
+        true
+    }
+    fn on_step(&mut self, step: &StepView<'_, ClosedLoop>) {
+        if step.sliding().is_some() {
+            return;
+        }
+        let m = step.model();
+        let mut x = vec![0.0; m.dim()];
+        for f in [0.3, 0.77, 1.0] {
+            let t = step.t0() + f * (step.t1() - step.t0());
+            step.state_at(t, &mut x);
+            self.0.check(m, t, &x, step.mode());
+        }
+    }
+}
+
+fn run(s: &Scenario, label: &str, proportional: bool) -> Checker {
+    let (model, mut x, mut mode) = ClosedLoop::from_scenario(s, 0).expect("assembles");
+    let mut model = if proportional {
+        model.with_proportional_thrusters()
+    } else {
+        model
+    };
+    assert!(
+        model.affine().is_ok(),
+        "{label}: every loop assembled today is affine"
+    );
+    let mut sim = Simulator::new(s.to_solver_config());
+    let mut probe = Probe(Checker::default());
+    let end = s.duration.min(40.0);
+    sim.run(&mut model, 0.0, &mut x, &mut mode, end, &mut probe)
+        .unwrap_or_else(|e| panic!("{label}: {e}"));
+    let c = probe.0;
+    assert!(c.checked > 20, "{label}: only {} points", c.checked);
+    assert!(c.failures.is_empty(), "{label}: {:#?}", c.failures);
+    eprintln!(
+        "{label}: {} points, worst relative {:.1e}",
+        c.checked, c.worst
+    );
+    c
+}
+
+fn load(path: &std::path::Path) -> Scenario {
+    Scenario::from_path(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .scenario
+}
+
+#[test]
+fn every_scenario_file_flow_and_guards_match_the_affine_rows() {
+    let files = common::scenario_files();
+    assert!(files.len() >= 10);
+    for path in files {
+        let s = load(&path);
+        let c = run(&s, &path.display().to_string(), false);
+        if s.controller.sample_period() > 0.0 {
+            assert!(
+                c.distinct_intervals > 10,
+                "{}: the cache key never repeats",
+                path.display()
+            );
+        }
+    }
+}
+
+/// The features no scenario file uses, on the paper trapezoid and the sampled example.
+#[test]
+fn variants_force_limits_lag_noise_laws_and_proportional_thrusters_match_the_affine_rows() {
+    let root = common::workspace_root();
+    let base = load(&root.join("scenarios/paper/fig05_06_trapezoid.toml"));
+    let sampled = load(&root.join("scenarios/examples/sampled_backstepping.toml"));
+    let mut variants: Vec<(String, Scenario, bool)> = Vec::new();
+    for (name, s) in [("continuous", base.clone()), ("sampled", sampled.clone())] {
+        let mut v = s.clone();
+        if let ControllerConfig::Backstepping(c) = &mut v.controller {
+            c.manipulator_force_limit = Some(60.0);
+            c.manipulator_efficiency = [0.9, 1.0];
+            c.mass_errors = [0.1, -0.05, 0.08];
+            c.thrust_law = ThrustLaw::Consistent;
+        }
+        v.thrusters.lag = [0.02, 0.05];
+        v.thrusters.hysteresis = 2.0;
+        v.thrusters.min_on_time = 0.05;
+        variants.push((format!("{name}, limits, lag, consistent"), v, false));
+        variants.push((format!("{name}, proportional thrusters"), s.clone(), true));
+    }
+    let mut noisy = sampled;
+    noisy.sensor.velocity_noise_variance = 1e-6;
+    variants.push(("sampled, velocity noise".into(), noisy, false));
+    for (label, s, proportional) in variants {
+        run(&s, &label, proportional);
+    }
+}
