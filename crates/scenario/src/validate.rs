@@ -510,6 +510,9 @@ fn check_initial(c: &mut Checker, s: &Scenario) {
 }
 
 fn check_solver(c: &mut Checker, s: &Scenario) {
+    if let Some((message, found, allowed)) = crate::config::method_conflict(s) {
+        c.conflict("solver.method", message, found, allowed);
+    }
     let (lo, hi) = RTOL_RANGE;
     let rtol = s.solver.rtol;
     c.range(

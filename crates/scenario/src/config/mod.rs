@@ -19,7 +19,8 @@ pub use output::OutputConfig;
 pub use plant::{FreeFlyersConfig, PlantConfig, RigidBodyConfig};
 pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig};
 pub use sensor::SensorConfig;
-pub use solver::{SolverSection, GUARD_SAMPLES_MAX};
+pub(crate) use solver::method_conflict;
+pub use solver::{Engine, Method, SolverSection, EXACT_ENGINE_AVAILABLE, GUARD_SAMPLES_MAX};
 pub use thrusters::ThrustersConfig;
 
 use serde::{Deserialize, Serialize};

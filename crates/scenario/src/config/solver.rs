@@ -38,6 +38,85 @@ pub struct SolverSection {
     /// root mean square over the plant and the quadratures their errors, hence the
     /// switching times, are several times larger at the same `rtol` (docs/integrator.md).
     pub error_norm: oosim_hybrid::ErrorNorm,
+    /// Which engine propagates the closed loop: `"exact"` (segment by segment with the
+    /// matrix exponential of the loop's affine description; only for a loop that is affine
+    /// within each mode, else the file is rejected), `"dp5"` (the adaptive Dormand-Prince
+    /// integrator) or `"auto"` (exact where the assembled loop is affine, DP5 otherwise).
+    /// Default: `"auto"`.
+    pub method: Method,
+}
+
+/// `solver.method`: the engine a scenario asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// The exact engine; a validation error on a loop that is not affine.
+    Exact,
+    /// The adaptive Dormand-Prince 5(4) integrator.
+    Dp5,
+    /// Exact where the assembled loop is affine, DP5 otherwise.
+    #[default]
+    Auto,
+}
+
+/// The engine that ran (`summary.json`'s `engine`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Engine {
+    /// Exact propagation of the affine segments.
+    Exact,
+    /// The adaptive Dormand-Prince 5(4) integrator.
+    Dp5,
+}
+
+impl Engine {
+    /// The name `summary.json` writes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Engine::Exact => "exact",
+            Engine::Dp5 => "dp5",
+        }
+    }
+}
+
+/// Whether the exact engine can run in this build: it needs
+/// `oosim_hybrid::Simulator::run_affine`, which this branch does not have yet, so `"auto"`
+/// resolves to DP5 and `"exact"` runs DP5 too (and says so in `summary.json`).
+pub const EXACT_ENGINE_AVAILABLE: bool = false;
+
+impl Method {
+    /// The engine this method selects for a loop that is (`affine`) or is not affine, or
+    /// `Err` for `"exact"` on a loop that is not. `"exact"` and `"auto"` on an affine loop
+    /// choose the exact engine where it is available ([`EXACT_ENGINE_AVAILABLE`]).
+    pub fn engine(self, affine: bool) -> Result<Engine, &'static str> {
+        match (self, affine) {
+            (Method::Exact, false) => {
+                Err("the exact engine needs a loop that is affine within each mode")
+            }
+            (Method::Dp5, _) | (Method::Auto, false) => Ok(Engine::Dp5),
+            (Method::Exact | Method::Auto, true) if EXACT_ENGINE_AVAILABLE => Ok(Engine::Exact),
+            (Method::Exact | Method::Auto, true) => Ok(Engine::Dp5),
+        }
+    }
+}
+
+/// The validation finding for `solver.method`, if any: `"exact"` on a scenario whose assembled
+/// loop is not affine. A scenario that does not assemble is left to the other checks.
+/// Returns the message, the value found and what is allowed.
+pub(crate) fn method_conflict(s: &super::Scenario) -> Option<(String, String, &'static str)> {
+    if s.solver.method != Method::Exact {
+        return None;
+    }
+    let (model, _, _) = crate::assemble::ClosedLoop::from_scenario(s, 0).ok()?;
+    let why = model.affine().err()?;
+    Some((
+        format!(
+            "`solver.method` = \"exact\" needs a closed loop that is affine within each mode, and this one is not: {}",
+            why.0
+        ),
+        "\"exact\"".to_owned(),
+        "\"dp5\" or \"auto\" (exact where the loop is affine)",
+    ))
 }
 
 /// The largest accepted `solver.guard_samples`: each sample costs one evaluation of every
@@ -56,6 +135,7 @@ impl Default for SolverSection {
             zeno_window: d.zeno_window,
             guard_samples: d.guard_samples,
             error_norm: oosim_hybrid::ErrorNorm::Max,
+            method: Method::Auto,
         }
     }
 }

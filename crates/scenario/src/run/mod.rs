@@ -61,6 +61,13 @@ pub fn simulate<S: Sink>(
     sink: &mut S,
 ) -> Result<RunResult, AssembleError> {
     let (mut model, mut x, mut mode) = ClosedLoop::from_scenario(scenario, options.stream)?;
+    // `solver.method` against what was assembled (the loader rejects "exact" on a loop that
+    // is not affine first, with the file position).
+    let engine = scenario
+        .solver
+        .method
+        .engine(model.affine().is_ok())
+        .map_err(AssembleError::Combination)?;
     let mut sim = Simulator::new(scenario.to_solver_config());
     let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration);
     let start = Instant::now();
@@ -132,6 +139,7 @@ pub fn simulate<S: Sink>(
         reach_violations: ex.reach_violations,
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
+        engine: engine.name(),
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
         rhs_evals: stats.rhs_evals,

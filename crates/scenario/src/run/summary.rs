@@ -57,6 +57,8 @@ pub struct Summary {
     pub reach_violations: u64,
     /// Whether both distances stayed inside `(0, reach)` throughout.
     pub within_reach: bool,
+    /// The engine that propagated the loop: `"exact"` or `"dp5"` (`solver.method`).
+    pub engine: &'static str,
     /// Accepted integrator steps.
     pub steps: u64,
     /// Rejected step attempts.
