@@ -5,6 +5,24 @@
 //! matches the step's endpoints and their derivatives. It costs no extra right-hand-side
 //! evaluation: `r1..r5` are combinations of the seven stages the step computed anyway.
 
+/// A segment's continuous extension, whatever propagated it: the DP5 interpolant
+/// ([`DenseOutput`]) or the exact solution of an affine segment.
+pub trait ContinuousExtension {
+    /// Number of state components.
+    fn dim(&self) -> usize;
+    /// The state at time `t` (s) into `out` (`dim()` long); `t` should lie within the segment.
+    fn eval(&self, t: f64, out: &mut [f64]);
+}
+
+impl ContinuousExtension for DenseOutput {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn eval(&self, t: f64, out: &mut [f64]) {
+        DenseOutput::eval(self, t, out)
+    }
+}
+
 /// The interpolant of one accepted step on `[t0, t0 + h]`.
 #[derive(Debug, Clone, Default)]
 pub struct DenseOutput {

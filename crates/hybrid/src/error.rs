@@ -58,6 +58,17 @@ pub enum SimError {
         /// Width of the last bracket (s).
         width: f64,
     },
+    /// The exact engine cannot propagate a Filippov sliding phase as an affine flow.
+    #[error("sliding on guard `{surface}` at t = {time} s is not affine ({reason}); the exact engine cannot propagate it: use the dp5 method")]
+    SlidingNotAffine {
+        /// Name of the guard.
+        surface: String,
+        /// Time the sliding phase starts (s).
+        time: f64,
+        /// Why: the two sides' matrices differ beyond the constant column, the guard is a
+        /// product of two factors, or the constant-column difference is tangent to it.
+        reason: &'static str,
+    },
     /// The run took more steps than [`crate::SolverConfig::max_steps`].
     #[error("more than {max_steps} steps by t = {time} s")]
     TooManySteps {
@@ -91,6 +102,7 @@ impl SimError {
             | SimError::Zeno { time, .. }
             | SimError::SlidingNotAllowed { time, .. }
             | SimError::RootNotConverged { time, .. }
+            | SimError::SlidingNotAffine { time, .. }
             | SimError::TooManySteps { time, .. } => Some(*time),
             SimError::InvalidConfig { .. } | SimError::InvalidStart { .. } => None,
         }

@@ -47,6 +47,7 @@ pub mod dense;
 pub mod dopri;
 pub mod error;
 mod events;
+pub mod exact;
 pub mod known;
 pub mod model;
 pub mod observer;
@@ -59,7 +60,7 @@ mod step_control;
 
 pub use affine::{AffineModel, GuardRows};
 pub use config::{ErrorNorm, SolverConfig, Tolerance};
-pub use dense::DenseOutput;
+pub use dense::{ContinuousExtension, DenseOutput};
 pub use error::SimError;
 pub use model::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
 pub use observer::{EventKind, EventRecord, Observer, StepView};

@@ -3,15 +3,16 @@
 //! CSV writers, metrics and progress bars are observers. `()` is the observer that does
 //! nothing.
 
-use crate::dense::DenseOutput;
+use crate::dense::ContinuousExtension;
 use crate::model::HybridModel;
 use crate::simulator::Outcome;
 use crate::sliding::SlidingState;
 
-/// An accepted step, with its interpolant, handed to [`Observer::on_step`].
+/// An accepted step (or segment), with its continuous extension, handed to
+/// [`Observer::on_step`].
 pub struct StepView<'a, M: HybridModel + ?Sized> {
     pub(crate) model: &'a M,
-    pub(crate) dense: &'a DenseOutput,
+    pub(crate) dense: &'a dyn ContinuousExtension,
     pub(crate) t0: f64,
     pub(crate) t1: f64,
     pub(crate) mode: &'a M::Mode,
@@ -34,9 +35,15 @@ impl<'a, M: HybridModel + ?Sized> StepView<'a, M> {
         self.dense.eval(t, out);
     }
 
-    /// The step's interpolant.
-    pub fn dense(&self) -> &DenseOutput {
+    /// The step's continuous extension (the DP5 interpolant, or the exact solution of an
+    /// affine segment); [`StepView::state_at`] evaluates it.
+    pub fn dense(&self) -> &dyn ContinuousExtension {
         self.dense
+    }
+
+    /// Number of state components.
+    pub fn dim(&self) -> usize {
+        self.dense.dim()
     }
 
     /// The mode the step was taken in (during sliding: the mode on the guard's positive side).

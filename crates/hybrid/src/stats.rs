@@ -22,4 +22,18 @@ pub struct Stats {
     pub root_iterations: u64,
     /// Sliding modes entered.
     pub sliding_modes: u64,
+    /// Exact engine: segments started (a lift of the augmented state after the start, a jump
+    /// group, a time event or a quadrature kink); 0 for DP5.
+    pub segments: u64,
+    /// Exact engine: matrix exponentials computed (cache misses); 0 for DP5.
+    pub expm_computations: u64,
+    /// Exact engine: propagations served from the `expm(M h)` cache; 0 for DP5.
+    pub expm_cache_hits: u64,
+    /// Exact engine: intervals examined by the certified root isolation (excluded, shown
+    /// monotone or split); 0 for DP5.
+    pub isolation_intervals: u64,
+    /// Exact engine: intervals of event-tolerance width (or indistinguishable from zero to
+    /// rounding) on which a guard could be neither excluded nor shown monotone, decided by the
+    /// signs at their ends (a tangency to rounding); 0 for DP5.
+    pub unresolved_touches: u64,
 }

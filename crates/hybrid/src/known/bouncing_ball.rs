@@ -1,4 +1,6 @@
-use crate::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction};
+use crate::{
+    AffineModel, Direction, GuardKind, GuardRows, GuardSpec, HybridModel, Jump, JumpAction,
+};
 
 /// A ball dropped from height `h0` (m) under gravity `g` (m/s^2), bouncing on a floor at
 /// `x = 0` with restitution `e`: state `[x (m), v (m/s)]`, guard `x` falling, reset
@@ -80,5 +82,25 @@ impl HybridModel for BouncingBall {
             x[1] *= -self.e;
         }
         JumpAction::Continue
+    }
+}
+
+/// Affine on `z = [x, v, 1]`: `x' = v`, `v' = -g`; the guard is `x`.
+impl AffineModel for BouncingBall {
+    fn augmented_dim(&self) -> usize {
+        3
+    }
+    fn lift(&self, _t: f64, x: &[f64], _m: &(), z: &mut [f64]) {
+        z[..2].copy_from_slice(x);
+        z[2] = 1.0;
+    }
+    fn flow_matrix(&self, _t: f64, _m: &(), m: &mut [f64]) {
+        m.fill(0.0);
+        m[1] = 1.0;
+        m[3 + 2] = -self.g;
+    }
+    fn guard_rows(&self, _i: usize, _t: f64, _m: &(), out: &mut GuardRows) {
+        out.factors = 1;
+        out.rows[0].copy_from_slice(&[1.0, 0.0, 0.0]);
     }
 }

@@ -1,4 +1,6 @@
-use crate::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction};
+use crate::{
+    AffineModel, Direction, GuardKind, GuardRows, GuardSpec, HybridModel, Jump, JumpAction,
+};
 
 /// `x' = c - sgn(x)` with `0 < c < 1`: from `x > 0` the state falls at `1 - c`, reaches the
 /// surface `x = 0` and, since from below it would rise at `1 + c`, slides there forever with
@@ -62,5 +64,25 @@ impl HybridModel for SlidingBlock {
             Jump::Time => {}
         }
         JumpAction::Continue
+    }
+}
+
+/// Affine on `z = [x, 1]`: `M = [[0, c -+ 1], [0, 0]]` (the sides differ only in the
+/// constant column, so the Filippov sliding field is affine too); the guard is `x`.
+impl AffineModel for SlidingBlock {
+    fn augmented_dim(&self) -> usize {
+        2
+    }
+    fn lift(&self, _t: f64, x: &[f64], _p: &bool, z: &mut [f64]) {
+        z[0] = x[0];
+        z[1] = 1.0;
+    }
+    fn flow_matrix(&self, _t: f64, positive: &bool, m: &mut [f64]) {
+        let u = if *positive { 1.0 } else { -1.0 };
+        m.copy_from_slice(&[0.0, self.c - u, 0.0, 0.0]);
+    }
+    fn guard_rows(&self, _i: usize, _t: f64, _p: &bool, out: &mut GuardRows) {
+        out.factors = 1;
+        out.rows[0].copy_from_slice(&[1.0, 0.0]);
     }
 }

@@ -1,4 +1,6 @@
-use crate::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction};
+use crate::{
+    AffineModel, Direction, GuardKind, GuardRows, GuardSpec, HybridModel, Jump, JumpAction,
+};
 
 /// A thermostat: `x' = -x + b u` with `u` in {0, 1}; `u` switches on when `x` falls to `low`
 /// and off when it rises to `high`. Mode: `u` on (`true`) or off.
@@ -86,5 +88,23 @@ impl HybridModel for Thermostat {
             *on = i == 0;
         }
         JumpAction::Continue
+    }
+}
+
+/// Affine on `z = [x, 1]`: `M = [[-1, b u], [0, 0]]`; the guards are `x - L` and `x - H`.
+impl AffineModel for Thermostat {
+    fn augmented_dim(&self) -> usize {
+        2
+    }
+    fn lift(&self, _t: f64, x: &[f64], _on: &bool, z: &mut [f64]) {
+        z[0] = x[0];
+        z[1] = 1.0;
+    }
+    fn flow_matrix(&self, _t: f64, on: &bool, m: &mut [f64]) {
+        m.copy_from_slice(&[-1.0, if *on { self.b } else { 0.0 }, 0.0, 0.0]);
+    }
+    fn guard_rows(&self, i: usize, _t: f64, _on: &bool, out: &mut GuardRows) {
+        out.factors = 1;
+        out.rows[0].copy_from_slice(&[1.0, if i == 0 { -self.low } else { -self.high }]);
     }
 }

@@ -1,0 +1,291 @@
+//! Root isolation that never misses a crossing of a guard `g(s) = prod_f (c_f . z(t_a + s))`
+//! on a chunk.
+//!
+//! Each factor is a Taylor polynomial `p(s) = sum_k a_k s^k` plus a remainder bounded by `T`
+//! (truncation of the exponential series, from `|M|`, plus a rounding allowance), and its
+//! derivative by `p'` plus `T'`. On an interval `[m - w, m + w]` the polynomial is re-expanded
+//! at `m` (`p(m + u) = sum_j b_j u^j`, exact shift), so
+//!
+//! ```text
+//! |g| >= |b_0| - sum_{j>=1} |b_j| w^j - T      (no root if this is > 0)
+//! |g'| >= |b_1| - sum_{j>=2} j |b_j| w^(j-1) - T'   (monotone: at most one root if > 0)
+//! ```
+//!
+//! The chunk is split in halves, left first, until every piece is certified root-free,
+//! certified monotone (its end values then decide a crossing exactly), indistinguishable from
+//! zero to rounding, or as narrow as the event tolerance (then its end values decide: a
+//! tangency to rounding). A crossing found is refined by Illinois on the exact polynomial.
+
+use crate::config::SolverConfig;
+use crate::model::Direction;
+use crate::root::{illinois, Bracket};
+
+/// One affine factor `c . z(t_a + s)` of a guard on the current chunk.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Factor {
+    /// Taylor coefficients `a_k = c . M^k z(t_a) / k!` (units of the guard factor per s^k).
+    pub a: Vec<f64>,
+    /// Bound on `|c . z(t_a + s) - p(s)|` over the chunk (units of the factor).
+    pub t_val: f64,
+    /// Bound on the derivative's difference (units of the factor per second).
+    pub t_der: f64,
+}
+
+impl Factor {
+    #[inline]
+    fn eval(&self, s: f64) -> f64 {
+        self.a.iter().rev().fold(0.0, |acc, &c| acc * s + c)
+    }
+}
+
+/// What is certified about a guard on an interval.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Class {
+    /// No root (beyond the band).
+    Excluded,
+    /// At most one root: a monotone factor, the others root-free.
+    Single,
+    /// Within the band, or within the rounding allowance of zero, throughout.
+    Flat,
+    /// Nothing certified: split.
+    Unknown,
+}
+
+/// A guard on the current chunk: one or two factors and the model's noise band.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SlotPoly {
+    pub factors: Vec<Factor>,
+    /// Values of magnitude at most this are read as zero (units of the guard).
+    pub band: f64,
+}
+
+/// Counters of one scan.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ScanCount {
+    pub intervals: u64,
+    pub touches: u64,
+    pub root_iterations: u64,
+}
+
+/// Largest number of intervals one scan of one guard may examine before it fails with
+/// [`crate::SimError::RootNotConverged`].
+const MAX_INTERVALS: u64 = 1 << 16;
+
+impl SlotPoly {
+    /// The guard's value at `s` seconds into the chunk (zero inside the band).
+    pub fn value(&self, s: f64) -> f64 {
+        let v = self.factors.iter().map(|f| f.eval(s)).product::<f64>();
+        if v.abs() <= self.band {
+            0.0
+        } else {
+            v
+        }
+    }
+
+    /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch.
+    pub fn classify(&self, sl: f64, sr: f64, b: &mut Vec<f64>) -> Class {
+        let m = 0.5 * (sl + sr);
+        let w = 0.5 * (sr - sl);
+        let mut lower = 1.0;
+        let mut upper = 1.0;
+        let mut open = 0usize;
+        let mut monotone = false;
+        for f in &self.factors {
+            b.clear();
+            b.extend_from_slice(&f.a);
+            let k = b.len() - 1;
+            for i in 0..k {
+                for j in (i..k).rev() {
+                    b[j] += m * b[j + 1];
+                }
+            }
+            let (mut s1, mut d1) = (0.0, 0.0);
+            let mut wp = 1.0; // w^(j-1)
+            for (j, bj) in b.iter().enumerate().skip(1) {
+                s1 += bj.abs() * wp * w;
+                if j >= 2 {
+                    d1 += j as f64 * bj.abs() * wp;
+                }
+                wp *= w;
+            }
+            let b0 = b[0].abs();
+            if b0 + s1 <= f.t_val {
+                return Class::Flat;
+            }
+            let lo = b0 - s1 - f.t_val;
+            let up = b0 + s1 + f.t_val;
+            if lo <= 0.0 {
+                open += 1;
+                monotone = b.get(1).map_or(0.0, |v| v.abs()) - d1 - f.t_der > 0.0;
+            }
+            lower *= lo.max(0.0);
+            upper *= up;
+        }
+        if lower > self.band {
+            Class::Excluded
+        } else if upper <= self.band {
+            Class::Flat
+        } else if open == 1 && monotone && (self.factors.len() == 1 || self.band == 0.0) {
+            Class::Single
+        } else {
+            Class::Unknown
+        }
+    }
+}
+
+/// Every crossing of `poly` in `direction` on `[t0, t1]` (absolute seconds; the chunk
+/// starts at `t_a`), from the value `g0` at `t0`: the first only unless `all`. Each is
+/// `(right end of the final bracket, value just before)`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn scan(
+    poly: &SlotPoly,
+    t_a: f64,
+    t0: f64,
+    t1: f64,
+    g0: f64,
+    direction: Direction,
+    all: bool,
+    cfg: &SolverConfig,
+    count: &mut ScanCount,
+    out: &mut Vec<(f64, f64)>,
+) -> Result<(), Bracket> {
+    let mut b = Vec::new();
+    let mut stack = vec![(t0, t1)];
+    let mut g_pos = g0;
+    let mut examined = 0u64;
+    while let Some((a, z)) = stack.pop() {
+        examined += 1;
+        if examined > MAX_INTERVALS {
+            return Err(Bracket {
+                lo: a,
+                hi: z,
+                g_lo: g_pos,
+                g_hi: poly.value(z - t_a),
+                iterations: examined.min(u64::from(u32::MAX)) as u32,
+            });
+        }
+        let class = poly.classify(a - t_a, z - t_a, &mut b);
+        let narrow = z - a <= cfg.event_tolerance(z);
+        let mid = 0.5 * (a + z);
+        if class == Class::Unknown && !narrow && mid > a && mid < z {
+            stack.push((mid, z));
+            stack.push((a, mid));
+            continue;
+        }
+        if class == Class::Unknown || class == Class::Flat {
+            count.touches += 1;
+        }
+        let g_z = poly.value(z - t_a);
+        if class != Class::Excluded && direction.crossed(g_pos, g_z) {
+            let found = illinois(
+                |t| poly.value(t - t_a),
+                a,
+                g_pos,
+                z,
+                g_z,
+                cfg.event_tolerance(z),
+                cfg.max_root_iterations,
+            )?;
+            count.root_iterations += u64::from(found.iterations);
+            out.push((found.hi, g_pos));
+            if !all {
+                count.intervals += examined;
+                return Ok(());
+            }
+        }
+        g_pos = g_z;
+    }
+    count.intervals += examined;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn poly(a: &[f64]) -> SlotPoly {
+        SlotPoly {
+            factors: vec![Factor {
+                a: a.to_vec(),
+                t_val: 1e-16,
+                t_der: 1e-16,
+            }],
+            band: 0.0,
+        }
+    }
+
+    #[test]
+    fn finds_both_roots_of_a_narrow_dip() {
+        // (s - 0.5)^2 - 1e-10: roots 0.5 -+ 1e-5, inside one chunk of length 1.
+        let p = poly(&[0.25 - 1e-10, -1.0, 1.0]);
+        let cfg = SolverConfig::default();
+        let mut out = Vec::new();
+        let mut n = ScanCount::default();
+        scan(
+            &p,
+            0.0,
+            0.0,
+            1.0,
+            p.value(0.0),
+            Direction::Either,
+            true,
+            &cfg,
+            &mut n,
+            &mut out,
+        )
+        .unwrap();
+        assert_eq!(out.len(), 2, "{out:?}");
+        // The roots' condition: the constant's rounding (3e-17) over the slope 2e-5.
+        assert!((out[0].0 - (0.5 - 1e-5)).abs() < 1e-11, "{out:?}");
+        assert!((out[1].0 - (0.5 + 1e-5)).abs() < 1e-11, "{out:?}");
+        assert!(p.value(out[0].0) <= 0.0 && p.value(out[0].0 - 1e-11) > 0.0);
+        assert!(p.value(out[1].0) >= 0.0 && p.value(out[1].0 - 1e-11) < 0.0);
+    }
+
+    #[test]
+    fn a_near_miss_is_excluded() {
+        // (s - 0.5)^2 + 1e-10 never crosses.
+        let p = poly(&[0.25 + 1e-10, -1.0, 1.0]);
+        let cfg = SolverConfig::default();
+        let mut out = Vec::new();
+        let mut n = ScanCount::default();
+        scan(
+            &p,
+            0.0,
+            0.0,
+            1.0,
+            p.value(0.0),
+            Direction::Either,
+            true,
+            &cfg,
+            &mut n,
+            &mut out,
+        )
+        .unwrap();
+        assert!(out.is_empty());
+        assert_eq!(n.touches, 0, "certified, not decided at the tolerance");
+    }
+
+    #[test]
+    fn direction_picks_the_rising_root() {
+        let p = poly(&[0.25 - 1e-6, -1.0, 1.0]);
+        let cfg = SolverConfig::default();
+        let mut out = Vec::new();
+        let mut n = ScanCount::default();
+        scan(
+            &p,
+            0.0,
+            0.0,
+            1.0,
+            p.value(0.0),
+            Direction::Rising,
+            false,
+            &cfg,
+            &mut n,
+            &mut out,
+        )
+        .unwrap();
+        assert_eq!(out.len(), 1);
+        assert!((out[0].0 - (0.5 + 1e-3)).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,432 @@
+//! The exact propagator of affine segments ([`crate::Simulator::run_affine`]).
+//!
+//! Within a mode (and between two events) an [`AffineModel`] obeys `z' = M z` on its
+//! augmented state, so a segment is `z(t_a + s) = expm(M s) z(t_a)`: nothing is
+//! approximated but rounding. The propagator runs inside the same event loop as the
+//! Dormand–Prince one; it differs in three things only.
+//!
+//! - **Propagation** ([`propagator`]): at every segment start (after the initial jump, a jump
+//!   group, a time event, a quadrature kink) the state is lifted, `z = lift(t, x, mode)`, and
+//!   the segment is chained in chunks of at most `min(1 s, 2 / |M|_inf)`, each
+//!   `z(t_a + h) = expm(M h) z(t_a)` with `expm(M h)` from nalgebra, cached per `(M, h)`.
+//! - **Crossings** ([`isolate`]): each chunk carries the Taylor expansion of `z`, and every
+//!   guard factor `c . z` its polynomial with a rigorous remainder bound; intervals are
+//!   certified root-free or monotone before they are skipped, so no crossing is missed.
+//! - **Quadratures** ([`quadrature`]): the components from `quadrature_start` on are
+//!   integrated along the exact `z(t)` by adaptive Gauss–Legendre between the kinks.
+//!
+//! Filippov sliding on a guard `c . z` whose two sides' matrices differ only in the constant
+//! column (by `b`) is affine too: `M_s = M- - b (c M-) / (c b)`; other sliding phases fail with
+//! [`crate::SimError::SlidingNotAffine`].
+
+mod isolate;
+mod propagator;
+mod quadrature;
+
+use crate::affine::{AffineModel, GuardRows};
+use crate::error::SimError;
+use crate::events::{Crossing, Slot};
+use crate::model::GuardKind;
+use crate::observer::{Observer, StepView};
+use crate::simulator::engine::{Engine, Segment};
+use crate::simulator::Core;
+use crate::sliding::SlidingState;
+
+use isolate::{scan, Factor, ScanCount, SlotPoly};
+use propagator::{matrix_hash, norm_inf, row_mat, tail, ExpmCache, Taylor};
+use quadrature::{ExactView, Integrand};
+
+/// Longest chunk (s).
+const CHUNK_MAX: f64 = 1.0;
+/// Largest `|M|_inf h` of a chunk (the Taylor expansion's radius in units of `1 / |M|`).
+const CHUNK_NORM: f64 = 2.0;
+
+/// The rows of one active slot in the current phase.
+#[derive(Debug, Clone, Default)]
+struct SlotRows {
+    factors: Vec<Vec<f64>>,
+    band: f64,
+}
+
+/// The exact propagator's state (allocated once per run).
+#[derive(Debug, Clone)]
+pub(crate) struct Exact {
+    nz: usize,
+    q: usize,
+    cache: ExpmCache,
+    /// The current phase's matrix (row-major `N` x `N`), its hash and `|M|_inf`.
+    m: Vec<f64>,
+    m_key: u64,
+    rho: f64,
+    /// Longest chunk of the phase (s).
+    h_max: f64,
+    rows: Vec<SlotRows>,
+    guard_rows: GuardRows,
+    /// Start of the current chunk (s) and the augmented state there.
+    t_a: f64,
+    z_a: Vec<f64>,
+    /// Start of the open quadrature piece (s) and the quadratures there.
+    t_piece: f64,
+    q_piece: Vec<f64>,
+    /// End of the current chunk (s) and the augmented state there.
+    t1: f64,
+    z1: Vec<f64>,
+    taylor: Taylor,
+    taylor_ready: bool,
+    polys: Vec<SlotPoly>,
+    scratch: Vec<f64>,
+    mp: Vec<f64>,
+    mm: Vec<f64>,
+    found: Vec<(f64, f64)>,
+}
+
+impl Exact {
+    /// A propagator for `model`.
+    pub(crate) fn new<M: AffineModel>(model: &M) -> Self {
+        let nz = model.augmented_dim();
+        let q = model.quadrature_start();
+        Self {
+            nz,
+            q,
+            cache: ExpmCache::default(),
+            m: vec![0.0; nz * nz],
+            m_key: 0,
+            rho: 0.0,
+            h_max: CHUNK_MAX,
+            rows: Vec::new(),
+            guard_rows: GuardRows::new(nz),
+            t_a: 0.0,
+            z_a: vec![0.0; nz],
+            t_piece: 0.0,
+            q_piece: vec![0.0; model.dim() - q],
+            t1: 0.0,
+            z1: vec![0.0; nz],
+            taylor: Taylor::default(),
+            taylor_ready: false,
+            polys: Vec::new(),
+            scratch: vec![0.0; 2 * nz],
+            mp: vec![0.0; nz * nz],
+            mm: vec![0.0; nz * nz],
+            found: Vec::new(),
+        }
+    }
+
+    /// The sliding matrix `M_s = M- - b (c M-) / (c b)` into `self.m` and the exit rows
+    /// `c M+`, `c M-`.
+    fn sliding_phase<M: AffineModel>(
+        &mut self,
+        model: &M,
+        t: f64,
+        s: &SlidingState<M::Mode>,
+    ) -> Result<(Vec<f64>, Vec<f64>), SimError> {
+        let n = self.nz;
+        let fail = |reason| SimError::SlidingNotAffine {
+            surface: s.name.to_string(),
+            time: t,
+            reason,
+        };
+        model.guard_rows(s.guard, t, &s.plus, &mut self.guard_rows);
+        if self.guard_rows.factors != 1 {
+            return Err(fail("the guard is a product of two factors"));
+        }
+        let c = self.guard_rows.rows[0].clone();
+        model.flow_matrix(t, &s.plus, &mut self.mp);
+        model.flow_matrix(t, &s.minus, &mut self.mm);
+        let same = (0..n).all(|i| (0..n - 1).all(|j| self.mp[i * n + j] == self.mm[i * n + j]));
+        if !same {
+            return Err(fail(
+                "the two sides' matrices differ beyond the constant column",
+            ));
+        }
+        let b: Vec<f64> = (0..n)
+            .map(|i| self.mp[i * n + n - 1] - self.mm[i * n + n - 1])
+            .collect();
+        let cb: f64 = c.iter().zip(&b).map(|(x, y)| x * y).sum();
+        if cb == 0.0 || !cb.is_finite() {
+            return Err(fail(
+                "the constant-column difference is tangent to the surface",
+            ));
+        }
+        let mut cm = vec![0.0; n];
+        row_mat(&c, &self.mm, &mut cm);
+        let mut cp = vec![0.0; n];
+        row_mat(&c, &self.mp, &mut cp);
+        for i in 0..n {
+            for j in 0..n {
+                self.m[i * n + j] = self.mm[i * n + j] - b[i] * cm[j] / cb;
+            }
+        }
+        Ok((cp, cm))
+    }
+
+    /// The Taylor expansion of the current chunk and the guards' polynomials on it.
+    fn ensure_taylor(&mut self) {
+        if self.taylor_ready {
+            return;
+        }
+        let len = self.t1 - self.t_a;
+        self.taylor
+            .build(&self.m, self.rho, self.t_a, len, &self.z_a);
+        let x = self.rho * len;
+        let k = self.taylor.degree;
+        let gamma = 4.0 * (self.nz + k + 4) as f64 * f64::EPSILON;
+        let growth = x.exp();
+        let zn = self.taylor.z_norm;
+        self.polys.resize_with(self.rows.len(), SlotPoly::default);
+        for (p, r) in self.polys.iter_mut().zip(&self.rows) {
+            p.band = r.band;
+            p.factors.resize_with(r.factors.len(), Factor::default);
+            for (f, c) in p.factors.iter_mut().zip(&r.factors) {
+                self.taylor.coefficients(c, &mut f.a);
+                let cn: f64 = c.iter().map(|v| v.abs()).sum();
+                f.t_val = cn * zn * (tail(x, k) + gamma * growth);
+                f.t_der = cn * zn * self.rho * (tail(x, k - 1) + gamma * growth);
+            }
+        }
+        self.taylor_ready = true;
+    }
+
+    /// The value of slot `j` at the augmented state `z` (zero inside its band).
+    fn slot_value(&self, j: usize, z: &[f64]) -> f64 {
+        let r = &self.rows[j];
+        let v: f64 = r
+            .factors
+            .iter()
+            .map(|c| c.iter().zip(z).map(|(a, b)| a * b).sum::<f64>())
+            .product();
+        if v.abs() <= r.band {
+            0.0
+        } else {
+            v
+        }
+    }
+
+    /// The state at `t` in the current chunk into `out`: `z(t)[..q]`, then the quadratures
+    /// integrated from the open piece's start.
+    fn state<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
+        self.ensure_taylor();
+        let mut f = Integrand::new(
+            &*core.model,
+            &*core.mode,
+            core.sliding.as_ref(),
+            &self.taylor,
+        );
+        let q = self.q;
+        self.taylor.z_at(t, &mut f.z);
+        out[..q].copy_from_slice(&f.z[..q]);
+        out[q..].copy_from_slice(&self.q_piece);
+        f.integrate(self.t_piece, t, &mut out[q..]);
+        core.stats.rhs_evals += f.evals;
+    }
+}
+
+impl<M: AffineModel> Engine<M> for Exact {
+    fn refreshed<O: Observer<M>>(
+        &mut self,
+        core: &mut Core<'_, M, O>,
+        t: f64,
+        x: &[f64],
+    ) -> Result<(), SimError> {
+        let model = &*core.model;
+        model.lift(t, x, core.mode, &mut self.z_a);
+        let exits = match core.sliding.as_ref() {
+            None => {
+                model.flow_matrix(t, core.mode, &mut self.m);
+                None
+            }
+            Some(s) => Some(self.sliding_phase(model, t, s)?),
+        };
+        self.m_key = matrix_hash(&self.m);
+        self.rho = norm_inf(&self.m, self.nz);
+        self.h_max = if self.rho > 0.0 {
+            CHUNK_MAX.min(CHUNK_NORM / self.rho)
+        } else {
+            CHUNK_MAX
+        };
+        self.rows.resize_with(core.active.len(), SlotRows::default);
+        for (r, a) in self.rows.iter_mut().zip(&core.active) {
+            match a.slot {
+                Slot::Model(i) => {
+                    model.guard_rows(i, t, core.mode, &mut self.guard_rows);
+                    let k = self.guard_rows.factors.clamp(1, 2);
+                    r.factors.resize(k, Vec::new());
+                    for (f, row) in r.factors.iter_mut().zip(&self.guard_rows.rows) {
+                        f.clear();
+                        f.extend_from_slice(row);
+                    }
+                    r.band = model.guard_band(i);
+                }
+                Slot::ExitPlus | Slot::ExitMinus => {
+                    let (cp, cm) = exits.as_ref().expect("exit slots exist only while sliding");
+                    let row = if a.slot == Slot::ExitPlus { cp } else { cm };
+                    r.factors.clear();
+                    r.factors.push(row.clone());
+                    r.band = 0.0;
+                }
+            }
+        }
+        self.t_a = t;
+        self.t1 = t;
+        self.t_piece = t;
+        self.q_piece.copy_from_slice(&x[self.q..]);
+        self.taylor_ready = false;
+        core.stats.segments += 1;
+        Ok(())
+    }
+
+    fn invalidate(&mut self) {
+        self.taylor_ready = false;
+    }
+
+    fn forget_history(&mut self) {}
+
+    fn restart<O: Observer<M>>(
+        &mut self,
+        _core: &mut Core<'_, M, O>,
+        _t: f64,
+        _x: &[f64],
+        _t_end: f64,
+    ) -> Result<(), SimError> {
+        Ok(())
+    }
+
+    fn advance<O: Observer<M>>(
+        &mut self,
+        core: &mut Core<'_, M, O>,
+        t: f64,
+        _x: &[f64],
+        t_stop: f64,
+    ) -> Result<Segment, SimError> {
+        if core.stats.steps >= core.cfg.max_steps {
+            return Err(SimError::TooManySteps {
+                time: t,
+                max_steps: core.cfg.max_steps,
+            });
+        }
+        debug_assert_eq!(t, self.t_a, "a chunk starts where the last one ended");
+        let landing = t_stop - t <= self.h_max;
+        let t1 = if landing { t_stop } else { t + self.h_max };
+        self.t1 = t1;
+        self.taylor_ready = false;
+        let hit = self.cache.propagate(
+            &self.m,
+            self.m_key,
+            t1 - self.t_a,
+            &self.z_a,
+            &mut self.z1,
+            &mut self.scratch,
+        );
+        if hit {
+            core.stats.expm_cache_hits += 1;
+        } else {
+            core.stats.expm_computations += 1;
+        }
+        if let Some(i) = self.z1.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFiniteState {
+                time: t1,
+                component: i,
+                value: self.z1[i],
+            });
+        }
+        core.stats.steps += 1;
+        Ok(Segment { t1, landing })
+    }
+
+    fn locate<O: Observer<M>>(
+        &mut self,
+        core: &mut Core<'_, M, O>,
+        t0: f64,
+        t1: f64,
+    ) -> Result<(), SimError> {
+        self.ensure_taylor();
+        core.crossings.clear();
+        let mut count = ScanCount::default();
+        for j in 0..core.active.len() {
+            let a = core.active[j];
+            self.found.clear();
+            scan(
+                &self.polys[j],
+                self.t_a,
+                t0,
+                t1,
+                core.g_now[j],
+                a.direction,
+                a.kind == GuardKind::Observe,
+                core.cfg,
+                &mut count,
+                &mut self.found,
+            )
+            .map_err(|b| SimError::RootNotConverged {
+                surface: a.name.to_string(),
+                time: b.lo,
+                iterations: b.iterations,
+                width: b.hi - b.lo,
+            })?;
+            for &(t, g_before) in &self.found {
+                core.crossings.push(Crossing {
+                    active: j,
+                    t,
+                    g_before,
+                });
+            }
+        }
+        core.stats.isolation_intervals += count.intervals;
+        core.stats.unresolved_touches += count.touches;
+        core.stats.root_iterations += count.root_iterations;
+        Ok(())
+    }
+
+    fn state_at<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
+        self.state(core, t, out);
+    }
+
+    fn cut<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t: f64, x: &mut [f64]) {
+        self.state(core, t, x);
+    }
+
+    fn accept<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t1: f64, x: &mut [f64]) {
+        let q = self.q;
+        if q < x.len() {
+            self.state(core, t1, x);
+        }
+        x[..q].copy_from_slice(&self.z1[..q]);
+        for j in 0..core.active.len() {
+            core.g_now[j] = self.slot_value(j, &self.z1);
+        }
+        std::mem::swap(&mut self.z_a, &mut self.z1);
+        self.t_a = t1;
+        self.t_piece = t1;
+        self.q_piece.copy_from_slice(&x[q..]);
+        self.taylor_ready = false;
+    }
+
+    fn kink<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t: f64, xq: &mut [f64]) {
+        self.state(core, t, xq);
+    }
+
+    fn abandon_kinks(&mut self) {}
+
+    fn on_step<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t0: f64, t1: f64) {
+        if !core.wants_steps {
+            return;
+        }
+        self.ensure_taylor();
+        let view = ExactView {
+            model: &*core.model,
+            mode: &*core.mode,
+            sliding: core.sliding.as_ref(),
+            traj: &self.taylor,
+            t_piece: self.t_piece,
+            q_piece: &self.q_piece,
+        };
+        let step = StepView {
+            model: &*core.model,
+            dense: &view,
+            t0,
+            t1,
+            mode: &*core.mode,
+            sliding: core.sliding.as_ref(),
+        };
+        core.obs.on_step(&step);
+    }
+}

@@ -1,0 +1,268 @@
+//! Propagating `z' = M z` exactly: `expm(M h)` from nalgebra, cached per `(M, h)`, and the
+//! Taylor (Krylov) expansion `z(t_a + s) = sum_k v_k s^k`, `v_k = M^k z(t_a) / k!`, of one
+//! chunk, with a bound on what its truncation leaves out.
+
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+
+/// Low mantissa bits of a chunk length dropped in the cache key: lengths that differ only in
+/// them (sample periods `t_{k+1} - t_k` computed in floating point) share one `expm(M h_key)`,
+/// and the rest `d = h - h_key < 2^-28 h` is applied as `I + d M + d^2 M^2 / 2` (its
+/// truncation `(|M| d)^3 / 6 < 1e-25` for `|M| h <= 2`).
+const KEY_DROPPED_BITS: u32 = 24;
+
+/// Largest Taylor degree of a chunk.
+pub(crate) const MAX_DEGREE: usize = 40;
+
+/// Bound on the Taylor tail `sum_{k > K} x^k / k!` for `0 <= x < K + 2`:
+/// `x^(K+1) / (K+1)! / (1 - x / (K + 2))`.
+pub(crate) fn tail(x: f64, k: usize) -> f64 {
+    let mut term = 1.0;
+    for j in 1..=k + 1 {
+        term *= x / j as f64;
+    }
+    let ratio = x / (k as f64 + 2.0);
+    if ratio >= 1.0 {
+        f64::INFINITY
+    } else {
+        term / (1.0 - ratio)
+    }
+}
+
+/// The smallest degree `K` whose tail at `x = |M| h` is below `2^-60` (relative to
+/// `|c|_1 |z|_inf`), at least 2, at most [`MAX_DEGREE`].
+pub(crate) fn degree_for(x: f64) -> usize {
+    (2..=MAX_DEGREE)
+        .find(|&k| tail(x, k) <= f64::EPSILON / 256.0)
+        .unwrap_or(MAX_DEGREE)
+}
+
+/// `out = M v` (row-major `n` x `n`).
+#[inline]
+pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
+    let n = v.len();
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = m[i * n..(i + 1) * n]
+            .iter()
+            .zip(v)
+            .map(|(a, b)| a * b)
+            .sum();
+    }
+}
+
+/// `out = c M` (a row times the row-major matrix).
+pub(crate) fn row_mat(c: &[f64], m: &[f64], out: &mut [f64]) {
+    let n = c.len();
+    out.fill(0.0);
+    for (i, &ci) in c.iter().enumerate() {
+        if ci != 0.0 {
+            for (o, a) in out.iter_mut().zip(&m[i * n..(i + 1) * n]) {
+                *o += ci * a;
+            }
+        }
+    }
+}
+
+/// The induced infinity norm of a row-major `n` x `n` matrix: the largest absolute row sum.
+pub(crate) fn norm_inf(m: &[f64], n: usize) -> f64 {
+    (0..n)
+        .map(|i| m[i * n..(i + 1) * n].iter().map(|a| a.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// A hash of a matrix's bits (the cache key of its exponentials).
+pub(crate) fn matrix_hash(m: &[f64]) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    for v in m {
+        v.to_bits().hash(&mut h);
+    }
+    h.finish()
+}
+
+/// The exponentials of one matrix, by chunk-length key.
+#[derive(Debug, Clone)]
+struct MatrixEntry {
+    m: Vec<f64>,
+    exps: Vec<(u64, Vec<f64>)>,
+}
+
+/// `expm(M h)` per `(M, h)`: a few matrices of a run (its modes) times a few chunk lengths
+/// (the full chunk, the sample period, the stretch to a time event).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ExpmCache {
+    entries: HashMap<u64, MatrixEntry>,
+}
+
+/// Largest number of matrices kept (the cache is cleared past it).
+const MAX_MATRICES: usize = 512;
+/// Largest number of chunk lengths kept per matrix (the oldest is dropped past it).
+const MAX_LENGTHS: usize = 16;
+
+impl ExpmCache {
+    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`), using `scratch` (`2 n`).
+    /// Returns whether the exponential came from the cache.
+    pub fn propagate(
+        &mut self,
+        m: &[f64],
+        key: u64,
+        h: f64,
+        z0: &[f64],
+        z1: &mut [f64],
+        scratch: &mut [f64],
+    ) -> bool {
+        let n = z0.len();
+        let h_bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
+        let h_key = f64::from_bits(h_bits);
+        if self.entries.len() >= MAX_MATRICES && !self.entries.contains_key(&key) {
+            self.entries.clear();
+        }
+        let entry = self.entries.entry(key).or_insert_with(|| MatrixEntry {
+            m: m.to_vec(),
+            exps: Vec::new(),
+        });
+        if entry.m != m {
+            // A hash collision: this matrix replaces the other.
+            entry.m = m.to_vec();
+            entry.exps.clear();
+        }
+        let (hit, e) = match entry.exps.iter().position(|(b, _)| *b == h_bits) {
+            Some(p) => (true, &entry.exps[p].1),
+            None => {
+                let scaled = nalgebra::DMatrix::from_row_slice(n, n, m) * h_key;
+                let ex = scaled.exp();
+                // Row-major copy of the column-major nalgebra matrix.
+                let mut e = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in 0..n {
+                        e[i * n + j] = ex[(i, j)];
+                    }
+                }
+                if entry.exps.len() >= MAX_LENGTHS {
+                    entry.exps.remove(0);
+                }
+                entry.exps.push((h_bits, e));
+                (false, &entry.exps.last().expect("just pushed").1)
+            }
+        };
+        mat_vec(e, z0, z1);
+        let d = h - h_key;
+        if d != 0.0 {
+            // expm(M h) = expm(M d) expm(M h_key), expm(M d) = I + d M + d^2 M^2 / 2 to rounding.
+            let (a, b) = scratch.split_at_mut(n);
+            mat_vec(m, z1, a);
+            mat_vec(m, a, b);
+            for i in 0..n {
+                z1[i] += d * a[i] + 0.5 * d * d * b[i];
+            }
+        }
+        hit
+    }
+}
+
+/// The Taylor expansion of one chunk: `z(t_a + s) = sum_{k <= K} v_k s^k` on `[0, len]`.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Taylor {
+    /// Expansion point (s).
+    pub t_a: f64,
+    /// Chunk length (s).
+    pub len: f64,
+    /// Augmented dimension `N`.
+    pub nz: usize,
+    /// Degree `K`.
+    pub degree: usize,
+    /// `v_0..v_K`, each `N` long, back to back.
+    pub v: Vec<f64>,
+    /// `|M|_inf` of the chunk's matrix.
+    pub rho: f64,
+    /// `|z(t_a)|_inf`.
+    pub z_norm: f64,
+}
+
+impl Taylor {
+    /// Builds the expansion of `z' = M z` from `z0` at `t_a` over `len` seconds.
+    pub fn build(&mut self, m: &[f64], rho: f64, t_a: f64, len: f64, z0: &[f64]) {
+        let n = z0.len();
+        let degree = degree_for(rho * len);
+        self.t_a = t_a;
+        self.len = len;
+        self.nz = n;
+        self.degree = degree;
+        self.rho = rho;
+        self.z_norm = z0.iter().fold(0.0, |a, b| a.max(b.abs()));
+        self.v.resize((degree + 1) * n, 0.0);
+        self.v[..n].copy_from_slice(z0);
+        for k in 1..=degree {
+            let (done, rest) = self.v.split_at_mut(k * n);
+            let prev = &done[(k - 1) * n..];
+            let cur = &mut rest[..n];
+            mat_vec(m, prev, cur);
+            let inv = 1.0 / k as f64;
+            for c in cur.iter_mut() {
+                *c *= inv;
+            }
+        }
+    }
+
+    /// `z(t)` into `out` (Horner in `s = t - t_a`).
+    pub fn z_at(&self, t: f64, out: &mut [f64]) {
+        let n = self.nz;
+        let s = t - self.t_a;
+        out.copy_from_slice(&self.v[self.degree * n..(self.degree + 1) * n]);
+        for k in (0..self.degree).rev() {
+            let vk = &self.v[k * n..(k + 1) * n];
+            for (o, a) in out.iter_mut().zip(vk) {
+                *o = *o * s + a;
+            }
+        }
+    }
+
+    /// The coefficients `a_k = c . v_k` of the guard factor `c . z(t_a + s)` into `out`
+    /// (`K + 1` long).
+    pub fn coefficients(&self, c: &[f64], out: &mut Vec<f64>) {
+        let n = self.nz;
+        out.clear();
+        out.extend((0..=self.degree).map(|k| {
+            c.iter()
+                .zip(&self.v[k * n..(k + 1) * n])
+                .map(|(a, b)| a * b)
+                .sum::<f64>()
+        }));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tail_bounds_the_exponential_series() {
+        for &(x, k) in &[(0.5, 5), (2.0, 20), (1.0, 10)] {
+            let exact: f64 = (k + 1..k + 60)
+                .map(|j| (1..=j).fold(1.0, |p, i| p * x / i as f64))
+                .sum();
+            let b = tail(x, k);
+            assert!(b >= exact && b <= 1.5 * exact, "{x} {k}: {b} vs {exact}");
+        }
+        assert!(degree_for(2.0) <= MAX_DEGREE && tail(2.0, degree_for(2.0)) < 1e-18);
+    }
+
+    #[test]
+    fn cached_and_corrected_propagation_matches_the_rotation() {
+        // z' = [[0, 1], [-1, 0]] z: a rotation by h.
+        let m = [0.0, 1.0, -1.0, 0.0];
+        let mut cache = ExpmCache::default();
+        let key = matrix_hash(&m);
+        let mut z1 = [0.0; 2];
+        let mut scratch = [0.0; 4];
+        for (i, &h) in [0.01, 0.01 + 1e-17, 0.3, 0.01].iter().enumerate() {
+            let hit = cache.propagate(&m, key, h, &[1.0, 0.0], &mut z1, &mut scratch);
+            assert_eq!(hit, i == 1 || i == 3, "{i}");
+            assert!((z1[0] - h.cos()).abs() < 4e-16 && (z1[1] + h.sin()).abs() < 4e-16);
+        }
+        let mut t = Taylor::default();
+        t.build(&m, norm_inf(&m, 2), 1.0, 2.0, &[1.0, 0.0]);
+        let mut z = [0.0; 2];
+        t.z_at(3.0, &mut z);
+        assert!((z[0] - 2f64.cos()).abs() < 1e-15 && (z[1] + 2f64.sin()).abs() < 1e-15);
+    }
+}

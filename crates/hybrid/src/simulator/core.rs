@@ -1,0 +1,191 @@
+//! The state one run shares between the event loop and its propagator: the model, the
+//! observer, the mode, the active guard set, the sliding phase, the Zeno window, the counters,
+//! and the evaluations and reports every engine makes the same way.
+
+use std::collections::VecDeque;
+
+use crate::config::SolverConfig;
+use crate::error::SimError;
+use crate::events::{Active, Crossing, Slot};
+use crate::model::HybridModel;
+use crate::observer::{EventKind, EventRecord, Observer};
+use crate::simulator::{EndReason, Outcome};
+use crate::sliding::SlidingState;
+use crate::stats::Stats;
+
+/// Everything of one run that does not depend on how segments are propagated.
+pub(crate) struct Core<'a, M: HybridModel, O> {
+    pub cfg: &'a SolverConfig,
+    pub model: &'a mut M,
+    pub obs: &'a mut O,
+    pub mode: &'a mut M::Mode,
+    pub n: usize,
+    pub stats: Stats,
+    pub sliding: Option<SlidingState<M::Mode>>,
+    pub active: Vec<Active>,
+    /// Active guard values at the current time.
+    pub g_now: Vec<f64>,
+    /// The crossings located on the current segment.
+    pub crossings: Vec<Crossing>,
+    pub xs: Vec<f64>,
+    pub fp: Vec<f64>,
+    pub fm: Vec<f64>,
+    pub before: Vec<f64>,
+    pub jump_times: VecDeque<f64>,
+    /// Guards that jumped in the current group, with their value at the event just before
+    /// the jump (the right end of the root bracket: zero or just past the surface).
+    pub fired: Vec<(usize, f64, f64)>,
+    /// The instant `fired` refers to (s).
+    pub fired_at: f64,
+    /// Indices of the model's active guards (the first slots of `active`, in order).
+    pub model_guards: Vec<usize>,
+    /// Whether the refresh in progress follows a time event.
+    pub in_time_event: bool,
+    pub next_time_event: f64,
+    pub wants_steps: bool,
+}
+
+/// The right-hand side of the current phase: the mode's flow, or the Filippov combination.
+#[inline]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn phase_rhs<M: HybridModel>(
+    model: &M,
+    mode: &M::Mode,
+    sliding: Option<&SlidingState<M::Mode>>,
+    fp: &mut [f64],
+    fm: &mut [f64],
+    t: f64,
+    x: &[f64],
+    dx: &mut [f64],
+) {
+    match sliding {
+        None => model.flow(t, x, mode, dx),
+        Some(s) => {
+            s.field(model, t, x, fp, fm, dx);
+        }
+    }
+}
+
+impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
+    pub fn new(
+        cfg: &'a SolverConfig,
+        model: &'a mut M,
+        obs: &'a mut O,
+        mode: &'a mut M::Mode,
+        n: usize,
+    ) -> Self {
+        let wants_steps = obs.wants_steps();
+        Self {
+            cfg,
+            model,
+            obs,
+            mode,
+            n,
+            stats: Stats::default(),
+            sliding: None,
+            active: Vec::new(),
+            g_now: Vec::new(),
+            crossings: Vec::new(),
+            xs: vec![0.0; n],
+            fp: vec![0.0; n],
+            fm: vec![0.0; n],
+            before: vec![0.0; n],
+            jump_times: VecDeque::new(),
+            fired: Vec::new(),
+            fired_at: f64::NAN,
+            model_guards: Vec::new(),
+            in_time_event: false,
+            next_time_event: f64::INFINITY,
+            wants_steps,
+        }
+    }
+
+    /// Flow evaluations one right-hand side of the current phase costs.
+    pub fn rhs_cost(&self) -> u64 {
+        if self.sliding.is_some() {
+            2
+        } else {
+            1
+        }
+    }
+
+    /// The values of every active slot at `(t, x)`, into `out` (one per slot): the model's
+    /// guards in one batch call (they usually share work), then the sliding exits.
+    pub fn eval_all(&mut self, t: f64, x: &[f64], out: &mut [f64]) {
+        let nm = self.model_guards.len();
+        self.model
+            .guards(&self.model_guards, t, x, self.mode, &mut out[..nm]);
+        self.stats.guard_evals += nm as u64;
+        for (j, o) in out.iter_mut().enumerate().skip(nm) {
+            *o = self.eval_slot(j, t, x);
+        }
+    }
+
+    /// The value of active slot `j` at `(t, x)`.
+    pub fn eval_slot(&mut self, j: usize, t: f64, x: &[f64]) -> f64 {
+        self.stats.guard_evals += 1;
+        match self.active[j].slot {
+            Slot::Model(i) => self.model.guard(i, t, x, self.mode),
+            slot @ (Slot::ExitPlus | Slot::ExitMinus) => {
+                let s = self
+                    .sliding
+                    .as_ref()
+                    .expect("exit slots exist only while sliding");
+                let (side, f) = if slot == Slot::ExitPlus {
+                    (&s.plus, &mut self.fp)
+                } else {
+                    (&s.minus, &mut self.fm)
+                };
+                self.model.flow(t, x, side, f);
+                self.stats.rhs_evals += 1;
+                self.model.guard_rate(s.guard, t, x, side, f)
+            }
+        }
+    }
+
+    /// Counts a jump for the Zeno guard: more than `zeno_max_jumps` jumps within
+    /// `zeno_window` seconds fail the run.
+    pub fn note_jump(&mut self, t: f64, name: &str) -> Result<(), SimError> {
+        let window = self.cfg.zeno_window;
+        self.jump_times.push_back(t);
+        while self.jump_times.front().is_some_and(|&t0| t0 < t - window) {
+            self.jump_times.pop_front();
+        }
+        let count = self.jump_times.len();
+        if count > self.cfg.zeno_max_jumps {
+            return Err(SimError::Zeno {
+                surface: name.to_string(),
+                time: t,
+                count,
+                window,
+            });
+        }
+        Ok(())
+    }
+
+    /// Reports an event: the state before is `self.before` (callers set it), the mode before
+    /// is `mode_before`, the sides after are `x_after` and the current mode.
+    pub fn report(&mut self, t: f64, kind: EventKind, x_after: &[f64], mode_before: &M::Mode) {
+        let record = EventRecord {
+            t,
+            kind,
+            x_before: &self.before,
+            x_after,
+            mode_before,
+            mode_after: &*self.mode,
+            model: &*self.model,
+        };
+        self.obs.on_event(&record);
+    }
+
+    /// Ends the run successfully at `(t, x)`.
+    pub fn finish(&mut self, t: f64, x: &[f64], reason: EndReason) -> Result<Outcome, SimError> {
+        let outcome = Outcome {
+            t,
+            reason,
+            stats: self.stats,
+        };
+        self.obs.on_end(&outcome, x, self.mode);
+        Ok(outcome)
+    }
+}

@@ -1,0 +1,230 @@
+//! The exact engine ([`Simulator::run_affine`]) on the known-answer models, against their
+//! closed forms, and side by side with the DP5 engine on the same models.
+
+mod common;
+
+use common::Recorder;
+use oosim_hybrid::known::{BouncingBall, EventLog, Oscillator, SlidingBlock, Thermostat};
+use oosim_hybrid::{EndReason, EventKind, SimError, Simulator, SolverConfig};
+
+/// `k` ulps of `max(|t|, 1)`: the resolution of an event time at `t`.
+fn ulps(t: f64, k: f64) -> f64 {
+    k * f64::EPSILON * t.abs().max(1.0)
+}
+
+#[test]
+fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
+    let mut th = Thermostat::default();
+    let (mut x, mut on) = ([0.75], true);
+    let t_end = th.first_off(0.75) + 1000.0 * th.period() - 0.5 * th.off_time();
+    let mut log = EventLog::default();
+    // Brackets refined to adjacent floats: each switching is then at most an ulp of t past
+    // its root (the default 1e-15 t is ten ulps at t = 1000 s, and that delay accumulates
+    // over the 2000 switchings as a phase lag).
+    let mut cfg = SolverConfig::default();
+    cfg.event_rtol = 1e-17;
+    let mut sim = Simulator::new(cfg);
+    let out = sim
+        .run_affine(&mut th, 0.0, &mut x, &mut on, t_end, &mut log)
+        .unwrap();
+    assert_eq!(out.reason, EndReason::ReachedEnd);
+    assert_eq!(out.t, t_end);
+    let (offs, ons) = (log.times_of("heater_off"), log.times_of("heater_on"));
+    assert_eq!((offs.len(), ons.len()), (1000, 1000));
+    let p = th.period();
+    // Each switching lands on the first float at or past its root, so it is late by at most
+    // an ulp of t, and the lag of the limit cycle's phase is the sum of those ulps (2e-10 s
+    // by t = 1100 s): the bound allowed is twice that sum.
+    let mut lag = 0.0;
+    for k in 0..1000 {
+        let off = th.first_off(0.75) + k as f64 * p;
+        let on_t = off + th.off_time();
+        lag += ulps(off, 2.0);
+        assert!(
+            (offs[k] - off).abs() <= lag + ulps(off, 4.0),
+            "off {k}: {} vs {off}",
+            offs[k]
+        );
+        lag += ulps(on_t, 2.0);
+        assert!(
+            (ons[k] - on_t).abs() <= lag + ulps(on_t, 4.0),
+            "on {k}: {} vs {on_t}",
+            ons[k]
+        );
+    }
+    // Every period on its own: within a few ulps of t of the closed form.
+    for w in offs.windows(2).chain(ons.windows(2)) {
+        let err = ((w[1] - w[0]) - p).abs();
+        assert!(
+            err <= ulps(w[1], 6.0),
+            "period {} vs {p}: {err:e}",
+            w[1] - w[0]
+        );
+    }
+    for ((t, kind), (xb, _)) in log.events.iter().zip(&log.states) {
+        // On the threshold to within the guard's rate times the ulp of t the event is late by.
+        let (level, rate) = match kind {
+            EventKind::Guard {
+                name: "heater_off", ..
+            } => (th.high, th.b - th.high),
+            _ => (th.low, th.low),
+        };
+        let bound = rate * ulps(*t, 2.0) + 1e-15;
+        assert!((xb[0] - level).abs() <= bound, "x = {} at {t}", xb[0]);
+    }
+    let stats = sim.stats();
+    assert!(
+        stats.expm_computations > 0 && stats.segments >= 2000,
+        "{stats:?}"
+    );
+    assert_eq!(stats.unresolved_touches, 0, "every interval certified");
+}
+
+#[test]
+fn exact_bouncing_ball_impacts_match_the_closed_form_and_it_stops_as_zeno() {
+    let mut ball = BouncingBall::default();
+    let mut x = ball.initial_state();
+    let mut cfg = SolverConfig::default();
+    cfg.zeno_max_jumps = 10;
+    cfg.zeno_window = 1e-5;
+    let mut rec = Recorder::with_samples(8);
+    let err = Simulator::new(cfg)
+        .run_affine(&mut ball, 0.0, &mut x, &mut (), 20.0, &mut rec)
+        .expect_err("the bounces accumulate before t = 20 s");
+    let impacts = rec.guard_times("impact");
+    assert!(impacts.len() > 20, "only {} impacts", impacts.len());
+    for (k, &t) in impacts.iter().take(20).enumerate() {
+        let exact = ball.impact_time(k + 1);
+        assert!(
+            // Each impact is at most one event tolerance (1e-15 t) late, and the reset carries
+            // the lag into the next flight amplified by 1 + 2e: a few 1e-14 s per impact.
+            (t - exact).abs() <= 2e-13,
+            "impact {}: {t} vs {exact} ({:e})",
+            k + 1,
+            t - exact
+        );
+    }
+    match err {
+        SimError::Zeno {
+            ref surface,
+            time,
+            count,
+            window,
+        } => {
+            assert_eq!(surface, "impact");
+            assert_eq!(count, 11);
+            assert_eq!(window, 1e-5);
+            assert!((time - ball.accumulation_time()).abs() <= 1e-5);
+            assert_eq!(*impacts.last().unwrap(), time);
+        }
+        other => panic!("expected Zeno, got {other:?}"),
+    }
+    for (t, x) in &rec.points {
+        assert!(x[0] >= -1e-12, "x = {:e} m at t = {t}", x[0]);
+    }
+}
+
+#[test]
+fn exact_oscillator_has_2000_crossings_at_half_odd_multiples_of_pi() {
+    let mut x = [1.0, 0.0];
+    let mut log = EventLog::default();
+    let t_end = 2000.0 * std::f64::consts::PI;
+    Simulator::new(SolverConfig::default())
+        .run_affine(&mut Oscillator, 0.0, &mut x, &mut (), t_end, &mut log)
+        .unwrap();
+    let t = log.times_of("zero");
+    assert_eq!(t.len(), 2000, "none missed or doubled");
+    for (k, &tk) in t.iter().enumerate() {
+        let exact = Oscillator::crossing(k);
+        // Chained chunks accumulate a few ulps of rotation per radian.
+        assert!(
+            (tk - exact).abs() <= ulps(exact, 64.0),
+            "crossing {k}: {tk} vs {exact}"
+        );
+    }
+    assert!((x[0] - 1.0).abs() < 1e-12 && x[1].abs() < 1e-12, "{x:?}");
+}
+
+#[test]
+fn exact_sliding_block_reaches_the_surface_at_2_and_slides_with_fraction_075() {
+    let mut block = SlidingBlock::default();
+    let (mut x, mut positive) = ([1.0], true);
+    let mut rec = Recorder::with_samples(4);
+    let out = Simulator::new(SolverConfig::default())
+        .run_affine(&mut block, 0.0, &mut x, &mut positive, 5.0, &mut rec)
+        .unwrap();
+    assert_eq!(out.reason, EndReason::ReachedEnd);
+    let hit = rec.guard_times("sign");
+    assert_eq!(hit.len(), 1, "{:?}", rec.events);
+    assert!(
+        (hit[0] - block.arrival(1.0)).abs() <= ulps(2.0, 2.0),
+        "{}",
+        hit[0]
+    );
+    let start = rec
+        .events
+        .iter()
+        .find_map(|e| match e.1 {
+            EventKind::SlidingStart { fraction, .. } => Some((e.0, fraction)),
+            _ => None,
+        })
+        .expect("a sliding start");
+    assert!((start.0 - 2.0).abs() <= ulps(2.0, 2.0));
+    assert!(
+        (start.1 - block.fraction()).abs() <= 1e-15,
+        "fraction {}",
+        start.1
+    );
+    for (t, xs) in rec.points.iter().filter(|p| p.0 > 2.0 + 1e-12) {
+        assert!(xs[0].abs() <= 1e-15, "x = {:e} at t = {t}", xs[0]);
+    }
+    assert!(x[0].abs() <= 1e-15);
+}
+
+/// The guard events of a run as `(name, t)`.
+fn guard_events(log: &EventLog) -> Vec<(String, f64)> {
+    log.events
+        .iter()
+        .filter_map(|(t, k)| match k {
+            EventKind::Guard { name, .. } => Some((name.to_string(), *t)),
+            EventKind::SlidingStart { name, .. } => Some((format!("start {name}"), *t)),
+            EventKind::SlidingEnd { name, .. } => Some((format!("end {name}"), *t)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// DP5 at rtol 1e-12 and the exact engine give the same event sequence, times within DP5's
+/// error.
+fn agree<M: oosim_hybrid::AffineModel + Clone>(
+    model: &M,
+    x0: &[f64],
+    mode0: M::Mode,
+    t_end: f64,
+    tol: f64,
+) {
+    let cfg = SolverConfig::with_tolerances(1e-12, 1e-12);
+    let (mut a, mut b) = (EventLog::default(), EventLog::default());
+    let (mut xa, mut xb) = (x0.to_vec(), x0.to_vec());
+    let (mut ma, mut mb) = (mode0.clone(), mode0);
+    let ra =
+        Simulator::new(cfg.clone()).run(&mut model.clone(), 0.0, &mut xa, &mut ma, t_end, &mut a);
+    let rb =
+        Simulator::new(cfg).run_affine(&mut model.clone(), 0.0, &mut xb, &mut mb, t_end, &mut b);
+    assert_eq!(ra.is_ok(), rb.is_ok(), "{ra:?} vs {rb:?}");
+    let (ea, eb) = (guard_events(&a), guard_events(&b));
+    assert_eq!(ea.len(), eb.len(), "{ea:?}\nvs\n{eb:?}");
+    for (p, q) in ea.iter().zip(&eb) {
+        assert_eq!(p.0, q.0);
+        assert!((p.1 - q.1).abs() <= tol * p.1.max(1.0), "{p:?} vs {q:?}");
+    }
+}
+
+#[test]
+fn dp5_and_exact_agree_on_the_known_models() {
+    agree(&Thermostat::default(), &[0.75], true, 50.0, 1e-9);
+    agree(&Oscillator, &[1.0, 0.0], (), 50.0, 1e-9);
+    agree(&SlidingBlock::default(), &[1.0], true, 5.0, 1e-9);
+    // The ball up to t = 12 s (before the accumulation at 13.3 s).
+    agree(&BouncingBall::default(), &[10.0, 0.0], (), 12.0, 1e-8);
+}
