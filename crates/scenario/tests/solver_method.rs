@@ -3,7 +3,7 @@
 
 mod common;
 
-use oosim_scenario::config::{Engine, Method, EXACT_ENGINE_AVAILABLE};
+use oosim_scenario::config::{Engine, Method, AUTO_CHOOSES_EXACT};
 use oosim_scenario::run::{simulate, NullSink, RunOptions};
 use oosim_scenario::{ErrorClass, Scenario};
 
@@ -65,13 +65,13 @@ fn exact_validates_on_every_scenario_file_and_is_refused_for_a_loop_that_is_not_
     assert!(Method::Exact.engine(false).is_err());
     assert_eq!(Method::Auto.engine(false), Ok(Engine::Dp5));
     assert_eq!(Method::Dp5.engine(true), Ok(Engine::Dp5));
-    let exact = if EXACT_ENGINE_AVAILABLE {
+    let auto = if AUTO_CHOOSES_EXACT {
         Engine::Exact
     } else {
         Engine::Dp5
     };
-    assert_eq!(Method::Auto.engine(true), Ok(exact));
-    assert_eq!(Method::Exact.engine(true), Ok(exact));
+    assert_eq!(Method::Auto.engine(true), Ok(auto));
+    assert_eq!(Method::Exact.engine(true), Ok(Engine::Exact));
 }
 
 #[test]
@@ -79,6 +79,7 @@ fn the_summary_names_the_engine() {
     for (text, want) in [
         ("\"dp5\"", "dp5"),
         ("\"auto\"", Method::Auto.engine(true).unwrap().name()),
+        ("\"exact\"", "exact"),
     ] {
         let s = Scenario::from_toml_str(&with_method(text), "m.toml")
             .unwrap()

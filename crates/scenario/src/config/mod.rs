@@ -20,7 +20,7 @@ pub use plant::{FreeFlyersConfig, PlantConfig, RigidBodyConfig};
 pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig};
 pub use sensor::SensorConfig;
 pub(crate) use solver::method_conflict;
-pub use solver::{Engine, Method, SolverSection, EXACT_ENGINE_AVAILABLE, GUARD_SAMPLES_MAX};
+pub use solver::{Engine, Method, SolverSection, AUTO_CHOOSES_EXACT, GUARD_SAMPLES_MAX};
 pub use thrusters::ThrustersConfig;
 
 use serde::{Deserialize, Serialize};

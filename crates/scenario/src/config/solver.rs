@@ -79,23 +79,28 @@ impl Engine {
     }
 }
 
-/// Whether the exact engine can run in this build: it needs
-/// `oosim_hybrid::Simulator::run_affine`, which this branch does not have yet, so `"auto"`
-/// resolves to DP5 and `"exact"` runs DP5 too (and says so in `summary.json`).
-pub const EXACT_ENGINE_AVAILABLE: bool = false;
+/// Whether `"auto"` picks the exact engine for an affine loop. Not yet: measured on this
+/// branch, `Simulator::run_affine` fails on two scenario files (event location on a guard with
+/// a noise band does not converge: `examples/ideal_relay_pd.toml` on `velocity1_sign` at
+/// 39.9 s, `examples/sine_from_rest.toml` on `body_error_extremum` at 34.5 s) and takes 31 s
+/// on the paper trapezoid (its adaptive quadrature refines `integral e0^2` to the depth limit
+/// where `e0` is rounding noise), so the default stays DP5 until it does.
+pub const AUTO_CHOOSES_EXACT: bool = false;
 
 impl Method {
     /// The engine this method selects for a loop that is (`affine`) or is not affine, or
-    /// `Err` for `"exact"` on a loop that is not. `"exact"` and `"auto"` on an affine loop
-    /// choose the exact engine where it is available ([`EXACT_ENGINE_AVAILABLE`]).
+    /// `Err` for `"exact"` on a loop that is not.
     pub fn engine(self, affine: bool) -> Result<Engine, &'static str> {
         match (self, affine) {
             (Method::Exact, false) => {
                 Err("the exact engine needs a loop that is affine within each mode")
             }
+            (Method::Exact, true) => Ok(Engine::Exact),
+            // Until the exact engine meets its bar on every scenario file (see
+            // docs/scenarios.md), "auto" keeps the DP5 integrator.
+            (Method::Auto, true) if !AUTO_CHOOSES_EXACT => Ok(Engine::Dp5),
+            (Method::Auto, true) => Ok(Engine::Exact),
             (Method::Dp5, _) | (Method::Auto, false) => Ok(Engine::Dp5),
-            (Method::Exact | Method::Auto, true) if EXACT_ENGINE_AVAILABLE => Ok(Engine::Exact),
-            (Method::Exact | Method::Auto, true) => Ok(Engine::Dp5),
         }
     }
 }

@@ -1,0 +1,120 @@
+//! Switching times and impulses of the paper scenarios against a replay of their affine
+//! segments in double-double arithmetic (about 32 significant digits, switching times by
+//! bisection to 1e-21 s; `support/replay.rs`): DP5 at rtol 1e-10 and the exact engine
+//! (`solver.method = "exact"`) must give the same switchings in the same order, DP5 within
+//! [`DP5_TOL`] and the exact engine within [`EXACT_TOL`], its impulses and on-times within
+//! [`EXACT_INTEGRAL_RTOL`].
+
+mod common;
+#[path = "support/dd.rs"]
+mod dd;
+#[path = "support/replay.rs"]
+mod replay;
+
+use oosim_scenario::config::Method;
+use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
+use oosim_scenario::Scenario;
+
+/// DP5 at rtol 1e-10 (s).
+const DP5_TOL: f64 = 1e-8;
+/// The exact engine (s).
+const EXACT_TOL: f64 = 1e-11;
+/// The exact engine's impulses and on-times, relative.
+const EXACT_INTEGRAL_RTOL: f64 = 1e-12;
+
+/// The paper scenarios whose switchings are located (continuous-time control; the sampled
+/// robustness case switches at sample instants).
+const PAPER: [&str; 5] = [
+    "scenarios/paper/fig03_pd_limit_cycle.toml",
+    "scenarios/paper/fig05_06_trapezoid.toml",
+    "scenarios/paper/fig07_08_sine.toml",
+    "scenarios/paper/fig11ac_pd_trapezoid.toml",
+    "scenarios/paper/fig11bd_manipulators_trapezoid.toml",
+];
+
+fn load(path: &str, method: Method) -> Scenario {
+    let mut s = Scenario::from_path(&common::workspace_root().join(path))
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .scenario;
+    s.solver.rtol = 1e-10;
+    s.solver.method = method;
+    s.output.step = 0.0;
+    s
+}
+
+fn switchings(s: &Scenario) -> (Vec<(f64, usize, bool)>, Summary) {
+    let mut sink = MemorySink::default();
+    let r = simulate(s, RunOptions::default(), &mut sink).expect("assembles");
+    assert!(r.failure.is_none(), "{}: {:?}", s.name, r.failure);
+    let events = sink
+        .events
+        .iter()
+        .filter_map(|e| {
+            let on = match e.kind {
+                EventRowKind::ThrusterOn => true,
+                EventRowKind::ThrusterOff => false,
+                _ => return None,
+            };
+            Some((e.t, usize::from(e.actuator == "thruster2"), on))
+        })
+        .collect();
+    (events, r.summary)
+}
+
+/// The largest switching-time difference (s) and the largest relative impulse or on-time
+/// difference; panics unless the sequences agree.
+fn compare(path: &str, method: Method) -> (f64, f64) {
+    let s = load(path, method);
+    let reference = replay::replay(&s);
+    let (events, summary) = switchings(&s);
+    let want: Vec<(usize, bool)> = reference
+        .switchings
+        .iter()
+        .map(|w| (w.thruster, w.on))
+        .collect();
+    let got: Vec<(usize, bool)> = events.iter().map(|e| (e.1, e.2)).collect();
+    assert_eq!(
+        got, want,
+        "{path} ({method:?}): the switching sequences differ"
+    );
+    let dt = events
+        .iter()
+        .zip(&reference.switchings)
+        .map(|(e, w)| (dd::Dd::from(e.0) - w.t).to_f64().abs())
+        .fold(0.0, f64::max);
+    let rel = |a: f64, b: f64| if a == b { 0.0 } else { (a - b).abs() / b.abs() };
+    let integrals = (0..2)
+        .map(|k| {
+            rel(summary.thruster_impulse_each[k], reference.impulse[k])
+                .max(rel(summary.thruster_on_time[k], reference.on_time[k]))
+        })
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{path} ({method:?}, engine {}): {} switchings, max |dt| {dt:.2e} s, impulse and on-time within {integrals:.1e}",
+        summary.engine,
+        want.len()
+    );
+    (dt, integrals)
+}
+
+#[test]
+fn dp5_switchings_agree_with_the_double_double_replay() {
+    for path in PAPER {
+        let (dt, _) = compare(path, Method::Dp5);
+        assert!(dt < DP5_TOL, "{path}: {dt:e} s");
+    }
+}
+
+/// The exact engine on the paper scenarios. Ignored by default: on this branch
+/// `Simulator::run_affine` takes 31 s (release) on the paper trapezoid, minutes in a debug
+/// build; run it with `cargo test --release -p oosim-scenario --test high_precision_events
+/// -- --ignored`.
+#[test]
+#[ignore = "minutes in a debug build; see the doc comment"]
+fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
+    for path in PAPER {
+        let (dt, integrals) = compare(path, Method::Exact);
+        assert!(dt < EXACT_TOL, "{path}: {dt:e} s");
+        assert!(integrals < EXACT_INTEGRAL_RTOL, "{path}: {integrals:e}");
+    }
+}
