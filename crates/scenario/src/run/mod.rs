@@ -20,7 +20,7 @@ pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use summary::Summary;
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
-use crate::config::Scenario;
+use crate::config::{Engine, Scenario};
 use recorder::Recorder;
 
 /// How to run.
@@ -71,14 +71,24 @@ pub fn simulate<S: Sink>(
     let mut sim = Simulator::new(scenario.to_solver_config());
     let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration);
     let start = Instant::now();
-    let result = sim.run(
-        &mut model,
-        0.0,
-        &mut x,
-        &mut mode,
-        scenario.duration,
-        &mut recorder,
-    );
+    let result = match engine {
+        Engine::Exact => sim.run_affine(
+            &mut model,
+            0.0,
+            &mut x,
+            &mut mode,
+            scenario.duration,
+            &mut recorder,
+        ),
+        Engine::Dp5 => sim.run(
+            &mut model,
+            0.0,
+            &mut x,
+            &mut mode,
+            scenario.duration,
+            &mut recorder,
+        ),
+    };
     let wall = start.elapsed().saturating_sub(recorder.sink_time);
     let stats = sim.stats();
     let (t_end, failure) = match result {
