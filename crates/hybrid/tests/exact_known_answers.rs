@@ -21,8 +21,10 @@ fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
     // Brackets refined to adjacent floats: each switching is then at most an ulp of t past
     // its root (the default 1e-15 t is ten ulps at t = 1000 s, and that delay accumulates
     // over the 2000 switchings as a phase lag).
-    let mut cfg = SolverConfig::default();
-    cfg.event_rtol = 1e-17;
+    let cfg = SolverConfig {
+        event_rtol: 1e-17,
+        ..SolverConfig::default()
+    };
     let mut sim = Simulator::new(cfg);
     let out = sim
         .run_affine(&mut th, 0.0, &mut x, &mut on, t_end, &mut log)
@@ -84,9 +86,11 @@ fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
 fn exact_bouncing_ball_impacts_match_the_closed_form_and_it_stops_as_zeno() {
     let mut ball = BouncingBall::default();
     let mut x = ball.initial_state();
-    let mut cfg = SolverConfig::default();
-    cfg.zeno_max_jumps = 10;
-    cfg.zeno_window = 1e-5;
+    let cfg = SolverConfig {
+        zeno_max_jumps: 10,
+        zeno_window: 1e-5,
+        ..SolverConfig::default()
+    };
     let mut rec = Recorder::with_samples(8);
     let err = Simulator::new(cfg)
         .run_affine(&mut ball, 0.0, &mut x, &mut (), 20.0, &mut rec)

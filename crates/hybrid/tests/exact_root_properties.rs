@@ -54,9 +54,14 @@ impl HybridModel for System {
     }
     fn flow(&self, _t: f64, x: &[f64], u: &bool, dx: &mut [f64]) {
         let s = if *u { 1.0 } else { -1.0 };
-        for i in 0..3 {
-            dx[i] = (0..3).map(|j| self.a[i][j] * x[j]).sum::<f64>()
-                + if self.relay { s * self.b[i] } else { 0.0 };
+        for (d, row) in dx
+            .iter_mut()
+            .zip(&self.a)
+            .zip(&self.b)
+            .map(|((d, r), b)| (d, (r, b)))
+        {
+            *d = row.0.iter().zip(x).map(|(a, v)| a * v).sum::<f64>()
+                + if self.relay { s * row.1 } else { 0.0 };
         }
     }
     fn guard_count(&self) -> usize {

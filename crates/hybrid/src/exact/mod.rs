@@ -151,9 +151,9 @@ impl Exact {
         row_mat(&c, &self.mm, &mut cm);
         let mut cp = vec![0.0; n];
         row_mat(&c, &self.mp, &mut cp);
-        for i in 0..n {
-            for j in 0..n {
-                self.m[i * n + j] = self.mm[i * n + j] - b[i] * cm[j] / cb;
+        for ((row, minus), bi) in self.m.chunks_mut(n).zip(self.mm.chunks(n)).zip(&b) {
+            for ((o, mij), cmj) in row.iter_mut().zip(minus).zip(&cm) {
+                *o = mij - bi * cmj / cb;
             }
         }
         Ok((cp, cm))
