@@ -10,6 +10,10 @@
 //! resolved to a few ulps of the interpolant's zero, not to a time grid, and locating an
 //! event costs no extra right-hand-side evaluation.
 //!
+//! Models that are affine within each mode ([`AffineModel`]) can instead be propagated exactly
+//! ([`Simulator::run_affine`], [`exact`]): each segment is `expm(M s) z0` on an augmented
+//! state, and every guard crossing is isolated with a certificate, in the same event loop.
+//!
 //! It handles what an ideal relay does: when both sides of a switching surface point into it,
 //! the [`Simulator`] continues along the surface with the Filippov convex combination
 //! instead of chattering ([`sliding`]), and a Zeno accumulation of jumps stops with a typed

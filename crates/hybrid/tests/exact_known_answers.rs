@@ -232,3 +232,102 @@ fn dp5_and_exact_agree_on_the_known_models() {
     // The ball up to t = 12 s (before the accumulation at 13.3 s).
     agree(&BouncingBall::default(), &[10.0, 0.0], (), 12.0, 1e-8);
 }
+
+/// `x'' = -x` from `x = 1` with two quadratures: `int x^2 dt` (smooth) and `int |x| dt`,
+/// whose branch is switched at the zeros of `x` by a quadrature-kink guard.
+#[derive(Debug, Clone, Copy)]
+struct KinkedOscillator;
+
+impl oosim_hybrid::HybridModel for KinkedOscillator {
+    type Mode = bool;
+    fn dim(&self) -> usize {
+        4
+    }
+    fn quadrature_start(&self) -> usize {
+        2
+    }
+    fn flow(&self, _t: f64, x: &[f64], positive: &bool, dx: &mut [f64]) {
+        dx[0] = x[1];
+        dx[1] = -x[0];
+        dx[2] = x[0] * x[0];
+        dx[3] = if *positive { x[0] } else { -x[0] };
+    }
+    fn guard_count(&self) -> usize {
+        1
+    }
+    fn guard_spec(&self, _i: usize, _p: &bool) -> Option<oosim_hybrid::GuardSpec> {
+        Some(oosim_hybrid::GuardSpec::new(
+            "sign",
+            oosim_hybrid::Direction::Either,
+            oosim_hybrid::GuardKind::QuadratureKink,
+        ))
+    }
+    fn guard(&self, _i: usize, _t: f64, x: &[f64], _p: &bool) -> f64 {
+        x[0]
+    }
+    fn jump(
+        &mut self,
+        cause: oosim_hybrid::Jump,
+        _t: f64,
+        x: &mut [f64],
+        positive: &mut bool,
+    ) -> oosim_hybrid::JumpAction {
+        match cause {
+            oosim_hybrid::Jump::Initial => *positive = x[0] >= 0.0,
+            oosim_hybrid::Jump::Guard(_) => *positive = !*positive,
+            oosim_hybrid::Jump::Time => {}
+        }
+        oosim_hybrid::JumpAction::Continue
+    }
+}
+
+impl oosim_hybrid::AffineModel for KinkedOscillator {
+    fn augmented_dim(&self) -> usize {
+        3
+    }
+    fn lift(&self, _t: f64, x: &[f64], _p: &bool, z: &mut [f64]) {
+        z[..2].copy_from_slice(&x[..2]);
+        z[2] = 1.0;
+    }
+    fn flow_matrix(&self, _t: f64, _p: &bool, m: &mut [f64]) {
+        m.fill(0.0);
+        m[1] = 1.0;
+        m[3] = -1.0;
+    }
+    fn guard_rows(&self, _i: usize, _t: f64, _p: &bool, out: &mut oosim_hybrid::GuardRows) {
+        out.factors = 1;
+        out.rows[0].copy_from_slice(&[1.0, 0.0, 0.0]);
+    }
+}
+
+#[test]
+fn exact_quadratures_match_the_closed_forms_across_kinks() {
+    // 0 .. 20 pi + 1: int cos^2 = T/2 + sin(2T)/4, int |cos| = 40 + sin(1) (20 pi + 1 is
+    // inside a positive half-wave).
+    let t_end = 20.0 * std::f64::consts::PI + 1.0;
+    let mut x = [1.0, 0.0, 0.0, 0.0];
+    let mut log = EventLog::default();
+    Simulator::new(SolverConfig::default())
+        .run_affine(
+            &mut KinkedOscillator,
+            0.0,
+            &mut x,
+            &mut true,
+            t_end,
+            &mut log,
+        )
+        .unwrap();
+    assert_eq!(log.times_of("sign").len(), 20, "every kink located");
+    let sq = t_end / 2.0 + (2.0 * t_end).sin() / 4.0;
+    let abs = 40.0 + 1f64.sin();
+    assert!(
+        ((x[2] - sq) / sq).abs() <= 1e-14,
+        "int x^2: {} vs {sq}",
+        x[2]
+    );
+    assert!(
+        ((x[3] - abs) / abs).abs() <= 1e-14,
+        "int |x|: {} vs {abs}",
+        x[3]
+    );
+}

@@ -67,6 +67,13 @@ pub(crate) struct ScanCount {
     pub root_iterations: u64,
 }
 
+/// Reusable storage of [`scan`].
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Scratch {
+    b: Vec<f64>,
+    stack: Vec<(f64, f64)>,
+}
+
 /// Largest number of intervals one scan of one guard may examine before it fails with
 /// [`crate::SimError::RootNotConverged`].
 const MAX_INTERVALS: u64 = 1 << 16;
@@ -84,8 +91,19 @@ impl SlotPoly {
 
     /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch.
     pub fn classify(&self, sl: f64, sr: f64, b: &mut Vec<f64>) -> Class {
-        let m = 0.5 * (sl + sr);
-        let w = 0.5 * (sr - sl);
+        if sl == 0.0 {
+            // At the chunk's start the expansion itself bounds the interval one-sidedly
+            // (no shift): often enough to exclude a whole chunk.
+            let c = self.bounds(0.0, sr, false, b);
+            if c != Class::Unknown {
+                return c;
+            }
+        }
+        self.bounds(0.5 * (sl + sr), 0.5 * (sr - sl), true, b)
+    }
+
+    /// The class from the expansion at `m` (re-expanded there if `shift`) over `|u| <= w`.
+    fn bounds(&self, m: f64, w: f64, shift: bool, b: &mut Vec<f64>) -> Class {
         let mut lower = 1.0;
         let mut upper = 1.0;
         let mut open = 0usize;
@@ -94,9 +112,11 @@ impl SlotPoly {
             b.clear();
             b.extend_from_slice(&f.a);
             let k = b.len() - 1;
-            for i in 0..k {
-                for j in (i..k).rev() {
-                    b[j] += m * b[j + 1];
+            if shift {
+                for i in 0..k {
+                    for j in (i..k).rev() {
+                        b[j] += m * b[j + 1];
+                    }
                 }
             }
             let (mut s1, mut d1) = (0.0, 0.0);
@@ -147,10 +167,12 @@ pub(crate) fn scan(
     all: bool,
     cfg: &SolverConfig,
     count: &mut ScanCount,
+    scratch: &mut Scratch,
     out: &mut Vec<(f64, f64)>,
 ) -> Result<(), Bracket> {
-    let mut b = Vec::new();
-    let mut stack = vec![(t0, t1)];
+    let Scratch { b, stack } = scratch;
+    stack.clear();
+    stack.push((t0, t1));
     let mut g_pos = g0;
     let mut examined = 0u64;
     while let Some((a, z)) = stack.pop() {
@@ -164,7 +186,7 @@ pub(crate) fn scan(
                 iterations: examined.min(u64::from(u32::MAX)) as u32,
             });
         }
-        let class = poly.classify(a - t_a, z - t_a, &mut b);
+        let class = poly.classify(a - t_a, z - t_a, b);
         let narrow = z - a <= cfg.event_tolerance(z);
         let mid = 0.5 * (a + z);
         if class == Class::Unknown && !narrow && mid > a && mid < z {
@@ -231,6 +253,7 @@ mod tests {
             true,
             &cfg,
             &mut n,
+            &mut Scratch::default(),
             &mut out,
         )
         .unwrap();
@@ -259,6 +282,7 @@ mod tests {
             true,
             &cfg,
             &mut n,
+            &mut Scratch::default(),
             &mut out,
         )
         .unwrap();
@@ -282,6 +306,7 @@ mod tests {
             false,
             &cfg,
             &mut n,
+            &mut Scratch::default(),
             &mut out,
         )
         .unwrap();

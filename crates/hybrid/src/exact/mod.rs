@@ -32,8 +32,8 @@ use crate::simulator::engine::{Engine, Segment};
 use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
-use isolate::{scan, Factor, ScanCount, SlotPoly};
-use propagator::{matrix_hash, norm_inf, row_mat, tail, ExpmCache, Taylor};
+use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
+use propagator::{matrix_hash, norm_inf, row_mat, ExpmCache, Taylor};
 use quadrature::{ExactView, Integrand};
 
 /// Longest chunk (s).
@@ -71,6 +71,8 @@ pub(crate) struct Exact {
     /// End of the current chunk (s) and the augmented state there.
     t1: f64,
     z1: Vec<f64>,
+    /// Whether `z1` is `z(t1)` from the current start.
+    z1_ready: bool,
     taylor: Taylor,
     taylor_ready: bool,
     polys: Vec<SlotPoly>,
@@ -78,6 +80,7 @@ pub(crate) struct Exact {
     mp: Vec<f64>,
     mm: Vec<f64>,
     found: Vec<(f64, f64)>,
+    scan_scratch: Scratch,
 }
 
 impl Exact {
@@ -101,6 +104,7 @@ impl Exact {
             q_piece: vec![0.0; model.dim() - q],
             t1: 0.0,
             z1: vec![0.0; nz],
+            z1_ready: false,
             taylor: Taylor::default(),
             taylor_ready: false,
             polys: Vec::new(),
@@ -108,6 +112,7 @@ impl Exact {
             mp: vec![0.0; nz * nz],
             mm: vec![0.0; nz * nz],
             found: Vec::new(),
+            scan_scratch: Scratch::default(),
         }
     }
 
@@ -167,11 +172,10 @@ impl Exact {
         let len = self.t1 - self.t_a;
         self.taylor
             .build(&self.m, self.rho, self.t_a, len, &self.z_a);
-        let x = self.rho * len;
         let k = self.taylor.degree;
         let gamma = 4.0 * (self.nz + k + 4) as f64 * f64::EPSILON;
-        let growth = x.exp();
-        let zn = self.taylor.z_norm;
+        let size = self.taylor.magnitude;
+        let (tv, td) = (self.taylor.tail_val, self.taylor.tail_der);
         self.polys.resize_with(self.rows.len(), SlotPoly::default);
         for (p, r) in self.polys.iter_mut().zip(&self.rows) {
             p.band = r.band;
@@ -179,11 +183,40 @@ impl Exact {
             for (f, c) in p.factors.iter_mut().zip(&r.factors) {
                 self.taylor.coefficients(c, &mut f.a);
                 let cn: f64 = c.iter().map(|v| v.abs()).sum();
-                f.t_val = cn * zn * (tail(x, k) + gamma * growth);
-                f.t_der = cn * zn * self.rho * (tail(x, k - 1) + gamma * growth);
+                f.t_val = cn * (tv + gamma * size);
+                f.t_der = cn * (td + gamma * size * self.rho);
             }
         }
         self.taylor_ready = true;
+    }
+
+    /// `z(t1) = expm(M (t1 - t_a)) z(t_a)` into `z1`, from the cache where it can.
+    fn ensure_z1<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>) -> Result<(), SimError> {
+        if self.z1_ready {
+            return Ok(());
+        }
+        let hit = self.cache.propagate(
+            &self.m,
+            self.m_key,
+            self.t1 - self.t_a,
+            &self.z_a,
+            &mut self.z1,
+            &mut self.scratch,
+        );
+        if hit {
+            core.stats.expm_cache_hits += 1;
+        } else {
+            core.stats.expm_computations += 1;
+        }
+        if let Some(i) = self.z1.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::NonFiniteState {
+                time: self.t1,
+                component: i,
+                value: self.z1[i],
+            });
+        }
+        self.z1_ready = true;
+        Ok(())
     }
 
     /// The value of slot `j` at the augmented state `z` (zero inside its band).
@@ -265,8 +298,11 @@ impl<M: AffineModel> Engine<M> for Exact {
                 }
             }
         }
+        // A re-lift inside a chunk (at a quadrature kink) keeps the chunk's end; its state
+        // there is propagated again from the new start when needed.
         self.t_a = t;
-        self.t1 = t;
+        self.t1 = self.t1.max(t);
+        self.z1_ready = false;
         self.t_piece = t;
         self.q_piece.copy_from_slice(&x[self.q..]);
         self.taylor_ready = false;
@@ -308,26 +344,8 @@ impl<M: AffineModel> Engine<M> for Exact {
         let t1 = if landing { t_stop } else { t + self.h_max };
         self.t1 = t1;
         self.taylor_ready = false;
-        let hit = self.cache.propagate(
-            &self.m,
-            self.m_key,
-            t1 - self.t_a,
-            &self.z_a,
-            &mut self.z1,
-            &mut self.scratch,
-        );
-        if hit {
-            core.stats.expm_cache_hits += 1;
-        } else {
-            core.stats.expm_computations += 1;
-        }
-        if let Some(i) = self.z1.iter().position(|v| !v.is_finite()) {
-            return Err(SimError::NonFiniteState {
-                time: t1,
-                component: i,
-                value: self.z1[i],
-            });
-        }
+        self.z1_ready = false;
+        self.ensure_z1(core)?;
         core.stats.steps += 1;
         Ok(Segment { t1, landing })
     }
@@ -354,6 +372,7 @@ impl<M: AffineModel> Engine<M> for Exact {
                 a.kind == GuardKind::Observe,
                 core.cfg,
                 &mut count,
+                &mut self.scan_scratch,
                 &mut self.found,
             )
             .map_err(|b| SimError::RootNotConverged {
@@ -389,11 +408,15 @@ impl<M: AffineModel> Engine<M> for Exact {
         if q < x.len() {
             self.state(core, t1, x);
         }
+        // Propagated by advance (`Ok` then); again here only after a re-lift inside the
+        // chunk, from a state that was finite.
+        let _ = self.ensure_z1(core);
         x[..q].copy_from_slice(&self.z1[..q]);
         for j in 0..core.active.len() {
             core.g_now[j] = self.slot_value(j, &self.z1);
         }
         std::mem::swap(&mut self.z_a, &mut self.z1);
+        self.z1_ready = false;
         self.t_a = t1;
         self.t_piece = t1;
         self.q_piece.copy_from_slice(&x[q..]);

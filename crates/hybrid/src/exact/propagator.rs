@@ -14,29 +14,6 @@ const KEY_DROPPED_BITS: u32 = 24;
 /// Largest Taylor degree of a chunk.
 pub(crate) const MAX_DEGREE: usize = 40;
 
-/// Bound on the Taylor tail `sum_{k > K} x^k / k!` for `0 <= x < K + 2`:
-/// `x^(K+1) / (K+1)! / (1 - x / (K + 2))`.
-pub(crate) fn tail(x: f64, k: usize) -> f64 {
-    let mut term = 1.0;
-    for j in 1..=k + 1 {
-        term *= x / j as f64;
-    }
-    let ratio = x / (k as f64 + 2.0);
-    if ratio >= 1.0 {
-        f64::INFINITY
-    } else {
-        term / (1.0 - ratio)
-    }
-}
-
-/// The smallest degree `K` whose tail at `x = |M| h` is below `2^-60` (relative to
-/// `|c|_1 |z|_inf`), at least 2, at most [`MAX_DEGREE`].
-pub(crate) fn degree_for(x: f64) -> usize {
-    (2..=MAX_DEGREE)
-        .find(|&k| tail(x, k) <= f64::EPSILON / 256.0)
-        .unwrap_or(MAX_DEGREE)
-}
-
 /// `out = M v` (row-major `n` x `n`).
 #[inline]
 pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
@@ -176,31 +153,71 @@ pub(crate) struct Taylor {
     pub rho: f64,
     /// `|z(t_a)|_inf`.
     pub z_norm: f64,
+    /// Bound on `|sum_{k > K} v_k s^k|_inf` over the chunk (units of z).
+    pub tail_val: f64,
+    /// Bound on its derivative (units of z per second).
+    pub tail_der: f64,
+    /// `sum_k |v_k|_inf len^k`: the size of the terms summed (units of z), which scales the
+    /// rounding allowance.
+    pub magnitude: f64,
 }
 
 impl Taylor {
-    /// Builds the expansion of `z' = M z` from `z0` at `t_a` over `len` seconds.
+    /// Builds the expansion of `z' = M z` from `z0` at `t_a` over `len > 0` seconds, to the
+    /// smallest degree `K` whose tail is below `2^-60 |z0|_inf`: since
+    /// `v_{K+j} = M^j v_K K! / (K+j)!`, `|v_{K+j}| len^(K+j) <= n_K r^j` with
+    /// `n_K = |v_K|_inf len^K` and `r = |M|_inf len / (K + 1)`, so the tail is at most
+    /// `n_K r / (1 - r)`; a `v_K` that is exactly zero (a nilpotent `M`) makes the expansion
+    /// exact.
     pub fn build(&mut self, m: &[f64], rho: f64, t_a: f64, len: f64, z0: &[f64]) {
         let n = z0.len();
-        let degree = degree_for(rho * len);
         self.t_a = t_a;
         self.len = len;
         self.nz = n;
-        self.degree = degree;
         self.rho = rho;
         self.z_norm = z0.iter().fold(0.0, |a, b| a.max(b.abs()));
-        self.v.resize((degree + 1) * n, 0.0);
+        self.v.resize((MAX_DEGREE + 1) * n, 0.0);
         self.v[..n].copy_from_slice(z0);
-        for k in 1..=degree {
+        let target = self.z_norm * f64::EPSILON / 256.0;
+        self.magnitude = self.z_norm;
+        self.degree = MAX_DEGREE;
+        self.tail_val = f64::INFINITY;
+        self.tail_der = f64::INFINITY;
+        let mut len_k = 1.0;
+        for k in 1..=MAX_DEGREE {
             let (done, rest) = self.v.split_at_mut(k * n);
             let prev = &done[(k - 1) * n..];
             let cur = &mut rest[..n];
             mat_vec(m, prev, cur);
             let inv = 1.0 / k as f64;
+            let mut norm = 0.0f64;
             for c in cur.iter_mut() {
                 *c *= inv;
+                norm = norm.max(c.abs());
+            }
+            len_k *= len;
+            let nk = norm * len_k;
+            if nk == 0.0 {
+                // M^k z0 = 0: every later term vanishes, the polynomial is the solution.
+                self.degree = k - 1;
+                self.tail_val = 0.0;
+                self.tail_der = 0.0;
+                break;
+            }
+            self.magnitude += nk;
+            let r = rho * len / (k as f64 + 1.0);
+            if r < 1.0 {
+                let tail = nk * r / (1.0 - r);
+                if (k >= 2 && tail <= target) || k == MAX_DEGREE {
+                    self.degree = k;
+                    self.tail_val = tail;
+                    self.tail_der =
+                        nk / len * (k as f64 * r / (1.0 - r) + r / ((1.0 - r) * (1.0 - r)));
+                    break;
+                }
             }
         }
+        self.v.truncate((self.degree + 1) * n);
     }
 
     /// `z(t)` into `out` (Horner in `s = t - t_a`).
@@ -235,15 +252,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn tail_bounds_the_exponential_series() {
-        for &(x, k) in &[(0.5, 5), (2.0, 20), (1.0, 10)] {
-            let exact: f64 = (k + 1..k + 60)
-                .map(|j| (1..=j).fold(1.0, |p, i| p * x / i as f64))
-                .sum();
-            let b = tail(x, k);
-            assert!(b >= exact && b <= 1.5 * exact, "{x} {k}: {b} vs {exact}");
-        }
-        assert!(degree_for(2.0) <= MAX_DEGREE && tail(2.0, degree_for(2.0)) < 1e-18);
+    fn the_tail_bound_covers_the_truncation() {
+        // z' = [[0, 1], [-1, 0]] z over 2 s: the degree-K sum against the rotation.
+        let m = [0.0, 1.0, -1.0, 0.0];
+        let mut t = Taylor::default();
+        t.build(&m, norm_inf(&m, 2), 0.0, 2.0, &[1.0, 0.0]);
+        assert!(t.degree > 10 && t.degree < MAX_DEGREE, "{}", t.degree);
+        assert!(t.tail_val > 0.0 && t.tail_val < 1e-18, "{}", t.tail_val);
+        // The first omitted term alone, |v_{K+1}| 2^(K+1) = 2^(K+1) / (K+1)!, is within it.
+        let first = (1..=t.degree + 1).fold(1.0, |p, j| p * 2.0 / j as f64);
+        assert!(first <= t.tail_val, "{first:e} vs {:e}", t.tail_val);
+        // A nilpotent matrix (x'' = -g): the expansion stops at degree 2, exactly.
+        let m = [0.0, 1.0, 0.0, 0.0, 0.0, -9.81, 0.0, 0.0, 0.0];
+        let mut t = Taylor::default();
+        t.build(&m, norm_inf(&m, 3), 0.0, 0.2, &[10.0, 0.0, 1.0]);
+        assert_eq!((t.degree, t.tail_val), (2, 0.0));
+        let mut z = [0.0; 3];
+        t.z_at(0.2, &mut z);
+        assert_eq!(z, [10.0 - 0.5 * 9.81 * 0.04, -9.81 * 0.2, 1.0]);
     }
 
     #[test]

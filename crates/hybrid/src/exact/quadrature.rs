@@ -8,15 +8,39 @@ use crate::sliding::SlidingState;
 
 use super::propagator::Taylor;
 
-/// 8-point Gauss–Legendre nodes on `[-1, 1]` (positive half) and weights.
-const GL8: [(f64, f64); 4] = [
-    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
-    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
-    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
-    (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+/// Gauss–Kronrod 7/15 nodes on `[-1, 1]` (positive half, the Kronrod points at odd indices,
+/// the Gauss points at even ones and 0 last) with the 15-point Kronrod weights.
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_6,
+    0.949_107_912_342_758_5,
+    0.864_864_423_359_769_1,
+    0.741_531_185_599_394_4,
+    0.586_087_235_467_691_1,
+    0.405_845_151_377_397_2,
+    0.207_784_955_007_898_5,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_22,
+    0.063_092_092_629_978_55,
+    0.104_790_010_322_250_2,
+    0.140_653_259_715_525_9,
+    0.169_004_726_639_267_9,
+    0.190_350_578_064_785_4,
+    0.204_432_940_075_298_9,
+    0.209_482_141_084_727_8,
+];
+/// The 7-point Gauss weights at `XGK[1], XGK[3], XGK[5], XGK[7]`.
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_7,
+    0.279_705_391_489_276_7,
+    0.381_830_050_505_118_9,
+    0.417_959_183_673_469_4,
 ];
 
-/// Relative tolerance of the adaptive rule (on each component).
+/// Relative tolerance of the adaptive rule (on each component): the 15-point result is kept
+/// where the embedded 7-point one agrees with it to this (the 15-point one is then far more
+/// accurate still).
 const RTOL: f64 = 1e-14;
 /// Largest bisection depth of the adaptive rule.
 const MAX_DEPTH: u32 = 12;
@@ -34,6 +58,8 @@ pub(crate) struct Integrand<'a, M: HybridModel> {
     pub dx: Vec<f64>,
     pub fp: Vec<f64>,
     pub fm: Vec<f64>,
+    k15: Vec<f64>,
+    g7: Vec<f64>,
     /// Flow evaluations made.
     pub evals: u64,
 }
@@ -57,6 +83,8 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
             dx: vec![0.0; n],
             fp: vec![0.0; n],
             fm: vec![0.0; n],
+            k15: Vec::new(),
+            g7: Vec::new(),
             evals: 0,
         }
     }
@@ -88,15 +116,23 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         self.evals += 1;
     }
 
-    /// One 8-point rule on `[a, b]`, added to `acc` (indexed from `q`).
-    fn rule(&mut self, a: f64, b: f64, acc: &mut [f64]) {
+    /// The Gauss–Kronrod pair on `[a, b]`: the 15-point result into `k15`, the 7-point one
+    /// into `g7` (indexed from `q`).
+    fn rule(&mut self, a: f64, b: f64, k15: &mut [f64], g7: &mut [f64]) {
         let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-        acc.fill(0.0);
-        for &(xi, w) in &GL8 {
-            for t in [c - h * xi, c + h * xi] {
-                self.eval(t);
-                for (o, d) in acc.iter_mut().zip(&self.dx[self.q..]) {
-                    *o += h * w * d;
+        k15.fill(0.0);
+        g7.fill(0.0);
+        for (j, (&xi, &wk)) in XGK.iter().zip(&WGK).enumerate() {
+            let gauss = (j % 2 == 1).then(|| WG[j / 2]);
+            let points: &[f64] = if xi == 0.0 { &[0.0] } else { &[-1.0, 1.0] };
+            for &sign in points {
+                self.eval(c + sign * h * xi);
+                let q = self.q;
+                for ((k, g), d) in k15.iter_mut().zip(g7.iter_mut()).zip(&self.dx[q..]) {
+                    *k += h * wk * d;
+                    if let Some(wg) = gauss {
+                        *g += h * wg * d;
+                    }
                 }
             }
         }
@@ -107,31 +143,33 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         if b <= a || out.is_empty() {
             return;
         }
-        let nq = out.len();
-        let mut whole = vec![0.0; nq];
-        self.rule(a, b, &mut whole);
-        self.refine(a, b, &whole, 0, out);
+        self.refine(a, b, 0, out);
     }
 
-    fn refine(&mut self, a: f64, b: f64, whole: &[f64], depth: u32, out: &mut [f64]) {
+    fn refine(&mut self, a: f64, b: f64, depth: u32, out: &mut [f64]) {
         let nq = out.len();
+        let mut k15 = std::mem::take(&mut self.k15);
+        let mut g7 = std::mem::take(&mut self.g7);
+        k15.resize(nq, 0.0);
+        g7.resize(nq, 0.0);
+        self.rule(a, b, &mut k15, &mut g7);
+        let ok = k15
+            .iter()
+            .zip(&g7)
+            .all(|(k, g)| (k - g).abs() <= RTOL * k.abs());
         let m = 0.5 * (a + b);
-        let mut left = vec![0.0; nq];
-        let mut right = vec![0.0; nq];
-        self.rule(a, m, &mut left);
-        self.rule(m, b, &mut right);
-        let ok = (0..nq).all(|i| {
-            let halves = left[i] + right[i];
-            (halves - whole[i]).abs() <= RTOL * halves.abs().max(whole[i].abs())
-        });
         if ok || depth >= MAX_DEPTH || m <= a || m >= b {
-            for i in 0..nq {
-                out[i] += left[i] + right[i];
+            for (o, k) in out.iter_mut().zip(&k15) {
+                *o += k;
             }
+            self.k15 = k15;
+            self.g7 = g7;
             return;
         }
-        self.refine(a, m, &left, depth + 1, out);
-        self.refine(m, b, &right, depth + 1, out);
+        self.k15 = k15;
+        self.g7 = g7;
+        self.refine(a, m, depth + 1, out);
+        self.refine(m, b, depth + 1, out);
     }
 }
 
@@ -163,21 +201,40 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
 
 #[cfg(test)]
 mod tests {
-    use super::GL8;
+    use super::{WG, WGK, XGK};
+
+    /// `sum w f(x)` over the symmetric nodes.
+    fn apply(nodes: &[(f64, f64)], p: i32) -> f64 {
+        nodes
+            .iter()
+            .map(|&(x, w)| {
+                if x == 0.0 {
+                    w * 0f64.powi(p)
+                } else {
+                    w * (x.powi(p) + (-x).powi(p))
+                }
+            })
+            .sum()
+    }
 
     #[test]
-    fn eight_point_rule_integrates_degree_fifteen_exactly() {
-        for p in 0..=15 {
-            let q: f64 = GL8
-                .iter()
-                .map(|&(x, w)| w * (x.powi(p) + (-x).powi(p)))
-                .sum();
+    fn kronrod_rule_is_exact_to_degree_22_and_gauss_to_13() {
+        let k: Vec<(f64, f64)> = XGK.iter().copied().zip(WGK).collect();
+        let g: Vec<(f64, f64)> = (0..4).map(|i| (XGK[2 * i + 1], WG[i])).collect();
+        for p in 0..=22 {
             let exact = if p % 2 == 0 {
                 2.0 / (p as f64 + 1.0)
             } else {
                 0.0
             };
-            assert!((q - exact).abs() < 1e-15, "x^{p}: {q} vs {exact}");
+            assert!((apply(&k, p) - exact).abs() < 1e-15, "K15 x^{p}");
+            if p <= 13 {
+                assert!((apply(&g, p) - exact).abs() < 1e-15, "G7 x^{p}");
+            }
         }
+        assert!(
+            (apply(&g, 14) - 2.0 / 15.0).abs() > 1e-6,
+            "G7 is not exact at 14"
+        );
     }
 }
