@@ -22,7 +22,7 @@ const EXACT_TOL: f64 = 1e-11;
 /// The exact engine on the PD minimum-on-time limit cycle (s). Its switching times are
 /// ill-conditioned: in the double-double replay itself, a body mass 2 ulps heavier moves the
 /// switchings by up to 9e-12 s (at 64 s), so an engine that rounds its state to `f64` at every
-/// step cannot hold 1e-11 s there (measured: 2.9e-11 s exact, 3.5e-11 s DP5 at rtol 1e-10).
+/// step cannot hold 1e-11 s there (measured: 2.0e-11 s exact, 3.5e-11 s DP5 at rtol 1e-10).
 const EXACT_TOL_PD_LIMIT_CYCLE: f64 = 5e-11;
 /// The exact engine's impulses and on-times, relative.
 const EXACT_INTEGRAL_RTOL: f64 = 1e-12;
@@ -117,9 +117,12 @@ fn dp5_switchings_agree_with_the_double_double_replay() {
 }
 
 /// The exact engine on the paper scenarios. Ignored by default: on this branch
-/// `Simulator::run_affine` takes 31 s (release) on the paper trapezoid, minutes in a debug
+/// `Simulator::run_affine` takes 13 s (release) on the paper trapezoid, minutes in a debug
 /// build; run it with `cargo test --release -p oosim-scenario --test high_precision_events
-/// -- --ignored`.
+/// -- --ignored`. Measured: 3.6e-12 s (trapezoid), 1.4e-12 s (PD trapezoid), 2.0e-11 s (PD
+/// limit cycle), and 2.1e-11 s on the sine, which fails the 1e-11 s bound (the sine is
+/// well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s); impulses
+/// and on-times within 1.1e-13.
 #[test]
 #[ignore = "minutes in a debug build; see the doc comment"]
 fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {

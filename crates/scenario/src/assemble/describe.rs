@@ -77,9 +77,8 @@ impl ControlRows {
                     })
                 };
                 for f in 0..4 {
-                    let a = unit(f);
-                    for i in 0..3 {
-                        accelerations[i][f] = a[i];
+                    for (row, a) in accelerations.iter_mut().zip(unit(f)) {
+                        row[f] = a;
                     }
                 }
             }
@@ -341,13 +340,10 @@ mod tests {
             ];
             let o = controller.output(&estimates, &p.errors(&x, &desired_of(&d)), d[2]);
             let want = [o.u10, o.u02, o.c1, o.c2];
-            for j in 0..4 {
-                let r = rows.commands[j];
-                let got: f64 = (0..6).map(|i| r[i] * rel[i]).sum::<f64>() + r[6] * d[2] + r[7];
-                assert!(
-                    (got - want[j]).abs() < 1e-11 * (1.0 + want[j].abs()),
-                    "{law:?} {j}"
-                );
+            for (j, (r, w)) in rows.commands.iter().zip(want).enumerate() {
+                let got: f64 =
+                    r.iter().zip(&rel).map(|(c, v)| c * v).sum::<f64>() + r[6] * d[2] + r[7];
+                assert!((got - w).abs() < 1e-11 * (1.0 + w.abs()), "{law:?} {j}");
             }
         }
     }

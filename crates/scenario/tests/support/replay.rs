@@ -11,7 +11,7 @@
 //! point. Only the guards that change the flow are located: the thruster surfaces (jumps);
 //! the kink and observe guards of the integrands and extrema do not change `z`. Impulse and
 //! on-time follow in closed form from the switching times.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use oosim_hybrid::{AffineModel, GuardKind, GuardRows, HybridModel, Jump};
 use oosim_scenario::assemble::{ClosedLoop, GuardId};
