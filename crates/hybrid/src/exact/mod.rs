@@ -13,7 +13,7 @@
 //!   guard factor `c . z` its polynomial with a rigorous remainder bound; intervals are
 //!   certified root-free or monotone before they are skipped, so no crossing is missed.
 //! - **Quadratures** ([`quadrature`]): the components from `quadrature_start` on are
-//!   integrated along the exact `z(t)` by adaptive Gauss–Legendre between the kinks.
+//!   integrated along the exact `z(t)` by adaptive Gauss–Kronrod 7/15 between the kinks.
 //!
 //! Filippov sliding on a guard `c . z` whose two sides' matrices differ only in the constant
 //! column (by `b`) is affine too: `M_s = M- - b (c M-) / (c b)`; other sliding phases fail with

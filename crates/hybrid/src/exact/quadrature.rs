@@ -1,5 +1,5 @@
 //! Quadratures along the exact trajectory: the components `q..` of the state are integrals of
-//! [`crate::HybridModel::flow`]'s integrands, integrated by adaptive Gauss–Legendre quadrature
+//! [`crate::HybridModel::flow`]'s integrands, integrated by adaptive Gauss–Kronrod 7/15 quadrature
 //! on the exact `z(t)` of a chunk, between the located kinks (where each integrand is smooth).
 
 use crate::dense::ContinuousExtension;
