@@ -5,14 +5,14 @@
 //! approximated but rounding. The propagator runs inside the same event loop as the
 //! Dormand–Prince one; it differs in three things only.
 //!
-//! - **Propagation** ([`propagator`]): at every segment start (after the initial jump, a jump
+//! - **Propagation** (`propagator.rs`): at every segment start (after the initial jump, a jump
 //!   group, a time event, a quadrature kink) the state is lifted, `z = lift(t, x, mode)`, and
 //!   the segment is chained in chunks of at most `min(1 s, 2 / |M|_inf)`, each
 //!   `z(t_a + h) = expm(M h) z(t_a)` with `expm(M h)` from nalgebra, cached per `(M, h)`.
-//! - **Crossings** ([`isolate`]): each chunk carries the Taylor expansion of `z`, and every
+//! - **Crossings** (`isolate.rs`): each chunk carries the Taylor expansion of `z`, and every
 //!   guard factor `c . z` its polynomial with a rigorous remainder bound; intervals are
 //!   certified root-free or monotone before they are skipped, so no crossing is missed.
-//! - **Quadratures** ([`quadrature`]): the components from `quadrature_start` on are
+//! - **Quadratures** (`quadrature.rs`): the components from `quadrature_start` on are
 //!   integrated along the exact `z(t)` by adaptive Gauss–Kronrod 7/15 between the kinks.
 //!
 //! Filippov sliding on a guard `c . z` whose two sides' matrices differ only in the constant

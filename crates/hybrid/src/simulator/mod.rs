@@ -1,11 +1,11 @@
 //! The event-driven loop and its two propagators.
 //!
-//! One loop ([`run_loop`]) advances a segment, brackets the guard crossings on it, cuts it
+//! One loop (`run_loop.rs`) advances a segment, brackets the guard crossings on it, cuts it
 //! at the earliest event, applies the reset map, detects sliding, counts jumps for Zeno and
 //! lands on time events exactly; what differs between the adaptive Dormand–Prince stepper
 //! ([`Simulator::run`]) and the exact propagator of affine segments
 //! ([`Simulator::run_affine`]) is only how a segment is propagated, how its continuous
-//! extension is evaluated and how crossings are bracketed on it ([`engine`]).
+//! extension is evaluated and how crossings are bracketed on it (`engine.rs`).
 //!
 //! - `core`: the state a run shares (model, observer, mode, guards, counters, reports, Zeno);
 //! - `run_loop`: the loop; `guards`: the active set and arming at an instant;
@@ -126,6 +126,15 @@ impl Simulator {
         observer: &mut O,
     ) -> Result<Outcome, SimError> {
         let n = check_start(&self.config, model, t0, x, t_end)?;
+        let (nz, q) = (model.augmented_dim(), model.quadrature_start());
+        if nz <= q || q > n {
+            return Err(SimError::InvalidStart {
+                what: format!(
+                    "augmented state has {nz} components, fewer than the {q} state components \
+                     before the quadratures plus the constant 1"
+                ),
+            });
+        }
         let eng = crate::exact::Exact::new(&*model);
         let core = Core::new(&self.config, model, observer, mode, n);
         let mut run = Run { core, eng };
