@@ -153,6 +153,94 @@ impl SlotPoly {
     }
 }
 
+/// Narrows a bracket `[a, b]` of a single-factor guard without band (values `ga` of strict
+/// sign, `gb` zero or of the other sign) before Illinois refines it: up to six Newton steps on
+/// the polynomial from the end nearer the root, then the bracket `x -+ 4 tol` around the
+/// estimate `x` (first `x` and the float next to it on the side of the root) if the signs
+/// there still bracket the crossing; otherwise the bracket as given.
+/// Returns the bracket and the evaluations spent. The result has the same meaning as the
+/// input bracket, so the event is the same first float at or past the root.
+fn narrow_bracket(
+    poly: &SlotPoly,
+    t_a: f64,
+    (a, ga): (f64, f64),
+    (b, gb): (f64, f64),
+    tol: f64,
+) -> (f64, f64, f64, f64, u32) {
+    let given = (a, ga, b, gb, 0);
+    if poly.factors.len() != 1 || poly.band != 0.0 {
+        return given;
+    }
+    let coef = &poly.factors[0].a;
+    let before = |v: f64| v != 0.0 && v.is_sign_negative() == ga.is_sign_negative();
+    let mut x = if ga.abs() < gb.abs() { a } else { b };
+    let mut evals = 0u32;
+    for _ in 0..6 {
+        let s = x - t_a;
+        let (mut v, mut d) = (0.0, 0.0);
+        for &c in coef.iter().rev() {
+            d = d * s + v;
+            v = v * s + c;
+        }
+        evals += 1;
+        if d == 0.0 || !d.is_finite() {
+            break;
+        }
+        let next = x - v / d;
+        if !(next > a && next < b) {
+            break;
+        }
+        let step = (next - x).abs();
+        x = next;
+        if step <= tol {
+            break;
+        }
+    }
+    // Newton converged: the crossing between `x` and a float next to it, so the bracket is
+    // two adjacent floats and the event the first float at or past the root.
+    let gx = poly.value(x - t_a);
+    let side = if before(gx) {
+        next_float(x, true)
+    } else {
+        next_float(x, false)
+    };
+    let (l, r) = if side > x { (x, side) } else { (side, x) };
+    if l > a && r < b {
+        let (gl, gr) = if side > x {
+            (gx, poly.value(side - t_a))
+        } else {
+            (poly.value(side - t_a), gx)
+        };
+        evals += 2;
+        if before(gl) && !before(gr) {
+            return (l, gl, r, gr, evals);
+        }
+    }
+    // Not yet converged: a bracket of a few tolerances around the estimate.
+    let (l, r) = (x - 4.0 * tol, x + 4.0 * tol);
+    if l > a && r < b {
+        let (gl, gr) = (poly.value(l - t_a), poly.value(r - t_a));
+        evals += 2;
+        if before(gl) && !before(gr) {
+            return (l, gl, r, gr, evals);
+        }
+    }
+    (a, ga, b, gb, evals)
+}
+
+/// The float next to `x` (nonzero) towards plus (`up`) or minus infinity.
+fn next_float(x: f64, up: bool) -> f64 {
+    if x == 0.0 {
+        return if up {
+            f64::MIN_POSITIVE
+        } else {
+            -f64::MIN_POSITIVE
+        };
+    }
+    let bits = x.to_bits();
+    f64::from_bits(if (x > 0.0) == up { bits + 1 } else { bits - 1 })
+}
+
 /// Every crossing of `poly` in `direction` on `[t0, t1]` (absolute seconds; the chunk
 /// starts at `t_a`), from the value `g0` at `t0`: the first only unless `all`. Each is
 /// `(right end of the final bracket, value just before)`.
@@ -199,16 +287,18 @@ pub(crate) fn scan(
         }
         let g_z = poly.value(z - t_a);
         if class != Class::Excluded && direction.crossed(g_pos, g_z) {
+            let tol = cfg.event_tolerance(z);
+            let (lo, g_lo, hi, g_hi, newton) = narrow_bracket(poly, t_a, (a, g_pos), (z, g_z), tol);
             let found = illinois(
                 |t| poly.value(t - t_a),
-                a,
-                g_pos,
-                z,
-                g_z,
-                cfg.event_tolerance(z),
+                lo,
+                g_lo,
+                hi,
+                g_hi,
+                tol,
                 cfg.max_root_iterations,
             )?;
-            count.root_iterations += u64::from(found.iterations);
+            count.root_iterations += u64::from(found.iterations + newton);
             out.push((found.hi, g_pos));
             if !all {
                 count.intervals += examined;
