@@ -117,12 +117,12 @@ fn dp5_switchings_agree_with_the_double_double_replay() {
 }
 
 /// The exact engine on the paper scenarios. Ignored by default: on this branch
-/// `Simulator::run_affine` takes 13 s (release) on the paper trapezoid, minutes in a debug
+/// `Simulator::run_affine` takes 5.3 s (release) on the paper trapezoid, minutes in a debug
 /// build; run it with `cargo test --release -p oosim-scenario --test high_precision_events
-/// -- --ignored`. Measured: 3.6e-12 s (trapezoid), 1.4e-12 s (PD trapezoid), 2.0e-11 s (PD
-/// limit cycle), and 2.1e-11 s on the sine, which fails the 1e-11 s bound (the sine is
+/// -- --ignored`. Measured: 6.9e-12 s (trapezoid), 1.7e-12 s (PD trapezoid), 2.0e-11 s (PD
+/// limit cycle), and 1.2e-11 s on the sine, which fails the 1e-11 s bound (the sine is
 /// well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s); impulses
-/// and on-times within 1.1e-13.
+/// and on-times within 7.5e-14.
 #[test]
 #[ignore = "minutes in a debug build; see the doc comment"]
 fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {

@@ -82,7 +82,7 @@ impl Engine {
 /// Whether `"auto"` picks the exact engine for an affine loop. Not yet: measured on this
 /// branch, `Simulator::run_affine` fails on two scenario files (event location on a guard with
 /// a noise band does not converge: `examples/ideal_relay_pd.toml` on `velocity1_sign` at
-/// 41.1 s, `examples/sine_from_rest.toml` on `body_error_extremum` at 37.0 s) and takes 13 s
+/// 41.1 s, `examples/sine_from_rest.toml` on `body_error_extremum` at 37.0 s) and takes 5.3 s
 /// on the paper trapezoid (DP5: 2 ms), so the default stays DP5 until it passes on every
 /// scenario file at DP5's cost or better.
 pub const AUTO_CHOOSES_EXACT: bool = false;
