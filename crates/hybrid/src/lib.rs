@@ -10,6 +10,10 @@
 //! resolved to a few ulps of the interpolant's zero, not to a time grid, and locating an
 //! event costs no extra right-hand-side evaluation.
 //!
+//! Models that are affine within each mode ([`AffineModel`]) can instead be propagated exactly
+//! ([`Simulator::run_affine`], [`exact`]): each segment is `expm(M s) z0` on an augmented
+//! state, and every guard crossing is isolated with a certificate, in the same event loop.
+//!
 //! It handles what an ideal relay does: when both sides of a switching surface point into it,
 //! the [`Simulator`] continues along the surface with the Filippov convex combination
 //! instead of chattering ([`sliding`]), and a Zeno accumulation of jumps stops with a typed
@@ -47,6 +51,7 @@ pub mod dense;
 pub mod dopri;
 pub mod error;
 mod events;
+pub mod exact;
 pub mod known;
 pub mod model;
 pub mod observer;
@@ -59,7 +64,7 @@ mod step_control;
 
 pub use affine::{AffineModel, GuardRows};
 pub use config::{ErrorNorm, SolverConfig, Tolerance};
-pub use dense::DenseOutput;
+pub use dense::{ContinuousExtension, DenseOutput};
 pub use error::SimError;
 pub use model::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
 pub use observer::{EventKind, EventRecord, Observer, StepView};

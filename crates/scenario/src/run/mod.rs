@@ -26,7 +26,7 @@ pub use storage::{tmp_name, Storage, StorageFile};
 pub use summary::Summary;
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
-use crate::config::Scenario;
+use crate::config::{Engine, Scenario};
 use recorder::Recorder;
 
 /// How to run.
@@ -70,17 +70,34 @@ pub fn simulate<S: Sink>(
     sink: &mut S,
 ) -> Result<RunResult, AssembleError> {
     let (mut model, mut x, mut mode) = ClosedLoop::from_scenario(scenario, options.stream)?;
+    // `solver.method` against what was assembled (the loader rejects "exact" on a loop that
+    // is not affine first, with the file position).
+    let engine = scenario
+        .solver
+        .method
+        .engine(model.affine().is_ok())
+        .map_err(AssembleError::Combination)?;
     let mut sim = Simulator::new(scenario.to_solver_config());
     let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration);
     let start = Instant::now();
-    let result = sim.run(
-        &mut model,
-        0.0,
-        &mut x,
-        &mut mode,
-        scenario.duration,
-        &mut recorder,
-    );
+    let result = match engine {
+        Engine::Exact => sim.run_affine(
+            &mut model,
+            0.0,
+            &mut x,
+            &mut mode,
+            scenario.duration,
+            &mut recorder,
+        ),
+        Engine::Dp5 => sim.run(
+            &mut model,
+            0.0,
+            &mut x,
+            &mut mode,
+            scenario.duration,
+            &mut recorder,
+        ),
+    };
     let wall = start.elapsed().saturating_sub(recorder.sink_time);
     let stats = sim.stats();
     let (t_end, failure) = match result {
@@ -142,6 +159,7 @@ pub fn simulate<S: Sink>(
         reach_violations: ex.reach_violations,
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
+        engine: engine.name(),
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
         rhs_evals: stats.rhs_evals,

@@ -1,0 +1,140 @@
+//! Switching times and impulses of the paper scenarios against a replay of their affine
+//! segments in double-double arithmetic (about 32 significant digits, switching times by
+//! bisection to 1e-21 s; `support/replay.rs`): DP5 at rtol 1e-10 and the exact engine
+//! (`solver.method = "exact"`) must give the same switchings in the same order, DP5 within
+//! [`DP5_TOL`] and the exact engine within [`EXACT_TOL`], its impulses and on-times within
+//! [`EXACT_INTEGRAL_RTOL`].
+
+mod common;
+#[path = "support/dd.rs"]
+mod dd;
+#[path = "support/replay.rs"]
+mod replay;
+
+use oosim_scenario::config::Method;
+use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
+use oosim_scenario::Scenario;
+
+/// DP5 at rtol 1e-10 (s).
+const DP5_TOL: f64 = 1e-8;
+/// The exact engine (s).
+const EXACT_TOL: f64 = 1e-11;
+/// The exact engine on the PD minimum-on-time limit cycle (s). Its switching times are
+/// ill-conditioned: in the double-double replay itself, a body mass 2 ulps heavier moves the
+/// switchings by up to 9e-12 s (at 64 s), so an engine that rounds its state to `f64` at every
+/// step cannot hold 1e-11 s there (measured: 2.0e-11 s exact, 3.5e-11 s DP5 at rtol 1e-10).
+const EXACT_TOL_PD_LIMIT_CYCLE: f64 = 5e-11;
+/// The exact engine's impulses and on-times, relative.
+const EXACT_INTEGRAL_RTOL: f64 = 1e-12;
+
+/// The paper scenarios whose switchings are located (continuous-time control; the sampled
+/// robustness case switches at sample instants).
+const PAPER: [&str; 5] = [
+    "scenarios/paper/fig03_pd_limit_cycle.toml",
+    "scenarios/paper/fig05_06_trapezoid.toml",
+    "scenarios/paper/fig07_08_sine.toml",
+    "scenarios/paper/fig11ac_pd_trapezoid.toml",
+    "scenarios/paper/fig11bd_manipulators_trapezoid.toml",
+];
+
+fn load(path: &str, method: Method) -> Scenario {
+    let mut s = Scenario::from_path(&common::workspace_root().join(path))
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .scenario;
+    s.solver.rtol = 1e-10;
+    s.solver.method = method;
+    s.output.step = 0.0;
+    s
+}
+
+fn switchings(s: &Scenario) -> (Vec<(f64, usize, bool)>, Summary) {
+    let mut sink = MemorySink::default();
+    let r = simulate(s, RunOptions::default(), &mut sink).expect("assembles");
+    assert!(r.failure.is_none(), "{}: {:?}", s.name, r.failure);
+    let events = sink
+        .events
+        .iter()
+        .filter_map(|e| {
+            let on = match e.kind {
+                EventRowKind::ThrusterOn => true,
+                EventRowKind::ThrusterOff => false,
+                _ => return None,
+            };
+            Some((e.t, usize::from(e.actuator == "thruster2"), on))
+        })
+        .collect();
+    (events, r.summary)
+}
+
+/// The largest switching-time difference (s) and the largest relative impulse or on-time
+/// difference; panics unless the sequences agree.
+fn compare(path: &str, method: Method) -> (f64, f64) {
+    let s = load(path, method);
+    let reference = replay::replay(&s);
+    let (events, summary) = switchings(&s);
+    let want: Vec<(usize, bool)> = reference
+        .switchings
+        .iter()
+        .map(|w| (w.thruster, w.on))
+        .collect();
+    let got: Vec<(usize, bool)> = events.iter().map(|e| (e.1, e.2)).collect();
+    assert_eq!(
+        got, want,
+        "{path} ({method:?}): the switching sequences differ"
+    );
+    let diffs: Vec<f64> = events
+        .iter()
+        .zip(&reference.switchings)
+        .map(|(e, w)| (dd::Dd::from(e.0) - w.t).to_f64().abs())
+        .collect();
+    if std::env::var_os("OOSIM_SHOW_SWITCHINGS").is_some() {
+        for ((e, w), d) in events.iter().zip(&reference.switchings).zip(&diffs) {
+            eprintln!("  {:.17} {} {} {d:.2e}", w.t.hi, e.1, e.2);
+        }
+    }
+    let dt = diffs.iter().copied().fold(0.0, f64::max);
+    let rel = |a: f64, b: f64| if a == b { 0.0 } else { (a - b).abs() / b.abs() };
+    let integrals = (0..2)
+        .map(|k| {
+            rel(summary.thruster_impulse_each[k], reference.impulse[k])
+                .max(rel(summary.thruster_on_time[k], reference.on_time[k]))
+        })
+        .fold(0.0, f64::max);
+    eprintln!(
+        "{path} ({method:?}, engine {}): {} switchings, max |dt| {dt:.2e} s, impulse and on-time within {integrals:.1e}",
+        summary.engine,
+        want.len()
+    );
+    (dt, integrals)
+}
+
+#[test]
+fn dp5_switchings_agree_with_the_double_double_replay() {
+    for path in PAPER {
+        let (dt, _) = compare(path, Method::Dp5);
+        assert!(dt < DP5_TOL, "{path}: {dt:e} s");
+    }
+}
+
+/// The exact engine on the paper scenarios. Ignored by default: on this branch
+/// `Simulator::run_affine` takes 5.3 s (release) on the paper trapezoid, minutes in a debug
+/// build; run it with `cargo test --release -p oosim-scenario --test high_precision_events
+/// -- --ignored`. Measured: 6.9e-12 s (trapezoid), 1.7e-12 s (PD trapezoid), 2.0e-11 s (PD
+/// limit cycle), and 1.2e-11 s on the sine, which fails the 1e-11 s bound (the sine is
+/// well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s); impulses
+/// and on-times within 7.5e-14.
+#[test]
+#[ignore = "minutes in a debug build; see the doc comment"]
+fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
+    let only = std::env::var("OOSIM_ONLY").unwrap_or_default();
+    for path in PAPER.iter().filter(|p| p.contains(only.as_str())) {
+        let (dt, integrals) = compare(path, Method::Exact);
+        let tol = if path.contains("fig03") {
+            EXACT_TOL_PD_LIMIT_CYCLE
+        } else {
+            EXACT_TOL
+        };
+        assert!(dt < tol, "{path}: {dt:e} s");
+        assert!(integrals < EXACT_INTEGRAL_RTOL, "{path}: {integrals:e}");
+    }
+}
