@@ -26,7 +26,7 @@ mod quadrature;
 use crate::affine::{AffineModel, GuardRows};
 use crate::error::SimError;
 use crate::events::{Crossing, Slot};
-use crate::model::GuardKind;
+use crate::model::{Direction, GuardKind};
 use crate::observer::{Observer, StepView};
 use crate::simulator::engine::{Engine, Segment};
 use crate::simulator::Core;
@@ -34,7 +34,7 @@ use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
 use propagator::{matrix_hash, norm_inf, row_mat, ExpmCache, Taylor};
-use quadrature::{ExactView, Integrand};
+use quadrature::{ExactView, Integrand, Running, ATOL_FRACTION};
 
 /// Longest chunk (s).
 const CHUNK_MAX: f64 = 1.0;
@@ -68,6 +68,13 @@ pub(crate) struct Exact {
     /// Start of the open quadrature piece (s) and the quadratures there.
     t_piece: f64,
     q_piece: Vec<f64>,
+    /// The quadratures at the latest time they were evaluated in the open piece.
+    running: Running,
+    /// An accepted chunk not yet rolled over (its end state in `z1`, quadratures `q_next`).
+    roll_pending: bool,
+    q_next: Vec<f64>,
+    /// The adaptive quadrature's absolute floor per quadrature component (units per s).
+    floor: Vec<f64>,
     /// End of the current chunk (s) and the augmented state there.
     t1: f64,
     z1: Vec<f64>,
@@ -81,6 +88,9 @@ pub(crate) struct Exact {
     mm: Vec<f64>,
     found: Vec<(f64, f64)>,
     scan_scratch: Scratch,
+    /// Scratch for the model's guard on the exact state (`dim` and `N` long).
+    xg: Vec<f64>,
+    zg: Vec<f64>,
 }
 
 impl Exact {
@@ -102,6 +112,10 @@ impl Exact {
             z_a: vec![0.0; nz],
             t_piece: 0.0,
             q_piece: vec![0.0; model.dim() - q],
+            running: Running::default(),
+            roll_pending: false,
+            q_next: Vec::new(),
+            floor: Vec::new(),
             t1: 0.0,
             z1: vec![0.0; nz],
             z1_ready: false,
@@ -113,6 +127,8 @@ impl Exact {
             mm: vec![0.0; nz * nz],
             found: Vec::new(),
             scan_scratch: Scratch::default(),
+            xg: vec![0.0; model.dim()],
+            zg: vec![0.0; nz],
         }
     }
 
@@ -235,7 +251,7 @@ impl Exact {
     }
 
     /// The state at `t` in the current chunk into `out`: `z(t)[..q]`, then the quadratures
-    /// integrated from the open piece's start.
+    /// integrated from the open piece's start (on from their latest evaluation in the piece).
     fn state<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
         self.ensure_taylor();
         let mut f = Integrand::new(
@@ -243,13 +259,87 @@ impl Exact {
             &*core.mode,
             core.sliding.as_ref(),
             &self.taylor,
+            &self.floor,
         );
         let q = self.q;
         self.taylor.z_at(t, &mut f.z);
         out[..q].copy_from_slice(&f.z[..q]);
-        out[q..].copy_from_slice(&self.q_piece);
-        f.integrate(self.t_piece, t, &mut out[q..]);
+        self.running
+            .advance(&mut f, (self.t_piece, &self.q_piece), t, &mut out[q..]);
         core.stats.rhs_evals += f.evals;
+    }
+}
+
+/// Largest distance (in ulps of `t`, or the event tolerance if larger) by which
+/// [`Exact::settle`] moves a crossing past the root of its rows.
+const SETTLE_ULPS: f64 = 256.0;
+
+impl Exact {
+    /// Whether the model's own guard `i` ([`crate::HybridModel::guard`], not its rows) on the exact
+    /// state at `t` is past a crossing in `direction` from `g_before`.
+    fn model_side<M: AffineModel, O>(
+        &mut self,
+        core: &mut Core<'_, M, O>,
+        i: usize,
+        direction: Direction,
+        g_before: f64,
+        t: f64,
+    ) -> bool {
+        let q = self.q;
+        self.taylor.z_at(t, &mut self.zg);
+        self.xg[..q].copy_from_slice(&self.zg[..q]);
+        self.xg[q..].copy_from_slice(&self.q_piece);
+        core.stats.guard_evals += 1;
+        let g = core.model.guard(i, t, &self.xg, core.mode);
+        direction.crossed(g_before, g)
+    }
+
+    /// The crossing of model guard `i` located at `t` on its rows, moved to the first float
+    /// at or after `t` where the model's own guard on the exact state `z(t)` is on the new
+    /// side: the reset map decides from that value (a branch from its sign, for instance),
+    /// and the rows and the model's arithmetic may disagree in sign within rounding next to
+    /// the root. Searched by doubling from one ulp, then bisection to adjacent floats, up to
+    /// `max(SETTLE_ULPS ulps, event tolerance)` past `t` and not past `t_max` (the chunk's
+    /// end); where the model's value does not turn within that, `t` is kept.
+    fn settle<M: AffineModel, O>(
+        &mut self,
+        core: &mut Core<'_, M, O>,
+        i: usize,
+        direction: Direction,
+        (t, g_before): (f64, f64),
+        t_max: f64,
+    ) -> f64 {
+        if self.model_side(core, i, direction, g_before, t) {
+            return t;
+        }
+        let ulp = f64::EPSILON * t.abs().max(f64::MIN_POSITIVE);
+        let reach = (SETTLE_ULPS * ulp).max(core.cfg.event_tolerance(t));
+        let (mut lo, mut w) = (t, ulp);
+        let mut hi = loop {
+            let hi = (t + w).min(t_max);
+            if hi <= lo {
+                return t;
+            }
+            if self.model_side(core, i, direction, g_before, hi) {
+                break hi;
+            }
+            if hi >= t_max || w >= reach {
+                return t;
+            }
+            lo = hi;
+            w *= 2.0;
+        };
+        loop {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                return hi;
+            }
+            if self.model_side(core, i, direction, g_before, mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
     }
 }
 
@@ -305,6 +395,12 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.z1_ready = false;
         self.t_piece = t;
         self.q_piece.copy_from_slice(&x[self.q..]);
+        self.running.reset(t, &self.q_piece);
+        self.roll_pending = false;
+        let q = self.q;
+        self.floor.clear();
+        self.floor
+            .extend((q..x.len()).map(|i| ATOL_FRACTION * core.cfg.atol.get(i)));
         self.taylor_ready = false;
         core.stats.segments += 1;
         Ok(())
@@ -338,6 +434,15 @@ impl<M: AffineModel> Engine<M> for Exact {
                 time: t,
                 max_steps: core.cfg.max_steps,
             });
+        }
+        if self.roll_pending {
+            // The accepted chunk's end becomes the next chunk's start.
+            std::mem::swap(&mut self.z_a, &mut self.z1);
+            self.t_a = self.t1;
+            self.t_piece = self.t1;
+            std::mem::swap(&mut self.q_piece, &mut self.q_next);
+            self.running.reset(self.t_piece, &self.q_piece);
+            self.roll_pending = false;
         }
         debug_assert_eq!(t, self.t_a, "a chunk starts where the last one ended");
         let landing = t_stop - t <= self.h_max;
@@ -381,7 +486,11 @@ impl<M: AffineModel> Engine<M> for Exact {
                 iterations: b.iterations,
                 width: b.hi - b.lo,
             })?;
-            for &(t, g_before) in &self.found {
+            for k in 0..self.found.len() {
+                let (mut t, g_before) = self.found[k];
+                if let Slot::Model(i) = a.slot {
+                    t = self.settle(core, i, a.direction, (t, g_before), t1);
+                }
                 core.crossings.push(Crossing {
                     active: j,
                     t,
@@ -415,12 +524,11 @@ impl<M: AffineModel> Engine<M> for Exact {
         for j in 0..core.active.len() {
             core.g_now[j] = self.slot_value(j, &self.z1);
         }
-        std::mem::swap(&mut self.z_a, &mut self.z1);
-        self.z1_ready = false;
-        self.t_a = t1;
-        self.t_piece = t1;
-        self.q_piece.copy_from_slice(&x[q..]);
-        self.taylor_ready = false;
+        // The chunk stays open for the observer (`on_step`, observe events) until the next
+        // `advance` rolls it over to `t1`.
+        self.q_next.clear();
+        self.q_next.extend_from_slice(&x[q..]);
+        self.roll_pending = true;
     }
 
     fn kink<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t: f64, xq: &mut [f64]) {
@@ -439,8 +547,10 @@ impl<M: AffineModel> Engine<M> for Exact {
             mode: &*core.mode,
             sliding: core.sliding.as_ref(),
             traj: &self.taylor,
+            floor: &self.floor,
             t_piece: self.t_piece,
             q_piece: &self.q_piece,
+            running: std::cell::RefCell::new(self.running.clone()),
         };
         let step = StepView {
             model: &*core.model,

@@ -40,8 +40,16 @@ const WG: [f64; 4] = [
 
 /// Relative tolerance of the adaptive rule (on each component): the 15-point result is kept
 /// where the embedded 7-point one agrees with it to this (the 15-point one is then far more
-/// accurate still).
+/// accurate still), or to the absolute floor.
 const RTOL: f64 = 1e-14;
+/// The absolute floor of the adaptive rule, as a fraction of the component's `atol` per
+/// second of panel: a panel `[a, b]` of component `i` is also accepted when
+/// `|K15 - G7| <= ATOL_FRACTION atol_i (b - a) / 1 s`. An integrand that is rounding noise
+/// (`e0^2` of a body error that is analytically zero, about 1e-34 m^2) never meets the
+/// relative test and would be bisected to the deepest level; the floor accepts it at once,
+/// and bounds what it lets through over a run of `T` seconds by `1e-3 atol_i T / 1 s`, a
+/// thousandth of what the Dormand–Prince path accepts per step.
+pub(crate) const ATOL_FRACTION: f64 = 1e-3;
 /// Largest bisection depth of the adaptive rule.
 const MAX_DEPTH: u32 = 12;
 
@@ -51,6 +59,9 @@ pub(crate) struct Integrand<'a, M: HybridModel> {
     pub mode: &'a M::Mode,
     pub sliding: Option<&'a SlidingState<M::Mode>>,
     pub traj: &'a Taylor,
+    /// Absolute floor of each quadrature component per second of panel
+    /// (`ATOL_FRACTION atol_i`, units of the component per second).
+    pub floor: &'a [f64],
     /// First quadrature component.
     pub q: usize,
     pub x: Vec<f64>,
@@ -70,6 +81,7 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         mode: &'a M::Mode,
         sliding: Option<&'a SlidingState<M::Mode>>,
         traj: &'a Taylor,
+        floor: &'a [f64],
     ) -> Self {
         let n = model.dim();
         Self {
@@ -77,6 +89,7 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
             mode,
             sliding,
             traj,
+            floor,
             q: model.quadrature_start(),
             x: vec![0.0; n],
             z: vec![0.0; traj.nz],
@@ -156,7 +169,8 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         let ok = k15
             .iter()
             .zip(&g7)
-            .all(|(k, g)| (k - g).abs() <= RTOL * k.abs());
+            .zip(self.floor)
+            .all(|((k, g), fl)| (k - g).abs() <= (RTOL * k.abs()).max(fl * (b - a)));
         let m = 0.5 * (a + b);
         if ok || depth >= MAX_DEPTH || m <= a || m >= b {
             for (o, k) in out.iter_mut().zip(&k15) {
@@ -173,16 +187,56 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
     }
 }
 
+/// The quadratures of the open piece at the latest time they were evaluated: the next
+/// evaluation at a later time integrates on from there, not from the piece's start.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Running {
+    /// Time (s) and the quadratures there.
+    pub t: f64,
+    pub q: Vec<f64>,
+}
+
+impl Running {
+    /// Restarts at the piece start `(t, q)`.
+    pub fn reset(&mut self, t: f64, q: &[f64]) {
+        self.t = t;
+        self.q.clear();
+        self.q.extend_from_slice(q);
+    }
+
+    /// The quadratures at `t >= t_piece` into `out`: integrated on from the running point if
+    /// `t` is at or after it, else from the piece start `(t_piece, q_piece)`; the running
+    /// point moves to `t`.
+    pub fn advance<M: HybridModel>(
+        &mut self,
+        f: &mut Integrand<'_, M>,
+        (t_piece, q_piece): (f64, &[f64]),
+        t: f64,
+        out: &mut [f64],
+    ) {
+        if t >= self.t && self.q.len() == out.len() {
+            out.copy_from_slice(&self.q);
+            f.integrate(self.t, t, out);
+        } else {
+            out.copy_from_slice(q_piece);
+            f.integrate(t_piece, t, out);
+        }
+        self.reset(t, out);
+    }
+}
+
 /// The exact continuous extension of a chunk seen by observers: `z(t)` from its expansion,
-/// the quadratures integrated from the open piece's start.
+/// the quadratures integrated from the open piece's start (on from the latest evaluation).
 pub(crate) struct ExactView<'a, M: HybridModel> {
     pub model: &'a M,
     pub mode: &'a M::Mode,
     pub sliding: Option<&'a SlidingState<M::Mode>>,
     pub traj: &'a Taylor,
+    pub floor: &'a [f64],
     /// Start of the open piece (s) and the quadratures there.
     pub t_piece: f64,
     pub q_piece: &'a [f64],
+    pub running: std::cell::RefCell<Running>,
 }
 
 impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
@@ -190,12 +244,13 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         self.model.dim()
     }
     fn eval(&self, t: f64, out: &mut [f64]) {
-        let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj);
+        let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj, self.floor);
         let q = f.q;
         f.state(t);
         out[..q].copy_from_slice(&f.x[..q]);
-        out[q..].copy_from_slice(self.q_piece);
-        f.integrate(self.t_piece, t, &mut out[q..]);
+        self.running
+            .borrow_mut()
+            .advance(&mut f, (self.t_piece, self.q_piece), t, &mut out[q..]);
     }
 }
 
