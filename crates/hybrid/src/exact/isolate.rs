@@ -13,7 +13,8 @@
 //!
 //! The chunk is split in halves, left first, until every piece is certified root-free,
 //! certified monotone (its end values then decide a crossing exactly), indistinguishable from
-//! zero to rounding, or as narrow as the event tolerance (then its end values decide: a
+//! zero to rounding, varying by less than the remainder bound (halving cannot certify more),
+//! or as narrow as the event tolerance (in the last two cases its end values decide: a
 //! tangency to rounding). A crossing found is refined by Illinois on the exact polynomial.
 
 use crate::config::SolverConfig;
@@ -47,6 +48,12 @@ pub(crate) enum Class {
     Single,
     /// Within the band, or within the rounding allowance of zero, throughout.
     Flat,
+    /// Not certified, but every factor that may vanish varies by less than its remainder
+    /// bound over the interval: halving it cannot certify more (the bound does not shrink
+    /// with the width), so its end values decide, as at the event tolerance. This is a guard
+    /// that hovers within rounding of zero or of its band's edge for a long stretch (a
+    /// velocity decaying into the noise band while sliding).
+    Blurred,
     /// Nothing certified: split.
     Unknown,
 }
@@ -108,6 +115,7 @@ impl SlotPoly {
         let mut upper = 1.0;
         let mut open = 0usize;
         let mut monotone = false;
+        let mut blurred = true;
         for f in &self.factors {
             b.clear();
             b.extend_from_slice(&f.a);
@@ -134,6 +142,9 @@ impl SlotPoly {
             }
             let lo = b0 - s1 - f.t_val;
             let up = b0 + s1 + f.t_val;
+            if lo <= 0.0 || self.band > 0.0 {
+                blurred &= s1 <= f.t_val;
+            }
             if lo <= 0.0 {
                 open += 1;
                 monotone = b.get(1).map_or(0.0, |v| v.abs()) - d1 - f.t_der > 0.0;
@@ -147,6 +158,8 @@ impl SlotPoly {
             Class::Flat
         } else if open == 1 && monotone && (self.factors.len() == 1 || self.band == 0.0) {
             Class::Single
+        } else if blurred {
+            Class::Blurred
         } else {
             Class::Unknown
         }
@@ -282,7 +295,7 @@ pub(crate) fn scan(
             stack.push((a, mid));
             continue;
         }
-        if class == Class::Unknown || class == Class::Flat {
+        if matches!(class, Class::Unknown | Class::Flat | Class::Blurred) {
             count.touches += 1;
         }
         let g_z = poly.value(z - t_a);
