@@ -34,7 +34,7 @@ use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
 use propagator::{matrix_hash, norm_inf, row_mat, ExpmCache, Taylor};
-use quadrature::{ExactView, Integrand, Running, ATOL_FRACTION};
+use quadrature::{Buffers, ExactView, Integrand, Running, ATOL_FRACTION};
 
 /// Longest chunk (s).
 const CHUNK_MAX: f64 = 1.0;
@@ -73,6 +73,8 @@ pub(crate) struct Exact {
     /// An accepted chunk not yet rolled over (its end state in `z1`, quadratures `q_next`).
     roll_pending: bool,
     q_next: Vec<f64>,
+    /// Storage of the quadratures' integrand.
+    ibuf: Buffers,
     /// The adaptive quadrature's absolute floor per quadrature component (units per s).
     floor: Vec<f64>,
     /// End of the current chunk (s) and the augmented state there.
@@ -116,6 +118,7 @@ impl Exact {
             roll_pending: false,
             q_next: Vec::new(),
             floor: Vec::new(),
+            ibuf: Buffers::default(),
             t1: 0.0,
             z1: vec![0.0; nz],
             z1_ready: false,
@@ -254,12 +257,13 @@ impl Exact {
     /// integrated from the open piece's start (on from their latest evaluation in the piece).
     fn state<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
         self.ensure_taylor();
-        let mut f = Integrand::new(
+        let mut f = Integrand::with_buffers(
             &*core.model,
             &*core.mode,
             core.sliding.as_ref(),
             &self.taylor,
             &self.floor,
+            std::mem::take(&mut self.ibuf),
         );
         let q = self.q;
         self.taylor.z_at(t, &mut f.z);
@@ -267,6 +271,7 @@ impl Exact {
         self.running
             .advance(&mut f, (self.t_piece, &self.q_piece), t, &mut out[q..]);
         core.stats.rhs_evals += f.evals;
+        self.ibuf = f.into_buffers();
     }
 }
 

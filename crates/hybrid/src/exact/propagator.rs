@@ -3,7 +3,7 @@
 //! chunk, with a bound on what its truncation leaves out.
 
 use std::collections::HashMap;
-use std::hash::{Hash, Hasher};
+use std::hash::{BuildHasherDefault, Hasher};
 
 /// Low mantissa bits of a chunk length dropped in the cache key: lengths that differ only in
 /// them (sample periods `t_{k+1} - t_k` computed in floating point) share one `expm(M h_key)`,
@@ -47,13 +47,32 @@ pub(crate) fn norm_inf(m: &[f64], n: usize) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// A hash of a matrix's bits (the cache key of its exponentials).
+/// A hash of a matrix's bits (the cache key of its exponentials): a multiply-rotate mix of
+/// every entry's bits (no cryptographic strength needed: a collision is detected by
+/// comparing the stored matrix, [`ExpmCache::propagate`]).
 pub(crate) fn matrix_hash(m: &[f64]) -> u64 {
-    let mut h = std::collections::hash_map::DefaultHasher::new();
-    for v in m {
-        v.to_bits().hash(&mut h);
+    const K: u64 = 0x517c_c1b7_2722_0a95;
+    m.iter().fold(0xcbf2_9ce4_8422_2325, |h: u64, v| {
+        (h.rotate_left(5) ^ v.to_bits()).wrapping_mul(K)
+    })
+}
+
+/// A hasher that passes a `u64` key through: the keys of [`ExpmCache`] are hashes already.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
     }
-    h.finish()
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(8) ^ u64::from(b)).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = v;
+    }
 }
 
 /// The exponentials of one matrix, by chunk-length key.
@@ -67,7 +86,7 @@ struct MatrixEntry {
 /// (the full chunk, the sample period, the stretch to a time event).
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ExpmCache {
-    entries: HashMap<u64, MatrixEntry>,
+    entries: HashMap<u64, MatrixEntry, BuildHasherDefault<KeyHasher>>,
 }
 
 /// Largest number of matrices kept (the cache is cleared past it).

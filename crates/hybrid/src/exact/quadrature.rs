@@ -53,6 +53,18 @@ pub(crate) const ATOL_FRACTION: f64 = 1e-3;
 /// Largest bisection depth of the adaptive rule.
 const MAX_DEPTH: u32 = 12;
 
+/// Reusable storage of an [`Integrand`] (kept by the propagator between evaluations).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Buffers {
+    x: Vec<f64>,
+    z: Vec<f64>,
+    dx: Vec<f64>,
+    fp: Vec<f64>,
+    fm: Vec<f64>,
+    k15: Vec<f64>,
+    g7: Vec<f64>,
+}
+
 /// What the integrand needs: the model, the phase, the chunk's trajectory, scratch.
 pub(crate) struct Integrand<'a, M: HybridModel> {
     pub model: &'a M,
@@ -83,7 +95,23 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         traj: &'a Taylor,
         floor: &'a [f64],
     ) -> Self {
+        Self::with_buffers(model, mode, sliding, traj, floor, Buffers::default())
+    }
+
+    /// An integrand on the storage `b` (given back by [`Integrand::into_buffers`]).
+    pub fn with_buffers(
+        model: &'a M,
+        mode: &'a M::Mode,
+        sliding: Option<&'a SlidingState<M::Mode>>,
+        traj: &'a Taylor,
+        floor: &'a [f64],
+        mut b: Buffers,
+    ) -> Self {
         let n = model.dim();
+        for v in [&mut b.x, &mut b.dx, &mut b.fp, &mut b.fm] {
+            v.resize(n, 0.0);
+        }
+        b.z.resize(traj.nz, 0.0);
         Self {
             model,
             mode,
@@ -91,14 +119,27 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
             traj,
             floor,
             q: model.quadrature_start(),
-            x: vec![0.0; n],
-            z: vec![0.0; traj.nz],
-            dx: vec![0.0; n],
-            fp: vec![0.0; n],
-            fm: vec![0.0; n],
-            k15: Vec::new(),
-            g7: Vec::new(),
+            x: b.x,
+            z: b.z,
+            dx: b.dx,
+            fp: b.fp,
+            fm: b.fm,
+            k15: b.k15,
+            g7: b.g7,
             evals: 0,
+        }
+    }
+
+    /// The storage, for the next integrand.
+    pub fn into_buffers(self) -> Buffers {
+        Buffers {
+            x: self.x,
+            z: self.z,
+            dx: self.dx,
+            fp: self.fp,
+            fm: self.fm,
+            k15: self.k15,
+            g7: self.g7,
         }
     }
 
