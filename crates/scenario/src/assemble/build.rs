@@ -1,8 +1,8 @@
 //! From a validated [`Scenario`] to the closed loop, its initial state and mode.
 
 use oosim_controllers::{
-    Backstepping, ControllerError, Manipulator, MassErrors, OnOffPd, Reference, Side, Thruster,
-    ThrusterConfig, VelocityNoise,
+    Backstepping, ControllerError, Manipulator, OnOffPd, Reference, Side, Thruster, ThrusterConfig,
+    VelocityNoise,
 };
 use oosim_plants::{FreeFlyers, PlantError, RigidBody};
 
@@ -44,14 +44,14 @@ pub(super) fn build(
     };
     let (law, sample_period, limit) = match (&s.controller, &plant) {
         (ControllerConfig::Backstepping(c), Plant::FreeFlyers(p)) => {
-            let errors = MassErrors::new(c.mass_errors[0], [c.mass_errors[1], c.mass_errors[2]])?;
+            let estimates = c.estimates(p.masses())?;
             let manipulators = [
                 Manipulator::new(c.manipulator_efficiency[0], c.manipulator_force_limit)?,
                 Manipulator::new(c.manipulator_efficiency[1], c.manipulator_force_limit)?,
             ];
             let law = Law::Backstepping {
                 controller: Backstepping::new(c.gains, c.thrust_law)?,
-                estimates: errors.estimate(p.masses()),
+                estimates,
                 manipulators,
             };
             (law, c.sample_period, c.manipulator_force_limit)

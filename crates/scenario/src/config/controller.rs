@@ -54,14 +54,53 @@ pub struct BacksteppingConfig {
     /// Sample period of the controller in s, `0` = continuous-time (default: `0.0`; >= 0).
     pub sample_period: f64,
     /// Relative errors of the mass estimates [body, left, right]: estimate = true x (1 + error)
-    /// (default: `[0.0, 0.0, 0.0]`; > -1).
+    /// (default: `[0.0, 0.0, 0.0]`; > -1). Ignored when [`mass_estimates`](Self::mass_estimates)
+    /// is given; the two together with a nonzero error are a conflict.
     pub mass_errors: [f64; 3],
+    /// The controller's mass estimates [m0, m1, m2] stated directly, in kg, in place of
+    /// `mass_errors` (default: none, the estimates follow from `mass_errors`; each > 0 and
+    /// finite). They stay fixed when a sweep varies the true masses.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_estimates: Option<[f64; 3]>,
     /// Fraction of the commanded force each manipulator [left, right] delivers
     /// (default: `[1.0, 1.0]`; in (0, 1]).
     pub manipulator_efficiency: [f64; 2],
     /// Saturation of each manipulator force, in N (default: none, unlimited; > 0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub manipulator_force_limit: Option<f64>,
+}
+
+impl BacksteppingConfig {
+    /// The controller's mass estimates [m0, m1, m2] in kg for the true masses `masses` (kg):
+    /// `mass_estimates` when given, else `masses x (1 + mass_errors)`.
+    pub fn estimates(
+        &self,
+        masses: [f64; 3],
+    ) -> Result<[f64; 3], oosim_controllers::ControllerError> {
+        match self.mass_estimates {
+            Some(m) => {
+                const NAMES: [&str; 3] = [
+                    "mass_estimates[0]",
+                    "mass_estimates[1]",
+                    "mass_estimates[2]",
+                ];
+                for (name, v) in NAMES.into_iter().zip(m) {
+                    if !(v.is_finite() && v > 0.0) {
+                        return Err(oosim_controllers::ControllerError::InvalidParameter {
+                            name,
+                            value: v,
+                            expected: "finite and > 0 kg",
+                        });
+                    }
+                }
+                Ok(m)
+            }
+            None => {
+                let e = self.mass_errors;
+                Ok(oosim_controllers::MassErrors::new(e[0], [e[1], e[2]])?.estimate(masses))
+            }
+        }
+    }
 }
 
 impl Default for BacksteppingConfig {
@@ -71,6 +110,7 @@ impl Default for BacksteppingConfig {
             thrust_law: ThrustLaw::Paper,
             sample_period: 0.0,
             mass_errors: [0.0; 3],
+            mass_estimates: None,
             manipulator_efficiency: [1.0, 1.0],
             manipulator_force_limit: None,
         }

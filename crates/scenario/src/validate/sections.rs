@@ -83,6 +83,31 @@ pub(super) fn check_controller(c: &mut Checker, s: &Scenario) {
                 );
             }
             c.non_negative(period_path, b.sample_period, "sample period, s");
+            if let Some(m) = b.mass_estimates {
+                for (i, who) in ["body m0", "left robot m1", "right robot m2"]
+                    .iter()
+                    .enumerate()
+                {
+                    c.positive(
+                        &format!("controller.mass_estimates[{i}]"),
+                        m[i],
+                        &format!("estimate of the {who} mass, kg"),
+                    );
+                }
+                if b.mass_errors.iter().any(|e| *e != 0.0) {
+                    let message = format!(
+                        "`controller.mass_estimates` and `controller.mass_errors` = [{}] both set the controller's \
+                         mass estimates: give one or the other",
+                        b.mass_errors.map(num).join(", ")
+                    );
+                    c.conflict(
+                        "controller.mass_estimates",
+                        message,
+                        format!("[{}]", m.map(num).join(", ")),
+                        "either `mass_estimates` (kg) or a nonzero `mass_errors`, not both",
+                    );
+                }
+            }
             for (i, who) in ["body", "left robot", "right robot"].iter().enumerate() {
                 let v = b.mass_errors[i];
                 c.range(
