@@ -62,8 +62,8 @@ fn scenario(c: &Case, reference: &str, duration: f64, initial: &str) -> Scenario
     if let oosim_scenario::config::ControllerConfig::Backstepping(b) = &mut s.controller {
         b.gains = c.gains;
     }
-    s.thrusters.force = c.force;
-    s.thrusters.trigger = c.trigger_fraction * c.force;
+    s.thrusters.force = c.force.into();
+    s.thrusters.trigger = (c.trigger_fraction * c.force).into();
     // A runaway case fails (and prints its scenario) instead of running for minutes.
     s.solver.max_steps = 200_000;
     s
@@ -84,12 +84,13 @@ fn feasible(s: &Scenario) -> bool {
     let oosim_scenario::config::ControllerConfig::Backstepping(b) = &s.controller else {
         return false;
     };
+    let (force, trigger) = (s.thrusters.force.get(0), s.thrusters.trigger.get(0));
     let dead_band = (0..2)
-        .map(|k| s.thrusters.trigger / (p.robot_masses[k] * b.gains[k + 1] * b.gains[k + 1]))
+        .map(|k| trigger / (p.robot_masses[k] * b.gains[k + 1] * b.gains[k + 1]))
         .fold(0.0, f64::max);
-    s.thrusters.force - s.thrusters.trigger >= 2.0 * total * s.reference.peak_acceleration()
+    force - trigger >= 2.0 * total * s.reference.peak_acceleration()
         && dead_band <= 0.25 * (0.5 * p.reach)
-        && s.thrusters.force / total >= 0.08
+        && force / total >= 0.08
 }
 
 fn as_toml(s: &Scenario) -> String {

@@ -129,12 +129,19 @@ impl PdValve {
         if s.thrusters.lag.iter().any(|&l| l > 0.0) {
             return Err(NoAnalytic::NotApplicable("valve lag"));
         }
+        let (Some(force), Some(trigger)) =
+            (s.thrusters.force.uniform(), s.thrusters.trigger.uniform())
+        else {
+            return Err(NoAnalytic::NotApplicable(
+                "thrusters of different force or trigger",
+            ));
+        };
         Ok(Self {
             mass: p.body_mass,
             kp: c.kp,
             kd: c.kd,
-            force: s.thrusters.force,
-            trigger: s.thrusters.trigger,
+            force,
+            trigger,
             hysteresis: s.thrusters.hysteresis,
             min_on_time: s.thrusters.min_on_time,
         })

@@ -35,7 +35,11 @@ fn check(path: &str, rtol: f64, norm: ErrorNorm) {
     let r = simulate(&s, RunOptions::default(), &mut sink).expect("assembles");
     assert!(r.failure.is_none(), "{path}: {:?}", r.failure);
 
-    let fm = s.thrusters.force;
+    let fm = s
+        .thrusters
+        .force
+        .uniform()
+        .expect("one force for both thrusters");
     let mut firing = [false; 2];
     let (mut t_prev, mut v_prev) = (0.0, s.initial_state().v0);
     let mut work = 0.0;

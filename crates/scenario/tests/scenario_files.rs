@@ -78,8 +78,8 @@ fn backstepping_paper_files_use_section_v_parameters() {
             "{file}"
         );
         assert_eq!(
-            (s.thrusters.force, s.thrusters.trigger),
-            (50.0, 40.0),
+            (s.thrusters.force.uniform(), s.thrusters.trigger.uniform()),
+            (Some(50.0), Some(40.0)),
             "{file}"
         );
         let ControllerConfig::Backstepping(c) = &s.controller else {

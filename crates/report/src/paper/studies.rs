@@ -123,14 +123,18 @@ fn sliding(run: &Run) -> Option<(f64, f64)> {
         }
     }
     spans.extend(since.map(|t0| (t0, s.t_end)));
-    let force = run.scenario.thrusters.force;
+    let force = run.scenario.thrusters.force.each();
     let rows = &run.rows.trajectory;
     let mut on = 0.0;
     for w in rows.windows(2) {
         let mid = 0.5 * (w[0].t + w[1].t);
         if spans.iter().any(|&(a, b)| mid > a && mid < b) {
             let u = |r: &oosim_scenario::run::TrajectoryRow| {
-                (r.signals.thrust[0].abs() + r.signals.thrust[1].abs()) / force
+                if force[0] == force[1] {
+                    (r.signals.thrust[0].abs() + r.signals.thrust[1].abs()) / force[0]
+                } else {
+                    r.signals.thrust[0].abs() / force[0] + r.signals.thrust[1].abs() / force[1]
+                }
             };
             on += 0.5 * (u(&w[0]) + u(&w[1])) * (w[1].t - w[0].t);
         }
@@ -175,8 +179,8 @@ pub fn valve_study(d: &mut Document, set: &RunSet<'_>, src: &str) {
         "Fig. 3's hold (580 kg, kp {} N/m, kd {} N s/m, fm {} N, ft {} N, set point 1 m from rest at 0) with one valve effect at a time on an ideal relay, {} s each. Simulated cycles from the return map on the firings; closed forms where they exist (continuous-time, lag-free): hysteresis alone gives an attracting symmetric cycle, a minimum on-time a neutral family (the member through the simulated turn-on is printed).",
         match &base.scenario.controller { ControllerConfig::PdOnOff(c) => num(c.kp), _ => "n/a".into() },
         match &base.scenario.controller { ControllerConfig::PdOnOff(c) => num(c.kd), _ => "n/a".into() },
-        num(base.scenario.thrusters.force),
-        num(base.scenario.thrusters.trigger),
+        num(base.scenario.thrusters.force.get(0)),
+        num(base.scenario.thrusters.trigger.get(0)),
         num(jobs::VALVE_DURATION)
     ));
     let mut t = Table::new(&[

@@ -244,8 +244,8 @@ pub fn params(s: &Scenario) -> Params {
         reach: plant.reach,
         gains: c.gains,
         consistent: matches!(c.thrust_law, ThrustLaw::Consistent),
-        force: t.force,
-        trigger: t.trigger,
+        force: t.force.uniform().expect("one force for both thrusters"),
+        trigger: t.trigger.uniform().expect("one trigger for both thrusters"),
     }
 }
 

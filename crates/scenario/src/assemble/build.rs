@@ -74,17 +74,17 @@ pub(super) fn build(
         ));
     }
     let t = &s.thrusters;
-    let valve = |lag: f64| ThrusterConfig {
-        force: t.force,
-        trigger: t.trigger,
+    let valve = |i: usize| ThrusterConfig {
+        force: t.force.get(i),
+        trigger: t.trigger.get(i),
         hysteresis: t.hysteresis,
         min_on_time: t.min_on_time,
-        lag,
+        lag: t.lag[i],
         isp: t.isp,
     };
     let thrusters = [
-        Thruster::new(valve(t.lag[0]), Side::Left)?,
-        Thruster::new(valve(t.lag[1]), Side::Right)?,
+        Thruster::new(valve(0), Side::Left)?,
+        Thruster::new(valve(1), Side::Right)?,
     ];
     let variance = s.sensor.velocity_noise_variance;
     let noise = if variance > 0.0 {

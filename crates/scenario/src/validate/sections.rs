@@ -2,7 +2,9 @@
 //! across sections that cannot mean what they say.
 
 use super::{num, Checker, RTOL_RANGE};
-use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario, GUARD_SAMPLES_MAX};
+use crate::config::{
+    ControllerConfig, PerThruster, PlantConfig, ReferenceConfig, Scenario, GUARD_SAMPLES_MAX,
+};
 use crate::diagnostic::{ErrorClass, WarningClass};
 
 pub(super) fn check_plant(c: &mut Checker, plant: &PlantConfig) {
@@ -29,8 +31,25 @@ pub(super) fn check_plant(c: &mut Checker, plant: &PlantConfig) {
 
 pub(super) fn check_thrusters(c: &mut Checker, s: &Scenario) {
     let t = &s.thrusters;
-    c.positive("thrusters.force", t.force, "thrust f_m, N");
-    c.positive("thrusters.trigger", t.trigger, "trigger level f_t, N");
+    let names = ["thruster1", "thruster2"];
+    for i in t.force.indices() {
+        let what = match t.force {
+            PerThruster::Both(_) => "thrust f_m, N".to_owned(),
+            PerThruster::Each(_) => format!("{} thrust f_m, N", names[i]),
+        };
+        c.positive(&t.force.path("thrusters.force", i), t.force.get(i), &what);
+    }
+    for i in t.trigger.indices() {
+        let what = match t.trigger {
+            PerThruster::Both(_) => "trigger level f_t, N".to_owned(),
+            PerThruster::Each(_) => format!("{} trigger level f_t, N", names[i]),
+        };
+        c.positive(
+            &t.trigger.path("thrusters.trigger", i),
+            t.trigger.get(i),
+            &what,
+        );
+    }
     c.non_negative(
         "thrusters.hysteresis",
         t.hysteresis,
@@ -42,32 +61,44 @@ pub(super) fn check_thrusters(c: &mut Checker, s: &Scenario) {
     if let Some(isp) = t.isp {
         c.positive("thrusters.isp", isp, "specific impulse, s");
     }
-    if t.hysteresis.is_finite() && t.trigger > 0.0 && t.hysteresis >= t.trigger {
+    // The lowest trigger bounds the hysteresis; one message for the pair.
+    let trigger = t.trigger.each()[0].min(t.trigger.each()[1]);
+    let trigger_text = match t.trigger {
+        PerThruster::Both(v) => format!("`thrusters.trigger` = {} N", num(v)),
+        PerThruster::Each(_) => format!("the lower `thrusters.trigger` = {} N", num(trigger)),
+    };
+    if t.hysteresis.is_finite() && trigger > 0.0 && t.hysteresis >= trigger {
         let message = format!(
-            "`thrusters.hysteresis` = {} N is not below `thrusters.trigger` = {} N: the switch-off level \
+            "`thrusters.hysteresis` = {} N is not below {trigger_text}: the switch-off level \
              trigger - hysteresis would be <= 0, so a thruster, once on, never turns off",
             num(t.hysteresis),
-            num(t.trigger)
         );
         c.conflict(
             "thrusters.hysteresis",
             message,
             num(t.hysteresis),
-            &format!("0 <= hysteresis < trigger = {}", num(t.trigger)),
+            &format!("0 <= hysteresis < trigger = {}", num(trigger)),
         );
     }
-    if t.trigger.is_finite() && t.force > 0.0 && t.trigger > t.force {
-        let message = format!(
-            "`thrusters.trigger` = {} N is above `thrusters.force` = {} N: a thruster fires only when asked for \
-             more than it can give",
-            num(t.trigger),
-            num(t.force)
-        );
-        c.warn(
-            WarningClass::TriggerAboveForce,
-            "thrusters.trigger",
-            message,
-        );
+    let pairs = match (t.trigger, t.force) {
+        (PerThruster::Both(_), PerThruster::Both(_)) => 0..1,
+        _ => 0..2,
+    };
+    for i in pairs {
+        let (trigger, force) = (t.trigger.get(i), t.force.get(i));
+        if trigger.is_finite() && force > 0.0 && trigger > force {
+            let (tp, fp) = (
+                t.trigger.path("thrusters.trigger", i),
+                t.force.path("thrusters.force", i),
+            );
+            let message = format!(
+                "`{tp}` = {} N is above `{fp}` = {} N: a thruster fires only when asked for \
+                 more than it can give",
+                num(trigger),
+                num(force)
+            );
+            c.warn(WarningClass::TriggerAboveForce, &tp, message);
+        }
     }
 }
 
@@ -220,7 +251,7 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
         ReferenceConfig::Hold(r) => c.finite("reference.position", r.position, "set point, m"),
     }
     let mass = s.plant.total_mass();
-    let force = s.thrusters.force;
+    let force = s.thrusters.force.each()[0].min(s.thrusters.force.each()[1]);
     let accel = s.reference.peak_acceleration();
     if accel.is_finite() && mass.is_finite() && force > 0.0 && mass * accel > force {
         let path = match s.reference {
@@ -229,10 +260,11 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
         };
         let message = format!(
             "`{path}`: the reference's peak acceleration {} m/s^2 needs {} N on the {} kg assembly, more than one \
-             thruster gives (`thrusters.force` = {} N): the body will fall behind",
+             thruster gives ({}{} N): the body will fall behind",
             num(accel),
             num(mass * accel),
             num(mass),
+            if s.thrusters.force.uniform().is_some() { "`thrusters.force` = " } else { "the weaker `thrusters.force` = " },
             num(force)
         );
         c.warn(WarningClass::ReferenceTooFast, path, message);
@@ -331,7 +363,7 @@ pub(super) fn check_initial(c: &mut Checker, s: &Scenario) {
             // m dv^2 / (2 f_m). If that alone exceeds the slack of half the reach, say so.
             let dv = (reference_start_speed(&s.reference) - st.v0).abs();
             let mass = s.plant.total_mass();
-            let force = s.thrusters.force;
+            let force = s.thrusters.force.each()[0].min(s.thrusters.force.each()[1]);
             if dv.is_finite() && force > 0.0 && mass * dv * dv / (2.0 * force) > p.reach / 2.0 {
                 let message = format!(
                     "`reference`: the reference starts at {} m/s relative to the body: catching up with {} N takes about {} s, \

@@ -218,7 +218,7 @@ pub fn replay(scenario: &Scenario) -> Replay {
         if let Some(s) = on_since[k] {
             out.on_time[k] += (t - s).to_f64();
         }
-        out.impulse[k] = fm * out.on_time[k];
+        out.impulse[k] = fm.get(k) * out.on_time[k];
     }
     out.final_state = z[..q].iter().map(|v| v.to_f64()).collect();
     out
