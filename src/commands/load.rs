@@ -1,14 +1,19 @@
 //! Loading a scenario at the CLI edge: errors and warnings rendered with miette.
 
+use std::error::Error;
 use std::fmt;
 use std::path::Path;
 
-use miette::{Diagnostic, MietteHandler, MietteHandlerOpts, ReportHandler};
+use miette::{
+    Diagnostic, LabeledSpan, MietteHandler, MietteHandlerOpts, ReportHandler, Severity, SourceCode,
+};
 use oosim_scenario::Scenario;
 
 /// A diagnostic rendered by miette's handler, with colour and Unicode only where the terminal
 /// supports them (`NO_COLOR` is honoured) and without wrapping: the headline
 /// `file:line:column: message` stays on one line, so logs of overnight runs can be grepped.
+/// A cause whose text the headline already quotes (`cannot read ... : No such file or
+/// directory`) is not printed a second time as a `╰─▶` line.
 pub struct Rendered<'a>(pub &'a dyn Diagnostic);
 
 fn handler() -> MietteHandler {
@@ -17,7 +22,65 @@ fn handler() -> MietteHandler {
 
 impl fmt::Display for Rendered<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        handler().debug(self.0, f)
+        handler().debug(&Deduplicated(self.0), f)
+    }
+}
+
+/// `inner` with its cause chain cut where the message already contains the cause's text.
+struct Deduplicated<'a>(&'a dyn Diagnostic);
+
+impl fmt::Debug for Deduplicated<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self.0, f)
+    }
+}
+
+impl fmt::Display for Deduplicated<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self.0, f)
+    }
+}
+
+impl Error for Deduplicated<'_> {
+    fn source(&self) -> Option<&(dyn Error + 'static)> {
+        let cause = self.0.source()?;
+        if self.0.to_string().contains(&cause.to_string()) {
+            None
+        } else {
+            Some(cause)
+        }
+    }
+}
+
+impl Diagnostic for Deduplicated<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.0.code()
+    }
+    fn severity(&self) -> Option<Severity> {
+        self.0.severity()
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.0.help()
+    }
+    fn url<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.0.url()
+    }
+    fn source_code(&self) -> Option<&dyn SourceCode> {
+        self.0.source_code()
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        self.0.labels()
+    }
+    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn Diagnostic> + 'b>> {
+        self.0.related()
+    }
+    fn diagnostic_source(&self) -> Option<&dyn Diagnostic> {
+        let cause = self.0.diagnostic_source()?;
+        if self.0.to_string().contains(&cause.to_string()) {
+            None
+        } else {
+            Some(cause)
+        }
     }
 }
 

@@ -65,7 +65,7 @@ fn load(path: &Path) -> Option<Sweep> {
     match Sweep::from_path(path) {
         Ok(s) => Some(s),
         Err(e) => {
-            eprintln!("{:?}", miette::Report::new(e));
+            eprintln!("{}", super::load::Rendered(&e));
             None
         }
     }
