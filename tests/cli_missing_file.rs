@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::oosim;
+use common::{fresh_dir, oosim};
 
 fn check(args: &[&str], headline: &str) {
     let out = oosim(args);
@@ -18,10 +18,20 @@ fn check(args: &[&str], headline: &str) {
 }
 
 #[test]
-fn run_on_a_missing_file_prints_the_reason_once() {
+fn run_on_a_missing_file_prints_the_reason_once_and_writes_nothing() {
+    let dir = fresh_dir("missing", "run");
     check(
-        &["run", "no/such/scenario.toml"],
+        &[
+            "run",
+            "no/such/scenario.toml",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
         "cannot read scenario file `no/such/scenario.toml`: No such file or directory",
+    );
+    assert!(
+        !dir.exists(),
+        "no output directory for a file that cannot be read"
     );
 }
 

@@ -32,8 +32,9 @@ pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -
         },
     ) {
         Ok((result, files)) => {
+            warn_reach(&result.summary);
             if !quiet {
-                print_summary(&result.summary);
+                print_summary(&result.summary, result.solver_seconds);
                 println!(
                     "wrote {}, {}, {}",
                     files.events.display(),
@@ -66,8 +67,32 @@ pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -
     }
 }
 
-/// The one-screen summary.
-pub fn print_summary(s: &Summary) {
+/// One warning line on stderr if the robots left the manipulator reach: which distance, when
+/// it first left `(0, reach)` and how many times it did.
+pub fn warn_reach(s: &Summary) {
+    if let (Some(v), Some(reach)) = (&s.first_reach_violation, s.reach) {
+        let side = if v.value <= 0.5 * reach {
+            "reached 0 (the robot touches the body)"
+        } else {
+            "exceeded the reach"
+        };
+        eprintln!(
+            "warning: {}: the robots leave the manipulator reach: {} {side}, {} = {} m (reach {} m), first at t = {} s; {} violation{} in all",
+            s.name,
+            v.distance,
+            v.distance,
+            v.value,
+            reach,
+            v.t,
+            s.reach_violations,
+            if s.reach_violations == 1 { "" } else { "s" }
+        );
+    }
+}
+
+/// The one-screen summary; `solver_seconds` is the measured wall time of the simulation (s),
+/// which the summary itself holds as 0 when reproducible bytes were asked for.
+pub fn print_summary(s: &Summary, solver_seconds: f64) {
     println!("{} ({}, t = {} s)", s.name, s.status, s.t_end);
     println!(
         "  body error     max |e0| {:.6e} m   rms {:.6e} m   final {:.6e} m",
@@ -105,6 +130,6 @@ pub fn print_summary(s: &Summary) {
         s.rejected_steps,
         s.rhs_evals,
         s.events,
-        s.solver_seconds * 1e3
+        solver_seconds * 1e3
     );
 }

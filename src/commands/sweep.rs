@@ -277,8 +277,9 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
                     eprintln!("error: {}: {e}", path.display());
                 }
             }
+            super::run::warn_reach(&result.summary);
             if !quiet {
-                super::run::print_summary(&result.summary);
+                super::run::print_summary(&result.summary, result.solver_seconds);
                 println!(
                     "wrote {}, {}, {}, {}",
                     files.events.display(),

@@ -23,7 +23,7 @@ pub use outdir::{claim, lock_input, DirLock, Layout, OutputDirError, LOCK_FILE, 
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use storage::{tmp_name, Storage, StorageFile};
-pub use summary::Summary;
+pub use summary::{ReachViolation, Summary};
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
 use crate::config::{Engine, Scenario};
@@ -46,6 +46,9 @@ pub struct RunResult {
     pub summary: Summary,
     /// Why the run stopped early, if it did.
     pub failure: Option<RunFailure>,
+    /// The measured wall time of the simulation alone (s), also when the summary was asked
+    /// for reproducible bytes (and says 0).
+    pub solver_seconds: f64,
 }
 
 /// Why a run stopped before its end.
@@ -157,6 +160,9 @@ pub fn simulate<S: Sink>(
         distance_max: reach.map(|_| ex.d_max),
         reach,
         reach_violations: ex.reach_violations,
+        first_reach_violation: ex
+            .first_violation
+            .map(|(t, distance, value)| ReachViolation { t, distance, value }),
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
         engine: engine.name(),
@@ -171,7 +177,11 @@ pub fn simulate<S: Sink>(
         },
     };
     let _ = model.dim();
-    Ok(RunResult { summary, failure })
+    Ok(RunResult {
+        summary,
+        failure,
+        solver_seconds: wall.as_secs_f64(),
+    })
 }
 
 /// The integrator statistics of a summary, for callers that want them as one value.

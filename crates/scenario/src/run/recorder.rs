@@ -77,6 +77,8 @@ pub(crate) struct Extrema {
     pub sliding_time: f64,
     pub sliding_since: Option<f64>,
     pub reach_violations: u64,
+    /// The first reach violation: time (s), which distance, its value (m).
+    pub first_violation: Option<(f64, &'static str, f64)>,
     pub last_e0: f64,
 }
 
@@ -246,7 +248,12 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
                         let k = usize::from(r.actuator == "thruster2");
                         self.extrema.firings[k] += 1;
                     }
-                    EventRowKind::ReachViolation => self.extrema.reach_violations += 1,
+                    EventRowKind::ReachViolation => {
+                        self.extrema.reach_violations += 1;
+                        self.extrema
+                            .first_violation
+                            .get_or_insert((r.t, r.actuator, r.value));
+                    }
                     _ => {}
                 }
                 if keeps {

@@ -55,6 +55,9 @@ pub struct Summary {
     pub reach: Option<f64>,
     /// Times a distance left `(0, reach)`.
     pub reach_violations: u64,
+    /// The first time a distance left `(0, reach)`, absent if none did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_reach_violation: Option<ReachViolation>,
     /// Whether both distances stayed inside `(0, reach)` throughout.
     pub within_reach: bool,
     /// The engine that propagated the loop: `"exact"` or `"dp5"` (`solver.method`).
@@ -70,4 +73,15 @@ pub struct Summary {
     /// Wall time of the simulation alone (s), without reading or writing files; 0 when the
     /// run was asked for reproducible bytes.
     pub solver_seconds: f64,
+}
+
+/// Where the robots first left the manipulator reach.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReachViolation {
+    /// Time of the crossing (s).
+    pub t: f64,
+    /// `distance1` or `distance2`: the robot whose distance left `(0, reach)`.
+    pub distance: &'static str,
+    /// The distance at the crossing (m): 0 or the reach, to the event tolerance.
+    pub value: f64,
 }
