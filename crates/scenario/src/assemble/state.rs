@@ -19,6 +19,10 @@ pub struct Signals {
     pub thrust: [f64; 2],
     /// Delivered manipulator forces `[u10, u02]` (N); zero for the rigid body.
     pub manipulators: [f64; 2],
+    /// The thruster commands `[c1, c2]` (N) the relays act on: eq. 8's `u1c`, `u2c`
+    /// (backstepping) or the PD's `s` for both (held between samples by a sampled
+    /// controller).
+    pub commands: [f64; 2],
 }
 
 impl ClosedLoop {
@@ -93,7 +97,9 @@ impl ClosedLoop {
         let d = self.desired(t, mode);
         let x = &self.absolute(z, &d);
         let inputs: Inputs<f64> = self.inputs(z, mode, &d);
-        let [u1, u2, u10, u02] = self.describe(mode, &inputs).forces;
+        let affine = self.describe(mode, &inputs);
+        let [u1, u2, u10, u02] = affine.forces;
+        let commands = [affine.commands[2], affine.commands[3]];
         let thrust = match sliding {
             Some((a, plus, minus)) => {
                 let (p, m) = (plus.thrust(), minus.thrust());
@@ -108,6 +114,7 @@ impl ClosedLoop {
                 distances: p.distances(x),
                 thrust,
                 manipulators: [u10, u02],
+                commands,
             },
             Plant::Rigid(_) => Signals {
                 x_des: d[0],
@@ -115,6 +122,7 @@ impl ClosedLoop {
                 distances: [f64::NAN; 2],
                 thrust,
                 manipulators: [0.0; 2],
+                commands,
             },
         }
     }

@@ -78,10 +78,10 @@ impl CsvSink {
         let mut tr = BufWriter::new(storage.create(trajectory)?);
         if free_flyers {
             writeln!(ev, "t,kind,actuator,value,x0,v0,x1,v1,x2,v2")?;
-            writeln!(tr, "t,x0,v0,x1,v1,x2,v2,x_des,e0,d1,d2,u1,u2,u10,u02")?;
+            writeln!(tr, "t,x0,v0,x1,v1,x2,v2,x_des,e0,d1,d2,c1,c2,u1,u2,u10,u02")?;
         } else {
             writeln!(ev, "t,kind,actuator,value,x,v")?;
-            writeln!(tr, "t,x,v,x_des,e0,u1,u2")?;
+            writeln!(tr, "t,x,v,x_des,e0,c1,c2,u1,u2")?;
         }
         Ok(Self {
             events: ev,
@@ -119,13 +119,22 @@ impl Sink for CsvSink {
                 s.e0,
                 s.distances[0],
                 s.distances[1],
+                s.commands[0],
+                s.commands[1],
                 s.thrust[0],
                 s.thrust[1],
                 s.manipulators[0],
                 s.manipulators[1],
             ]
         } else {
-            &[s.x_des, s.e0, s.thrust[0], s.thrust[1]]
+            &[
+                s.x_des,
+                s.e0,
+                s.commands[0],
+                s.commands[1],
+                s.thrust[0],
+                s.thrust[1],
+            ]
         };
         for v in tail {
             line.push(',');
