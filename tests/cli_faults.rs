@@ -137,6 +137,7 @@ fn run_faults_exit_1_with_a_typed_message_and_keep_partial_outputs() {
         let names = names_in(&out);
         let want = [
             "events.partial.csv",
+            "scenario.toml",
             "summary.json",
             "trajectory.partial.csv",
         ];
@@ -191,7 +192,12 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
     assert_eq!(good.status.code(), Some(0), "{}", stderr(&good));
     assert_eq!(
         names_in(&out),
-        ["events.csv", "summary.json", "trajectory.csv"]
+        [
+            "events.csv",
+            "scenario.toml",
+            "summary.json",
+            "trajectory.csv"
+        ]
     );
     let bad = run("tests/fixtures/faults/too_many_steps.toml", &out, &["-q"]);
     assert_eq!(bad.status.code(), Some(1));
@@ -199,6 +205,7 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
         names_in(&out),
         [
             "events.partial.csv",
+            "scenario.toml",
             "summary.json",
             "trajectory.partial.csv"
         ]
@@ -213,7 +220,12 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
     assert_eq!(good.status.code(), Some(0));
     assert_eq!(
         names_in(&out),
-        ["events.csv", "summary.json", "trajectory.csv"]
+        [
+            "events.csv",
+            "scenario.toml",
+            "summary.json",
+            "trajectory.csv"
+        ]
     );
     assert_eq!(summary(&out)["status"], "ok");
 }
@@ -347,13 +359,18 @@ fn an_output_dir_whose_temporary_name_is_taken_is_bad_input() {
 }
 
 #[test]
-fn a_finished_run_leaves_only_its_three_files() {
+fn a_finished_run_leaves_only_its_four_files() {
     let out = fresh_dir("clean");
     let o = run(GOOD, &out, &["-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(
         names_in(&out),
-        ["events.csv", "summary.json", "trajectory.csv"]
+        [
+            "events.csv",
+            "scenario.toml",
+            "summary.json",
+            "trajectory.csv"
+        ]
     );
 }
 
@@ -425,7 +442,12 @@ fn a_run_within_reach_says_so() {
 // ---------------------------------------------------------------------------------------------
 // Determinism
 
-const FILES: [&str; 3] = ["events.csv", "trajectory.csv", "summary.json"];
+const FILES: [&str; 4] = [
+    "events.csv",
+    "trajectory.csv",
+    "summary.json",
+    "scenario.toml",
+];
 
 fn bytes(dir: &Path) -> Vec<Vec<u8>> {
     FILES

@@ -243,6 +243,7 @@ fn regression_a_full_disk_at_any_write_keeps_partial_outputs_and_no_stale_ok_res
                     names_in(&dir),
                     [
                         "events.partial.csv",
+                        "scenario.toml",
                         "summary.json",
                         "trajectory.partial.csv"
                     ],
@@ -335,6 +336,7 @@ fn regression_a_run_that_fills_a_small_tmpfs_fails_with_partial_outputs() {
         names_in(&out),
         [
             "events.partial.csv",
+            "scenario.toml",
             "summary.json",
             "trajectory.partial.csv"
         ]

@@ -7,7 +7,8 @@ use std::path::Path;
 use miette::{
     Diagnostic, LabeledSpan, MietteHandler, MietteHandlerOpts, ReportHandler, Severity, SourceCode,
 };
-use oosim_scenario::Scenario;
+use oosim_scenario::run::Provenance;
+use oosim_scenario::{Scenario, ScenarioError};
 
 /// A diagnostic rendered by miette's handler, with colour and Unicode only where the terminal
 /// supports them (`NO_COLOR` is honoured) and without wrapping: the headline
@@ -86,12 +87,28 @@ impl Diagnostic for Deduplicated<'_> {
 
 /// Loads `path`, printing warnings; on error prints the diagnostic and returns `None`.
 pub fn load(path: &Path) -> Option<Scenario> {
-    match Scenario::from_path(path) {
-        Ok(loaded) => {
+    load_with_provenance(path).map(|(s, _)| s)
+}
+
+/// [`load`], with the provenance of the file (its SHA-256 and the warnings) for the outputs.
+/// The file is read once: the bytes hashed are the bytes validated.
+pub fn load_with_provenance(path: &Path) -> Option<(Scenario, Provenance)> {
+    let loaded = oosim_scenario::read_input_file(path)
+        .map_err(|source| ScenarioError::Read {
+            path: path.to_owned(),
+            source,
+        })
+        .and_then(|bytes| {
+            Scenario::from_toml_bytes(&bytes, &path.display().to_string())
+                .map(|l| (l, Provenance::of_file(&bytes, &[])))
+        });
+    match loaded {
+        Ok((loaded, mut provenance)) => {
             for w in &loaded.warnings {
                 eprintln!("{}", Rendered(w));
             }
-            Some(loaded.scenario)
+            provenance.warnings = loaded.warnings.iter().map(Into::into).collect();
+            Some((loaded.scenario, provenance))
         }
         Err(e) => {
             eprintln!("{}", Rendered(&e));

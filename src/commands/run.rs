@@ -4,13 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use oosim_scenario::run::{run_to_dir, RunError, RunOptions, Summary};
+use oosim_scenario::run::{run_to_dir_with, RunError, RunOptions, Summary};
 
 use crate::exit;
 
 /// Runs `path` into `out` (default `out/<name>`).
 pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -> ExitCode {
-    let Some(scenario) = super::load::load(path) else {
+    let Some((scenario, provenance)) = super::load::load_with_provenance(path) else {
         return ExitCode::from(exit::USAGE);
     };
     let dir = match out {
@@ -23,23 +23,25 @@ pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -
             }
         },
     };
-    match run_to_dir(
+    match run_to_dir_with(
         &scenario,
         &dir,
         RunOptions {
             stream: 0,
             reproducible,
         },
+        &provenance,
     ) {
         Ok((result, files)) => {
             warn_reach(&result.summary);
             if !quiet {
                 print_summary(&result.summary, result.solver_seconds);
                 println!(
-                    "wrote {}, {}, {}",
+                    "wrote {}, {}, {}, {}",
                     files.events.display(),
                     files.trajectory.display(),
-                    files.summary.display()
+                    files.summary.display(),
+                    dir.join("scenario.toml").display()
                 );
             }
             if result.failure.is_none() {

@@ -11,7 +11,9 @@ use std::time::Duration;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use oosim_report::sweep::{self, ExecOptions, RunDone, Shard, Sweep};
-use oosim_scenario::run::{claim, run_in, Layout, RunError, RunOptions, Storage, RUN_FILES};
+use oosim_scenario::run::{
+    claim, resolved_toml, run_in_with, Layout, Provenance, RunError, RunOptions, Storage, RUN_FILES,
+};
 
 use crate::exit;
 
@@ -63,7 +65,15 @@ fn parse_timeout(text: &str) -> Result<Duration, String> {
 
 fn load(path: &Path) -> Option<Sweep> {
     match Sweep::from_path(path) {
-        Ok(s) => Some(s),
+        Ok(s) => {
+            // The bases' warnings, as `oosim run` prints them; sweep.json records them too.
+            for (_, warnings) in sweep::base_warnings(&s) {
+                for w in &warnings {
+                    eprintln!("{}", super::load::Rendered(w));
+                }
+            }
+            Some(s)
+        }
         Err(e) => {
             eprintln!("{}", super::load::Rendered(&e));
             None
@@ -94,9 +104,10 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
         }
     }
     if let Some(k) = args.emit {
-        return match sw.scenario_text(&sw.spec(k), true) {
-            Ok(text) => {
-                print!("{text}");
+        let spec = sw.spec(k);
+        return match sw.scenario(&spec, true) {
+            Ok(scenario) => {
+                print!("{}{}", run_header(&sw, &spec), resolved_toml(&scenario));
                 ExitCode::SUCCESS
             }
             Err(e) => {
@@ -235,6 +246,15 @@ pub fn sweep(args: SweepArgs) -> ExitCode {
     ExitCode::SUCCESS
 }
 
+/// The comment line that starts a sweep run's `scenario.toml` (and `--emit K`): which run of
+/// which sweep, base and noise stream.
+fn run_header(sw: &Sweep, spec: &sweep::RunSpec) -> String {
+    sw.scenario_text(spec, true)
+        .ok()
+        .and_then(|text| text.lines().next().map(|l| format!("{l}\n")))
+        .unwrap_or_default()
+}
+
 /// `--only K`: the run alone, with events.csv, trajectory.csv, summary.json and its
 /// scenario.toml, on the same noise stream as in the sweep.
 fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
@@ -254,12 +274,10 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
         eprintln!("error: run {k}: {e}");
         return ExitCode::from(exit::USAGE);
     }
-    let mut files: Vec<&str> = RUN_FILES.to_vec();
-    files.extend(["scenario.toml", ".scenario.toml.tmp"]);
     let lock = match claim(
         dir,
         Layout {
-            files: &files,
+            files: RUN_FILES,
             dirs: &[],
         },
     ) {
@@ -269,14 +287,21 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
             return ExitCode::from(exit::USAGE);
         }
     };
-    match run_in(&scenario, &lock, options, &Storage::disk()) {
+    // The resolved scenario, under a comment saying which run of which sweep it is.
+    let header = match sw.scenario_text(&spec, true) {
+        Ok(text) => text
+            .lines()
+            .next()
+            .map(|l| format!("{l}\n"))
+            .unwrap_or_default(),
+        Err(_) => String::new(),
+    };
+    let provenance = Provenance {
+        header,
+        ..Provenance::default()
+    };
+    match run_in_with(&scenario, &lock, options, &Storage::disk(), &provenance) {
         Ok((result, files)) => {
-            if let Ok(text) = sw.scenario_text(&spec, true) {
-                let path = dir.join("scenario.toml");
-                if let Err(e) = sweep::write_atomic(&path, text.as_bytes()) {
-                    eprintln!("error: {}: {e}", path.display());
-                }
-            }
             super::run::warn_reach(&result.summary);
             if !quiet {
                 super::run::print_summary(&result.summary, result.solver_seconds);

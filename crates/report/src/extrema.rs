@@ -87,6 +87,7 @@ mod tests {
                 distances: [f64::NAN; 2],
                 thrust: [0.0; 2],
                 manipulators: [0.0; 2],
+                commands: [0.0; 2],
             },
         }
     }

@@ -45,6 +45,7 @@ fn alternating(
                 distances: [f64::NAN; 2],
                 thrust: [0.0; 2],
                 manipulators: [0.0; 2],
+                commands: [0.0; 2],
             },
         });
         t += half + jitter(i);

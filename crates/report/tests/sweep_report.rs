@@ -28,6 +28,9 @@ fn meta(mode: &str, seed: Option<u64>, runs: u64, params: &[&str]) -> SweepMeta 
         params: params.iter().map(|s| s.to_string()).collect(),
         shard: None,
         complete: true,
+        oosim_version: String::new(),
+        sweep_sha256: String::new(),
+        base_files: Vec::new(),
     }
 }
 

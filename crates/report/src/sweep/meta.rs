@@ -3,7 +3,8 @@
 
 use std::path::Path;
 
-use oosim_scenario::run::Storage;
+use oosim_scenario::run::{sha256_hex, Storage, WarningRecord, OOSIM_VERSION};
+use oosim_scenario::Scenario;
 use serde::{Deserialize, Serialize};
 
 use super::spec::{Mode, Sweep};
@@ -63,6 +64,43 @@ pub struct SweepMeta {
     pub shard: Option<Shard>,
     /// Whether every run of the slice is in runs.csv.
     pub complete: bool,
+    /// The oosim version that ran the sweep.
+    #[serde(default)]
+    pub oosim_version: String,
+    /// SHA-256 of the sweep file's bytes (hex).
+    #[serde(default)]
+    pub sweep_sha256: String,
+    /// Per base, in file order: its file, the SHA-256 of its bytes and its loader warnings.
+    #[serde(default)]
+    pub base_files: Vec<BaseProvenance>,
+}
+
+/// The provenance of one base scenario of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BaseProvenance {
+    /// The base's label.
+    pub label: String,
+    /// SHA-256 of the base file's bytes (hex).
+    pub sha256: String,
+    /// The loader's warnings for the base, `{code, key, message}`.
+    pub warnings: Vec<WarningRecord>,
+}
+
+/// SHA-256 (hex) of the file at `path`, or the empty string if it cannot be read any more.
+fn file_sha256(path: &Path) -> String {
+    oosim_scenario::read_input_file(path).map_or_else(|_| String::new(), |b| sha256_hex(&b))
+}
+
+/// The loader's warnings for each base of `sweep`, in file order: `(label, warnings)`.
+pub fn base_warnings(sweep: &Sweep) -> Vec<(String, Vec<oosim_scenario::Warning>)> {
+    sweep
+        .bases
+        .iter()
+        .map(|b| {
+            let w = Scenario::from_path(&b.path).map_or_else(|_| Vec::new(), |l| l.warnings);
+            (b.label.clone(), w)
+        })
+        .collect()
 }
 
 /// The format tag of sweep.json.
@@ -87,6 +125,17 @@ impl SweepMeta {
             params: sweep.params.iter().map(|p| p.name.clone()).collect(),
             shard,
             complete: false,
+            oosim_version: OOSIM_VERSION.to_owned(),
+            sweep_sha256: file_sha256(&sweep.file),
+            base_files: base_warnings(sweep)
+                .into_iter()
+                .zip(&sweep.bases)
+                .map(|((label, w), b)| BaseProvenance {
+                    label,
+                    sha256: file_sha256(&b.path),
+                    warnings: w.iter().map(WarningRecord::from).collect(),
+                })
+                .collect(),
         }
     }
 

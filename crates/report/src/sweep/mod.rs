@@ -27,7 +27,7 @@ pub use exec::{
 };
 pub use limits::{MAX_RUNS, MAX_SHAPES};
 pub use merge::{merge, merge_with, MergeError};
-pub use meta::{Shard, SweepMeta};
+pub use meta::{base_warnings, BaseProvenance, Shard, SweepMeta};
 pub use path::{KeyPath, PathError, Segment};
 pub use plan::{format_value, RunSpec, PARAM_STREAM};
 pub use report::write_report;

@@ -11,7 +11,7 @@ use super::csv_number as num;
 use super::outdir::{claim, DirLock, Layout, OutputDirError, RUN_FILES};
 use super::rows::{EventRow, TrajectoryRow};
 use super::storage::{tmp_name, Storage, StorageFile};
-use super::{simulate, RunFailure, RunOptions, RunResult, Sink};
+use super::{resolved_toml, simulate, Provenance, RunFailure, RunOptions, RunResult, Sink};
 use crate::assemble::{AssembleError, ClosedLoop};
 use crate::config::{PlantConfig, Scenario};
 
@@ -184,6 +184,24 @@ pub fn run_to_dir(
     run_to_dir_on(scenario, dir, options, &Storage::disk())
 }
 
+/// [`run_to_dir`] recording `provenance` in `summary.json` and `scenario.toml`.
+pub fn run_to_dir_with(
+    scenario: &Scenario,
+    dir: &Path,
+    options: RunOptions,
+    provenance: &Provenance,
+) -> Result<(RunResult, OutputFiles), RunError> {
+    ClosedLoop::from_scenario(scenario, options.stream)?;
+    let lock = claim(
+        dir,
+        Layout {
+            files: RUN_FILES,
+            dirs: &[],
+        },
+    )?;
+    run_in_with(scenario, &lock, options, &Storage::disk(), provenance)
+}
+
 /// [`run_to_dir`] with every byte written through `storage` (a [`Storage::full_after`] in
 /// tests of the disk-full path). Assembles the closed loop, then [claims](super::claim) `dir`
 /// for [`RUN_FILES`] (its lock is held until the outputs are in place); see [`run_in`].
@@ -225,6 +243,19 @@ pub fn run_in(
     options: RunOptions,
     storage: &Storage,
 ) -> Result<(RunResult, OutputFiles), RunError> {
+    run_in_with(scenario, lock, options, storage, &Provenance::default())
+}
+
+/// [`run_in`] with `provenance` in `summary.json`, and the resolved scenario in
+/// `scenario.toml`: written as `.scenario.toml.tmp` in step 1 (beside the reserve of the
+/// summary) and renamed into place after the CSV files, before `summary.json`.
+pub fn run_in_with(
+    scenario: &Scenario,
+    lock: &DirLock,
+    options: RunOptions,
+    storage: &Storage,
+    provenance: &Provenance,
+) -> Result<(RunResult, OutputFiles), RunError> {
     let dir = lock.dir();
     let free_flyers = matches!(scenario.plant, PlantConfig::FreeFlyers(_));
     let final_events = dir.join("events.csv");
@@ -237,14 +268,21 @@ pub fn run_in(
         tmp_name(&final_traj),
         tmp_name(&summary),
     );
+    let resolved = dir.join("scenario.toml");
+    let tmp_resolved = tmp_name(&resolved);
     let remove_tmp = || {
-        for t in [&tmp_events, &tmp_traj, &tmp_summary] {
+        for t in [&tmp_events, &tmp_traj, &tmp_summary, &tmp_resolved] {
             let _ = fs::remove_file(t);
         }
     };
     let prepared = CsvSink::create_on(storage, &tmp_events, &tmp_traj, free_flyers).and_then(|s| {
         let mut reserve = storage.create(&tmp_summary)?;
         reserve.write_all(&[b' '; SUMMARY_RESERVE])?;
+        // The resolved scenario is known before the run: written now, renamed into place
+        // with the outputs, so that a disk filled by the run cannot keep it from the disk.
+        let mut f = storage.create(&tmp_resolved)?;
+        f.write_all(format!("{}{}", provenance.header, resolved_toml(scenario)).as_bytes())?;
+        f.sync_all()?;
         Ok((s, reserve))
     });
     let (mut sink, mut reserve) = match prepared {
@@ -296,6 +334,9 @@ pub fn run_in(
     }
     fs::rename(&tmp_events, &events).map_err(werr(&events))?;
     fs::rename(&tmp_traj, &trajectory).map_err(werr(&trajectory))?;
+    fs::rename(&tmp_resolved, &resolved).map_err(werr(&resolved))?;
+    result.summary.scenario_sha256 = provenance.scenario_sha256.clone();
+    result.summary.warnings = provenance.warnings.clone();
     let mut json =
         serde_json::to_string_pretty(&result.summary).expect("a summary always serialises");
     json.push('\n');

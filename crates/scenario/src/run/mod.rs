@@ -5,6 +5,7 @@ mod fault;
 mod files;
 mod number;
 mod outdir;
+mod provenance;
 mod recorder;
 mod rows;
 mod storage;
@@ -16,10 +17,12 @@ use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
 pub use fault::component_name;
 pub use files::{
-    run_in, run_to_dir, run_to_dir_on, CsvSink, OutputFiles, RunError, SUMMARY_RESERVE,
+    run_in, run_in_with, run_to_dir, run_to_dir_on, run_to_dir_with, CsvSink, OutputFiles,
+    RunError, SUMMARY_RESERVE,
 };
 pub use number::csv_number;
 pub use outdir::{claim, lock_input, DirLock, Layout, OutputDirError, LOCK_FILE, RUN_FILES};
+pub use provenance::{resolved_toml, sha256_hex, Provenance, WarningRecord, OOSIM_VERSION};
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use storage::{tmp_name, Storage, StorageFile};
@@ -130,6 +133,9 @@ pub fn simulate<S: Sink>(
     let reach = model.reach();
     let summary = Summary {
         name: scenario.name.clone(),
+        oosim_version: OOSIM_VERSION,
+        scenario_sha256: None,
+        warnings: Vec::new(),
         status: if failure.is_some() { "failed" } else { "ok" },
         error: failure
             .as_ref()

@@ -46,11 +46,13 @@ pub const RUN_FILES: &[&str] = &[
     "events.csv",
     "trajectory.csv",
     "summary.json",
+    "scenario.toml",
     "events.partial.csv",
     "trajectory.partial.csv",
     ".events.csv.tmp",
     ".trajectory.csv.tmp",
     ".summary.json.tmp",
+    ".scenario.toml.tmp",
 ];
 
 /// A claimed output directory: the lock is held until this is dropped, and the lock file is

@@ -8,6 +8,13 @@ use serde::Serialize;
 pub struct Summary {
     /// Scenario name.
     pub name: String,
+    /// The oosim version that ran it.
+    pub oosim_version: &'static str,
+    /// SHA-256 of the scenario file's bytes (hex); absent for a scenario built in memory.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scenario_sha256: Option<String>,
+    /// The loader's warnings (`code`, `key`, `message`).
+    pub warnings: Vec<super::WarningRecord>,
     /// `"ok"` or `"failed"`.
     pub status: &'static str,
     /// Why the run failed, if it did.
