@@ -36,6 +36,17 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Write a complete scenario with every key and its default, to start a study from.
+    Init {
+        /// The file to write (refused if it exists, unless --force).
+        file: PathBuf,
+        /// The plant: "free_flyers" (body and two robots) or "rigid_body".
+        #[arg(long, default_value = "free_flyers")]
+        kind: String,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
     /// Run a grid or Monte Carlo sweep over a base scenario into runs.csv and a report.
     Sweep(commands::sweep::SweepArgs),
     /// Join the shards of one sweep into one runs.csv and report.
@@ -118,6 +129,7 @@ fn main() -> ExitCode {
             out,
             quiet,
         } => commands::compare::compare(&scenarios, out, quiet),
+        Command::Init { file, kind, force } => commands::init::init(&file, &kind, force),
         Command::Sweep(args) => commands::sweep::sweep(args),
         Command::Merge {
             dirs,

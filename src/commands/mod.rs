@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod compare;
+pub mod init;
 pub mod load;
 pub mod merge;
 pub mod paper;
