@@ -8,7 +8,7 @@ use std::process::Command;
 
 mod common;
 
-use common::{fresh_dir, root, BIN};
+use common::{fresh_dir, oosim, root, BIN};
 
 /// The bodies of the ```sh blocks of `markdown`, in order.
 fn sh_blocks(markdown: &str) -> Vec<String> {
@@ -97,6 +97,14 @@ fn every_command_of_the_tutorial_runs() {
             .to_owned()
     };
     assert_eq!(impulse(&a), impulse(&b));
+    // The study the tutorial wrote is a valid scenario with the edits it made.
+    let mine = dir.join("my_study.toml");
+    assert_eq!(
+        oosim(&["validate", mine.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    let text = fs::read_to_string(&mine).unwrap();
+    assert!(text.contains("\ntrigger = 20.0\n") && text.contains("\nduration = 40.0\n"));
     let runs = fs::read_to_string(dir.join("out/my_sweep/runs.csv")).unwrap();
     assert_eq!(runs.lines().count(), 5, "{runs}");
 }
