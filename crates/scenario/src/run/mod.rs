@@ -5,6 +5,7 @@ mod fault;
 mod files;
 mod number;
 mod outdir;
+mod provenance;
 mod recorder;
 mod rows;
 mod storage;
@@ -16,14 +17,16 @@ use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
 pub use fault::component_name;
 pub use files::{
-    run_in, run_to_dir, run_to_dir_on, CsvSink, OutputFiles, RunError, SUMMARY_RESERVE,
+    run_in, run_in_with, run_to_dir, run_to_dir_on, run_to_dir_with, CsvSink, OutputFiles,
+    RunError, SUMMARY_RESERVE,
 };
 pub use number::csv_number;
 pub use outdir::{claim, lock_input, DirLock, Layout, OutputDirError, LOCK_FILE, RUN_FILES};
+pub use provenance::{resolved_toml, sha256_hex, Provenance, WarningRecord, OOSIM_VERSION};
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use storage::{tmp_name, Storage, StorageFile};
-pub use summary::Summary;
+pub use summary::{ReachViolation, Summary};
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
 use crate::config::{Engine, Scenario};
@@ -46,6 +49,9 @@ pub struct RunResult {
     pub summary: Summary,
     /// Why the run stopped early, if it did.
     pub failure: Option<RunFailure>,
+    /// The measured wall time of the simulation alone (s), also when the summary was asked
+    /// for reproducible bytes (and says 0).
+    pub solver_seconds: f64,
 }
 
 /// Why a run stopped before its end.
@@ -127,6 +133,9 @@ pub fn simulate<S: Sink>(
     let reach = model.reach();
     let summary = Summary {
         name: scenario.name.clone(),
+        oosim_version: OOSIM_VERSION,
+        scenario_sha256: None,
+        warnings: Vec::new(),
         status: if failure.is_some() { "failed" } else { "ok" },
         error: failure
             .as_ref()
@@ -157,6 +166,9 @@ pub fn simulate<S: Sink>(
         distance_max: reach.map(|_| ex.d_max),
         reach,
         reach_violations: ex.reach_violations,
+        first_reach_violation: ex
+            .first_violation
+            .map(|(t, distance, value)| ReachViolation { t, distance, value }),
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
         engine: engine.name(),
@@ -171,7 +183,11 @@ pub fn simulate<S: Sink>(
         },
     };
     let _ = model.dim();
-    Ok(RunResult { summary, failure })
+    Ok(RunResult {
+        summary,
+        failure,
+        solver_seconds: wall.as_secs_f64(),
+    })
 }
 
 /// The integrator statistics of a summary, for callers that want them as one value.
