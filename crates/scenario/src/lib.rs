@@ -32,4 +32,4 @@ pub use diagnostic::{
 pub use load::Loaded;
 pub use out_name::{name_fault, out_dir_under, MAX_NAME_BYTES, PLAIN_NAME};
 pub use read::{read_input_file, utf8_text, Utf8Fault, MAX_INPUT_BYTES};
-pub use validate::{G0, MAX_TRAJECTORY_ROWS, RTOL_RANGE};
+pub use validate::{G0, MAX_THRUST_ACCELERATION, MAX_TRAJECTORY_ROWS, RTOL_RANGE};

@@ -5,6 +5,8 @@
 mod sections;
 mod work;
 
+pub use work::MAX_THRUST_ACCELERATION;
+
 use crate::config::Scenario;
 use crate::diagnostic::{ErrorClass, WarningClass};
 

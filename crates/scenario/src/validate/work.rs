@@ -6,13 +6,57 @@
 //! exceeds `solver.max_steps` would stop with "too many steps" after minutes of work; it is
 //! refused at once, naming the key. (The trajectory-row limit, [`super::MAX_TRAJECTORY_ROWS`],
 //! is checked with the other output settings.)
+//!
+//! A thrust acceleration far beyond any spacecraft's makes the on-off limit cycles shorter in
+//! proportion: a 1e18 N thruster on a 90 kg robot switches so often that the run stops with
+//! "too many steps" after a minute. No closed form bounds the switchings of every loop, so the
+//! check is a documented physical range instead: `force / mass` of the body a thruster moves
+//! (the robot carrying it, or the rigid assembly) at most [`MAX_THRUST_ACCELERATION`].
 
 use super::{num, Checker};
-use crate::config::{ReferenceConfig, Scenario};
+use crate::config::{PlantConfig, ReferenceConfig, Scenario};
+
+/// The largest thrust acceleration a scenario may ask for (m/s^2): `force / mass` of the body a
+/// thruster moves. 1e6 m/s^2 (about 1e5 g) is four orders of magnitude above a chemical
+/// thruster on a small spacecraft; at it the paper's loops still finish in well under a second.
+pub const MAX_THRUST_ACCELERATION: f64 = 1e6;
+
+/// The mass (kg) that thruster `i` accelerates: its robot, or the rigid assembly.
+fn thruster_mass(plant: &PlantConfig, i: usize) -> f64 {
+    match plant {
+        PlantConfig::FreeFlyers(p) => p.robot_masses[i],
+        PlantConfig::RigidBody(p) => p.body_mass,
+    }
+}
 use crate::diagnostic::WarningClass;
 
 /// Refuses runs whose lower bound on the steps exceeds `solver.max_steps`.
 pub(super) fn check_work(c: &mut Checker, s: &Scenario) {
+    let force = &s.thrusters.force;
+    for i in force.indices() {
+        let (f, m) = (force.get(i), thruster_mass(&s.plant, i));
+        if f.is_finite() && m.is_finite() && m > 0.0 && f / m > MAX_THRUST_ACCELERATION {
+            let path = force.path("thrusters.force", i);
+            let message = format!(
+                "`{path}` = {} N on {} kg is a thrust acceleration of {} m/s^2, more than the limit of {} m/s^2: \
+                 the on-off limit cycles shorten in proportion and the run would take minutes before stopping \
+                 with \"too many steps\"",
+                num(f),
+                num(m),
+                num(f / m),
+                num(MAX_THRUST_ACCELERATION)
+            );
+            c.conflict(
+                &path,
+                message,
+                num(f),
+                &format!(
+                    "force <= {} N for this mass",
+                    num(MAX_THRUST_ACCELERATION * m)
+                ),
+            );
+        }
+    }
     let max_steps = s.solver.max_steps as f64;
     let period = s.controller.sample_period();
     if period > 0.0 && s.duration / period > max_steps {
