@@ -57,7 +57,7 @@ class Run:
         """trajectory.csv as a DataFrame (dict of numpy arrays without pandas).
 
         Columns (s, m, m/s, N): ``t``, the plant state (``x0, v0, x1, v1, x2, v2`` or
-        ``x, v``), ``x_des``, ``e0``, ``d1, d2`` (free flyers), ``u1, u2`` (thrust),
+        ``x, v``), ``x_des``, ``e0``, ``d1, d2`` (free flyers), ``c1, c2`` (thrust commands), ``u1, u2`` (thrust),
         ``u10, u02`` (manipulator forces, free flyers). Rows on the ``output.step`` grid and
         on both sides of every event.
         """

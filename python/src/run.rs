@@ -17,10 +17,11 @@ use crate::scenario::PyScenario;
 
 /// Trajectory columns of a run of free flyers, as in trajectory.csv.
 const TRAJ_FREE_FLYERS: &[&str] = &[
-    "t", "x0", "v0", "x1", "v1", "x2", "v2", "x_des", "e0", "d1", "d2", "u1", "u2", "u10", "u02",
+    "t", "x0", "v0", "x1", "v1", "x2", "v2", "x_des", "e0", "d1", "d2", "c1", "c2", "u1", "u2",
+    "u10", "u02",
 ];
 /// Trajectory columns of a run of the rigid body.
-const TRAJ_RIGID: &[&str] = &["t", "x", "v", "x_des", "e0", "u1", "u2"];
+const TRAJ_RIGID: &[&str] = &["t", "x", "v", "x_des", "e0", "c1", "c2", "u1", "u2"];
 /// Numeric event columns (after `kind` and `actuator`) of free flyers.
 const EVENT_FREE_FLYERS: &[&str] = &["t", "value", "x0", "v0", "x1", "v1", "x2", "v2"];
 /// Numeric event columns of the rigid body.
@@ -66,6 +67,8 @@ impl Sink for ColumnSink {
             push(s.distances[0]);
             push(s.distances[1]);
         }
+        push(s.commands[0]);
+        push(s.commands[1]);
         push(s.thrust[0]);
         push(s.thrust[1]);
         if self.free_flyers {

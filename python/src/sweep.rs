@@ -137,9 +137,26 @@ impl SweepPlan {
     /// The scenario TOML of run `k`, as `oosim sweep --emit k` prints it.
     fn emit(&self, k: u64) -> PyResult<String> {
         self.check(k)?;
-        self.sweep
-            .scenario_text(&self.sweep.spec(k), true)
-            .map_err(PyRuntimeError::new_err)
+        let spec = self.sweep.spec(k);
+        // The run's header comment line, then the scenario as resolved (every default written
+        // out), as the CLI prints it.
+        let text = self
+            .sweep
+            .scenario_text(&spec, true)
+            .map_err(PyRuntimeError::new_err)?;
+        let scenario = self
+            .sweep
+            .scenario(&spec, true)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+        let header = text
+            .lines()
+            .next()
+            .map(|l| format!("{l}\n"))
+            .unwrap_or_default();
+        Ok(format!(
+            "{header}{}",
+            oosim_scenario::run::resolved_toml(&scenario)
+        ))
     }
 
     /// The rows of runs `indices` (runs.csv fields, in the order given), on `jobs` threads

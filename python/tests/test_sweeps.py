@@ -85,6 +85,12 @@ def test_plan_rebuilt_from_sources_reads_no_file(tmp_path):
     assert again.emit(3) == plan.emit(3)
 
 
+def test_emit_prints_what_the_cli_prints(tmp_path, oosim_bin):
+    path = monte_carlo(tmp_path, 4)
+    plan = oosim.SweepPlan.from_file(path)
+    assert plan.emit(2) == cli(oosim_bin, "sweep", str(path), "--emit", "2").stdout
+
+
 def test_sweep_from_a_dict(tmp_path):
     spec = {
         "name": "k_grid",
