@@ -152,6 +152,9 @@ pub fn simulate<'py>(
             run::simulate(sc, options, &mut sink).map(|r| (r, sink))
         })
         .map_err(|e| assemble_error(scenario, e))?;
+    let mut result = result;
+    result.summary.scenario_sha256 = scenario.provenance.scenario_sha256.clone();
+    result.summary.warnings = scenario.provenance.warnings.clone();
     let (traj_names, event_names) = if free_flyers {
         (TRAJ_FREE_FLYERS, EVENT_FREE_FLYERS)
     } else {
@@ -189,7 +192,7 @@ pub fn run_to_dir(
         reproducible,
     };
     let sc = &scenario.scenario;
-    match py.detach(|| run::run_to_dir(sc, &dir, options)) {
+    match py.detach(|| run::run_to_dir_with(sc, &dir, options, &scenario.provenance)) {
         Ok((result, files)) => Ok((
             summary_dict(py, &result.summary)?,
             result.failure.map(|f| f.to_string()),

@@ -24,15 +24,19 @@ pub struct PyScenario {
     pub file: String,
     /// The loader's warnings, one line each.
     pub warnings: Vec<String>,
+    /// What the outputs record of its source (the SHA-256 of the bytes loaded, the warnings),
+    /// as `oosim run` records it for a file.
+    pub provenance: oosim_scenario::run::Provenance,
 }
 
 impl PyScenario {
     fn from_text(text: &str, file: &str) -> PyResult<Self> {
         let loaded = Scenario::from_toml_str(text, file).map_err(|e| scenario_error(&e))?;
-        Self::from_loaded(loaded, file)
+        Self::from_loaded(loaded, file, text.as_bytes())
     }
 
-    fn from_loaded(loaded: oosim_scenario::Loaded, file: &str) -> PyResult<Self> {
+    /// `bytes` are the source that was validated (hashed for the outputs' provenance).
+    fn from_loaded(loaded: oosim_scenario::Loaded, file: &str, bytes: &[u8]) -> PyResult<Self> {
         let tree = Table::try_from(&loaded.scenario).map_err(|e| {
             pyo3::exceptions::PyRuntimeError::new_err(format!(
                 "cannot express the scenario as TOML: {e}"
@@ -43,6 +47,7 @@ impl PyScenario {
             tree,
             file: file.to_owned(),
             warnings: loaded.warnings.iter().map(ToString::to_string).collect(),
+            provenance: oosim_scenario::run::Provenance::of_file(bytes, &loaded.warnings),
         })
     }
 }
@@ -71,10 +76,19 @@ impl PyScenario {
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let file = path.display().to_string();
-        let loaded = py
-            .detach(|| Scenario::from_path(&path))
+        // Read once, as the CLI does: the bytes hashed are the bytes validated.
+        let (loaded, bytes) = py
+            .detach(|| {
+                let bytes = oosim_scenario::read_input_file(&path).map_err(|source| {
+                    oosim_scenario::ScenarioError::Read {
+                        path: path.clone(),
+                        source,
+                    }
+                })?;
+                Scenario::from_toml_bytes(&bytes, &file).map(|l| (l, bytes))
+            })
             .map_err(|e| scenario_error(&e))?;
-        Self::from_loaded(loaded, &file)
+        Self::from_loaded(loaded, &file, &bytes)
     }
 
     /// Parses and validates scenario TOML text; `name` names it in messages.
@@ -101,7 +115,7 @@ impl PyScenario {
         // Diagnostics of the edited tree point into `to_toml()`'s text, not the file.
         let edited = format!("{} (with `{key}` set)", self.file);
         match Scenario::from_toml_str(&text, &edited) {
-            Ok(loaded) => Self::from_loaded(loaded, &self.file),
+            Ok(loaded) => Self::from_loaded(loaded, &self.file, text.as_bytes()),
             Err(err) => {
                 let Some(inv) = err.invalid() else {
                     return Err(scenario_error(&err));

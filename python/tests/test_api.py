@@ -21,6 +21,11 @@ def test_set_integers_for_floats_and_get_back():
     assert sc.get("thrusters.isp") is None  # optional and unset
 
 
+def figures(summary: dict) -> dict:
+    """A summary without its provenance hash (which names the source text, not the run)."""
+    return {k: v for k, v in summary.items() if k != "scenario_sha256"}
+
+
 def test_set_changes_the_run_as_editing_the_file_does(tmp_path):
     edited = TRAPEZOID.read_text().replace("trigger = 40.0", "trigger = 30.0")
     assert edited != TRAPEZOID.read_text()
@@ -28,15 +33,19 @@ def test_set_changes_the_run_as_editing_the_file_does(tmp_path):
     by_hand.write_text(edited)
     a = oosim.run(oosim.Scenario.from_file(TRAPEZOID).set("thrusters.trigger", 30.0), reproducible=True)
     b = oosim.run(by_hand, reproducible=True)
-    assert {k: v for k, v in a.summary.items()} == {k: v for k, v in b.summary.items()}
-    assert a.summary != oosim.run(TRAPEZOID, reproducible=True).summary
+    # Same figures; only the provenance differs (the two sources are different texts).
+    assert figures(a.summary) == figures(b.summary)
+    assert a.summary["scenario_sha256"] != b.summary["scenario_sha256"]
+    assert figures(a.summary) != figures(oosim.run(TRAPEZOID, reproducible=True).summary)
 
 
 def test_to_toml_round_trips_to_the_same_scenario_and_run():
     sc = oosim.Scenario.from_file(TRAPEZOID)
     again = oosim.Scenario.from_toml(sc.to_toml(), name="again.toml")
     assert again == sc and again.file == "again.toml"
-    assert oosim.run(again, reproducible=True).summary == oosim.run(sc, reproducible=True).summary
+    assert figures(oosim.run(again, reproducible=True).summary) == figures(
+        oosim.run(sc, reproducible=True).summary
+    )
 
 
 def test_without_pandas_tables_are_numpy_arrays(monkeypatch):
