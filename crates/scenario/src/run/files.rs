@@ -191,15 +191,7 @@ pub fn run_to_dir_with(
     options: RunOptions,
     provenance: &Provenance,
 ) -> Result<(RunResult, OutputFiles), RunError> {
-    ClosedLoop::from_scenario(scenario, options.stream)?;
-    let lock = claim(
-        dir,
-        Layout {
-            files: RUN_FILES,
-            dirs: &[],
-        },
-    )?;
-    run_in_with(scenario, &lock, options, &Storage::disk(), provenance)
+    claim_and_run(scenario, dir, options, &Storage::disk(), provenance)
 }
 
 /// [`run_to_dir`] with every byte written through `storage` (a [`Storage::full_after`] in
@@ -211,6 +203,19 @@ pub fn run_to_dir_on(
     options: RunOptions,
     storage: &Storage,
 ) -> Result<(RunResult, OutputFiles), RunError> {
+    claim_and_run(scenario, dir, options, storage, &Provenance::default())
+}
+
+/// Assembles the closed loop (so a scenario that cannot run touches no directory), claims
+/// `dir` for [`RUN_FILES`] and runs into it: the one path of [`run_to_dir_with`] and
+/// [`run_to_dir_on`].
+fn claim_and_run(
+    scenario: &Scenario,
+    dir: &Path,
+    options: RunOptions,
+    storage: &Storage,
+    provenance: &Provenance,
+) -> Result<(RunResult, OutputFiles), RunError> {
     ClosedLoop::from_scenario(scenario, options.stream)?;
     let lock = claim(
         dir,
@@ -219,7 +224,7 @@ pub fn run_to_dir_on(
             dirs: &[],
         },
     )?;
-    run_in(scenario, &lock, options, storage)
+    run_in_with(scenario, &lock, options, storage, provenance)
 }
 
 /// Runs `scenario` into the directory claimed by `lock`.
