@@ -242,17 +242,21 @@ impl Document {
     }
 }
 
-/// Writes `text` to `path` through `path.tmp` and a rename.
+/// Writes `text` to `path` through `path.tmp` and a rename. On failure the temporary file is
+/// removed and `path` is left as it was.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), ReportError> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = PathBuf::from(tmp);
-    let io = |source| ReportError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    fs::write(&tmp, text).map_err(io)?;
-    fs::rename(&tmp, path).map_err(io)
+    let written = fs::write(&tmp, text).and_then(|()| fs::rename(&tmp, path));
+    written.map_err(|source| {
+        // Best effort: the error reported is the write's, not the clean-up's.
+        let _ = fs::remove_file(&tmp);
+        ReportError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
 }
 
 const CSS: &str = "body{font-family:sans-serif;max-width:1340px;margin:1em auto;padding:0 1em;color:#222;line-height:1.4}\
@@ -342,6 +346,19 @@ mod tests {
         let [md, html] = d.write(&dir).unwrap();
         assert!(md.exists() && html.exists() && dir.join("figures/f_a.svg").exists());
         assert!(!dir.join("report.md.tmp").exists());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Regression: a failed rename (the target is a directory) used to leave `NAME.tmp` behind.
+    #[test]
+    fn a_failed_atomic_write_leaves_no_temporary_file() {
+        let dir = std::env::temp_dir().join(format!("oosim-doc-fail-{}", std::process::id()));
+        let target = dir.join("report.md");
+        fs::create_dir_all(target.join("occupied")).unwrap();
+        let err = write_atomic(&target, "text").unwrap_err();
+        assert!(matches!(err, ReportError::Io { ref path, .. } if path == &target));
+        assert!(!dir.join("report.md.tmp").exists());
+        assert!(target.join("occupied").is_dir());
         fs::remove_dir_all(&dir).unwrap();
     }
 }

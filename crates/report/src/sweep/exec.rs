@@ -287,14 +287,12 @@ pub fn execute(
     }
     meta.write_on(storage, dir).map_err(io(dir))?;
 
-    let planned: Vec<u64> = (0..sweep.runs())
-        .filter(|&k| opts.shard.is_none_or(|s| s.contains(k)))
-        .collect();
-    let todo: Vec<u64> = planned
-        .iter()
-        .copied()
-        .filter(|k| !done.contains(k))
-        .collect();
+    // The plan is walked lazily (it may hold up to `MAX_RUNS` runs): no list of its indices is
+    // kept, only the set of rows a resumed file already holds (checked to lie in the shard).
+    let in_shard = move |k: u64| opts.shard.is_none_or(|s| s.contains(k));
+    let planned = (0..sweep.runs()).filter(|&k| in_shard(k)).count() as u64;
+    let skipped = done.iter().filter(|&&k| in_shard(k)).count() as u64;
+    let todo = planned - skipped;
     let file = storage.append(&csv_path).map_err(io(&csv_path))?;
     let writer: Mutex<csv::Writer<StorageFile>> = Mutex::new(
         csv::WriterBuilder::new()
@@ -313,48 +311,53 @@ pub fn execute(
         .build()
         .map_err(|e| ExecError::Pool(e.to_string()))?;
     let jobs = pool.current_num_threads();
-    let skipped = (planned.len() - todo.len()) as u64;
     let start = Instant::now();
     pool.install(|| {
-        todo.par_iter().with_max_len(1).for_each(|&k| {
-            if stop.load(Ordering::Relaxed) {
-                return;
-            }
-            let spec = sweep.spec(k);
-            let (r, status, secs) = run_one_within(sweep, &spec, opts.run_timeout);
-            {
-                let mut w = writer.lock().expect("writer lock");
-                let res = w
-                    .write_record(&r)
-                    .and_then(|()| w.flush().map_err(Into::into));
-                if let Err(e) = res {
-                    write_error
-                        .lock()
-                        .expect("lock")
-                        .get_or_insert(format!("{}: {e}", csv_path.display()));
-                    stop.store(true, Ordering::Relaxed);
+        let runs = usize::try_from(sweep.runs()).expect("plans are bounded by MAX_RUNS");
+        (0..runs)
+            .into_par_iter()
+            .with_max_len(1)
+            .map(|k| k as u64)
+            .filter(|&k| in_shard(k) && !done.contains(&k))
+            .for_each(|k| {
+                if stop.load(Ordering::Relaxed) {
                     return;
                 }
-            }
-            let c = Status::ALL.iter().position(|&s| s == status).unwrap_or(0);
-            counts[c].fetch_add(1, Ordering::Relaxed);
-            {
-                let mut s = seconds.lock().expect("lock");
-                s.0 += secs;
-                s.1 = s.1.max(secs);
-            }
-            let finished = skipped
-                + counts
-                    .iter()
-                    .map(|c| c.load(Ordering::Relaxed))
-                    .sum::<u64>();
-            on_done(&RunDone {
-                run: k,
-                status,
-                finished,
-                planned: planned.len() as u64,
+                let spec = sweep.spec(k);
+                let (r, status, secs) = run_one_within(sweep, &spec, opts.run_timeout);
+                {
+                    let mut w = writer.lock().expect("writer lock");
+                    let res = w
+                        .write_record(&r)
+                        .and_then(|()| w.flush().map_err(Into::into));
+                    if let Err(e) = res {
+                        write_error
+                            .lock()
+                            .expect("lock")
+                            .get_or_insert(format!("{}: {e}", csv_path.display()));
+                        stop.store(true, Ordering::Relaxed);
+                        return;
+                    }
+                }
+                let c = Status::ALL.iter().position(|&s| s == status).unwrap_or(0);
+                counts[c].fetch_add(1, Ordering::Relaxed);
+                {
+                    let mut s = seconds.lock().expect("lock");
+                    s.0 += secs;
+                    s.1 = s.1.max(secs);
+                }
+                let finished = skipped
+                    + counts
+                        .iter()
+                        .map(|c| c.load(Ordering::Relaxed))
+                        .sum::<u64>();
+                on_done(&RunDone {
+                    run: k,
+                    status,
+                    finished,
+                    planned,
+                });
             });
-        });
     });
     let wall = start.elapsed().as_secs_f64();
     drop(writer);
@@ -363,13 +366,13 @@ pub fn execute(
     }
     let ran: u64 = counts.iter().map(|c| c.load(Ordering::Relaxed)).sum();
     let outcome = ExecOutcome {
-        planned: planned.len() as u64,
-        skipped: planned.len() as u64 - todo.len() as u64,
+        planned,
+        skipped,
         ran,
         failed: counts[1].load(Ordering::Relaxed),
         invalid: counts[2].load(Ordering::Relaxed),
         timed_out: counts[3].load(Ordering::Relaxed),
-        interrupted: (ran as usize) < todo.len(),
+        interrupted: ran < todo,
         wall_seconds: wall,
         jobs,
     };
