@@ -51,6 +51,6 @@ pub use backstepping::{Backstepping, BacksteppingOutput, ThrustLaw};
 pub use error::ControllerError;
 pub use manipulator::Manipulator;
 pub use pd::OnOffPd;
-pub use reference::{Exosystem, Reference};
+pub use reference::{Exosystem, Reference, WaypointData, Waypoints, EXO_COLUMNS, EXO_DIM_MAX};
 pub use sensor::{MassErrors, VelocityNoise};
 pub use thruster::{GuardDirection, Side, Thruster, ThrusterConfig};

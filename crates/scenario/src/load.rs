@@ -9,6 +9,7 @@ mod document;
 mod serde_error;
 mod shape;
 mod syntax;
+mod waypoints_file;
 
 use std::path::Path;
 use std::sync::Arc;
@@ -66,13 +67,14 @@ impl Scenario {
         if let Some(e) = doc.sections_are_tables() {
             return Err(e.into());
         }
-        let scenario = match Scenario::deserialize(doc.deserializer()) {
+        let mut scenario = match Scenario::deserialize(doc.deserializer()) {
             Ok(s) => s,
             Err(e) => return Err(doc.serde_error(&e).into()),
         };
         if let Some(e) = doc.shape_matches(&scenario) {
             return Err(e.into());
         }
+        waypoints_file::read_into(&doc, &mut scenario)?;
         let report = validate::check(&scenario);
         let mut errors = report.errors.into_iter().map(|f| doc.finding_error(f));
         if let Some(first) = errors.next() {

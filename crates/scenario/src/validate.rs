@@ -3,6 +3,7 @@
 //! located errors and warnings.
 
 mod sections;
+mod waypoints;
 mod work;
 
 pub use work::MAX_THRUST_ACCELERATION;

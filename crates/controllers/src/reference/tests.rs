@@ -349,3 +349,33 @@ fn serde_shape() {
     let bad = serde_json::from_str::<Reference>(r#"{"kind":"hold","position":1,"extra":2}"#);
     assert!(bad.is_err());
 }
+
+/// The paper's sine `5 sin(0.07 t)` sampled once a second over [0, 180] s: the interpolant's
+/// error in position, velocity and acceleration against the closed form, measured everywhere
+/// (10 points a second) and bounded by a few times the measured errors (1.3e-11 m,
+/// 7.8e-11 m/s, 4.0e-10 m/s^2): the quintic's own error terms `A omega^6 h^k` (k = 6, 5, 4)
+/// times small constants.
+#[test]
+fn sine_sampled_once_a_second_is_interpolated_closely() {
+    let times: Vec<f64> = (0..=180).map(f64::from).collect();
+    let sine = Reference::sine(5.0, 0.07, 0.0, 0.0).unwrap();
+    let positions = times.iter().map(|&t| sine.position(t)).collect();
+    let r = Reference::waypoints(times, positions, None).unwrap();
+    let mut err = [0.0f64; 3];
+    let mut interior = [0.0f64; 3];
+    for j in 0..1800 {
+        let t = j as f64 / 10.0;
+        let (got, want) = (r.derivatives(t), sine.derivatives(t));
+        for k in 0..3 {
+            err[k] = err[k].max((got[k] - want[k]).abs());
+            if (5.0..175.0).contains(&t) {
+                interior[k] = interior[k].max((got[k] - want[k]).abs());
+            }
+        }
+    }
+    eprintln!("sine from waypoints: max error {err:?}, away from the ends {interior:?}");
+    assert!(
+        err[0] < 5e-11 && err[1] < 3e-10 && err[2] < 1.5e-9,
+        "{err:?}"
+    );
+}

@@ -290,6 +290,9 @@ fn pieces(s: &Scenario) -> (Generator, Vec<Piece>, [f64; 3]) {
             }],
             [0.0, 0.0, 1.0],
         ),
+        ReferenceConfig::Waypoints(_) => {
+            unimplemented!("this independent engine covers the trapezoid, sine and hold references")
+        }
     }
 }
 

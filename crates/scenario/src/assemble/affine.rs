@@ -5,7 +5,8 @@
 //!
 //! ```text
 //! z = [plant state in the reference's frame (6 or 2: m, m/s);
-//!      the reference's exosystem state w (2, see oosim_controllers::Exosystem);
+//!      the reference's exosystem state w (2, or 5 for waypoints: see
+//!      oosim_controllers::Exosystem);
 //!      held commands [u10, u02, c1, c2] (4, N; sampled control only);
 //!      1]
 //! ```
@@ -42,7 +43,8 @@ impl ClosedLoop {
         let reference = match self.reference {
             oosim_controllers::Reference::Trapezoid { .. }
             | oosim_controllers::Reference::Sine { .. }
-            | oosim_controllers::Reference::Hold { .. } => Ok(()),
+            | oosim_controllers::Reference::Hold { .. }
+            | oosim_controllers::Reference::Waypoints(_) => Ok(()),
         };
         plant.and(law).and(reference)
     }
@@ -58,8 +60,9 @@ impl ClosedLoop {
         for i in 0..self.plant_dim() {
             push(slot::PLANT + i);
         }
-        push(slot::EXO);
-        push(slot::EXO + 1);
+        for k in 0..self.reference.exo_dim() {
+            push(slot::EXO + k);
+        }
         if self.sample_period > 0.0 {
             for k in 0..4 {
                 push(slot::HELD + k);
@@ -119,8 +122,9 @@ impl AffineModel for ClosedLoop {
             rows[slot::PLANT + 2 * k] = Row::unit(slot::PLANT + 2 * k + 1);
             rows[slot::PLANT + 2 * k + 1] = a.accelerations[k];
         }
-        rows[slot::EXO] = Row::exo(exo.matrix[0]);
-        rows[slot::EXO + 1] = Row::exo(exo.matrix[1]);
+        for (k, row) in exo.matrix.iter().enumerate() {
+            rows[slot::EXO + k] = Row::exo(*row);
+        }
         // Held commands and the constant: zero rows.
         for (r, &sr) in map[..n].iter().enumerate() {
             for (c, &sc) in map[..n].iter().enumerate() {

@@ -41,6 +41,14 @@ pub(super) fn build(
         }
         ReferenceConfig::Sine(r) => Reference::sine(r.amplitude, r.omega, r.phase, r.offset)?,
         ReferenceConfig::Hold(r) => Reference::hold(r.position)?,
+        ReferenceConfig::Waypoints(r) => match (&r.times, &r.positions) {
+            (Some(t), Some(x)) => Reference::waypoints(t.clone(), x.clone(), r.velocities.clone())?,
+            _ => {
+                return Err(AssembleError::Combination(
+                    "reference.kind = \"waypoints\" needs `times` and `positions` (the loader reads `file` into them)",
+                ))
+            }
+        },
     };
     let (law, sample_period, limit) = match (&s.controller, &plant) {
         (ControllerConfig::Backstepping(c), Plant::FreeFlyers(p)) => {

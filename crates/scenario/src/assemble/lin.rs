@@ -4,20 +4,25 @@
 //! and guard rows), so the two cannot drift apart.
 
 /// Slots of a [`Row`]: the plant state in the reference's frame (up to 6 components, m and
-/// m/s), the reference's exosystem state (2), the held commands of a sampled controller (4,
-/// N) and the constant 1. A closed loop maps the slots it uses onto its augmented state.
+/// m/s), the reference's exosystem state (up to [`EXO_DIM_MAX`] = 5; a reference uses
+/// [`oosim_controllers::Reference::exo_dim`] of them), the held commands of a sampled
+/// controller (4, N) and the constant 1. A closed loop maps the slots it uses onto its
+/// augmented state.
 pub(super) mod slot {
+    use oosim_controllers::EXO_DIM_MAX;
     /// First plant component.
     pub const PLANT: usize = 0;
     /// First exosystem component.
     pub const EXO: usize = 6;
     /// First held command: `[u10, u02, c1, c2]` (N).
-    pub const HELD: usize = 8;
+    pub const HELD: usize = EXO + EXO_DIM_MAX;
     /// The constant 1.
-    pub const ONE: usize = 12;
+    pub const ONE: usize = HELD + 4;
     /// Number of slots.
-    pub const COUNT: usize = 13;
+    pub const COUNT: usize = ONE + 1;
 }
+
+use oosim_controllers::{EXO_COLUMNS, EXO_DIM_MAX};
 
 /// A quantity of the closed loop that is affine in the augmented state: a number, or the row
 /// of its coefficients.
@@ -63,12 +68,12 @@ impl Row {
         Row(r)
     }
 
-    /// The row `c[0] w1 + c[1] w2 + c[2]` over the exosystem's slots and the constant.
-    pub fn exo(c: [f64; 3]) -> Self {
+    /// The row `c[0] w1 + ... + c[4] w5 + c[5]` over the exosystem's slots and the constant
+    /// (a row of [`oosim_controllers::Exosystem`]).
+    pub fn exo(c: [f64; EXO_COLUMNS]) -> Self {
         let mut r = [0.0; slot::COUNT];
-        r[slot::EXO] = c[0];
-        r[slot::EXO + 1] = c[1];
-        r[slot::ONE] = c[2];
+        r[slot::EXO..slot::EXO + EXO_DIM_MAX].copy_from_slice(&c[..EXO_DIM_MAX]);
+        r[slot::ONE] = c[EXO_DIM_MAX];
         Row(r)
     }
 }

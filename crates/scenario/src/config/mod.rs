@@ -17,7 +17,7 @@ pub use controller::{BacksteppingConfig, ControllerConfig, PdOnOffConfig, Thrust
 pub use initial::{InitialConfig, InitialState};
 pub use output::OutputConfig;
 pub use plant::{FreeFlyersConfig, PlantConfig, RigidBodyConfig};
-pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig};
+pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig, WaypointsConfig};
 pub use sensor::SensorConfig;
 pub(crate) use solver::method_conflict;
 pub use solver::{Engine, Method, SolverSection, AUTO_CHOOSES_EXACT, GUARD_SAMPLES_MAX};

@@ -12,6 +12,8 @@ pub enum ReferenceConfig {
     Sine(SineConfig),
     /// x_d = position for all t.
     Hold(HoldConfig),
+    /// Waypoints joined by a C2 piecewise quintic.
+    Waypoints(WaypointsConfig),
 }
 
 impl ReferenceConfig {
@@ -21,6 +23,7 @@ impl ReferenceConfig {
             ReferenceConfig::Trapezoid(_) => "trapezoid",
             ReferenceConfig::Sine(_) => "sine",
             ReferenceConfig::Hold(_) => "hold",
+            ReferenceConfig::Waypoints(_) => "waypoints",
         }
     }
 
@@ -30,6 +33,7 @@ impl ReferenceConfig {
             ReferenceConfig::Trapezoid(r) => r.accel.abs(),
             ReferenceConfig::Sine(r) => r.amplitude.abs() * r.omega * r.omega,
             ReferenceConfig::Hold(_) => 0.0,
+            ReferenceConfig::Waypoints(w) => w.interpolant().map_or(0.0, |w| w.peak(2)),
         }
     }
 
@@ -39,6 +43,7 @@ impl ReferenceConfig {
             ReferenceConfig::Trapezoid(r) => (r.accel * r.ramp_time).abs(),
             ReferenceConfig::Sine(r) => (r.amplitude * r.omega).abs(),
             ReferenceConfig::Hold(_) => 0.0,
+            ReferenceConfig::Waypoints(w) => w.interpolant().map_or(0.0, |w| w.peak(1)),
         }
     }
 }
@@ -83,4 +88,37 @@ pub struct SineConfig {
 pub struct HoldConfig {
     /// Desired body position, in m (required).
     pub position: f64,
+}
+
+/// `kind = "waypoints"`: x_d through the points `(times[i], positions[i])` (and
+/// `velocities[i]`, if given), joined by a piecewise quintic continuous in position, velocity
+/// and acceleration (see `oosim_controllers::Waypoints`). The points are written inline
+/// (`times` and `positions` required, `velocities` optional) or read from `file`, a CSV file
+/// whose header is `t,x` or `t,x,v`, named relative to the scenario file; one or the other.
+/// The loader reads the file into `times`, `positions` and `velocities` and clears `file`, so
+/// the resolved scenario holds the points themselves.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointsConfig {
+    /// Waypoint times, in s (strictly increasing, at least 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub times: Option<Vec<f64>>,
+    /// Desired body positions at `times`, in m (as many as `times`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub positions: Option<Vec<f64>>,
+    /// Desired body velocities at `times`, in m/s (default: estimated from the positions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocities: Option<Vec<f64>>,
+    /// A CSV file of the waypoints (header `t,x[,v]`), relative to the scenario file
+    /// (instead of `times`, `positions`, `velocities`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+}
+
+impl WaypointsConfig {
+    /// The interpolant of the inline points, or `None` if they are absent or invalid.
+    pub fn interpolant(&self) -> Option<oosim_controllers::Waypoints> {
+        let (t, x) = (self.times.clone()?, self.positions.clone()?);
+        oosim_controllers::Waypoints::new(t, x, self.velocities.clone()).ok()
+    }
 }

@@ -11,7 +11,7 @@ use toml::Spanned;
 use super::{format_path, parse_path, Seg};
 use crate::config::{
     BacksteppingConfig, FreeFlyersConfig, HoldConfig, PdOnOffConfig, RigidBodyConfig, SineConfig,
-    TrapezoidConfig,
+    TrapezoidConfig, WaypointsConfig,
 };
 use crate::diagnostic::{ErrorClass, InvalidScenario, Location, Warning};
 use crate::validate::{Finding, WarningFinding};
@@ -157,6 +157,7 @@ impl<'a> Document<'a> {
             ("reference", "trapezoid") => probe::<TrapezoidConfig>(de),
             ("reference", "sine") => probe::<SineConfig>(de),
             ("reference", "hold") => probe::<HoldConfig>(de),
+            ("reference", "waypoints") => probe::<WaypointsConfig>(de),
             _ => None,
         }
     }

@@ -249,6 +249,7 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
             c.finite("reference.offset", r.offset, "offset, m");
         }
         ReferenceConfig::Hold(r) => c.finite("reference.position", r.position, "set point, m"),
+        ReferenceConfig::Waypoints(w) => super::waypoints::check_waypoints(c, w),
     }
     let mass = s.plant.total_mass();
     let force = s.thrusters.force.each()[0].min(s.thrusters.force.each()[1]);
@@ -256,6 +257,7 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
     if accel.is_finite() && mass.is_finite() && force > 0.0 && mass * accel > force {
         let path = match s.reference {
             ReferenceConfig::Sine(_) => "reference.omega",
+            ReferenceConfig::Waypoints(_) => "reference.positions",
             _ => "reference.accel",
         };
         let message = format!(
@@ -275,6 +277,9 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
 fn reference_start_speed(r: &ReferenceConfig) -> f64 {
     match r {
         ReferenceConfig::Sine(r) => r.amplitude * r.omega * r.phase.cos(),
+        ReferenceConfig::Waypoints(w) => w.interpolant().map_or(0.0, |w| {
+            oosim_controllers::Reference::Waypoints(w).velocity(0.0)
+        }),
         _ => 0.0,
     }
 }
