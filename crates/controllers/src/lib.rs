@@ -53,4 +53,4 @@ pub use manipulator::Manipulator;
 pub use pd::OnOffPd;
 pub use reference::{Exosystem, Reference, WaypointData, Waypoints, EXO_COLUMNS, EXO_DIM_MAX};
 pub use sensor::{MassErrors, VelocityNoise};
-pub use thruster::{GuardDirection, Side, Thruster, ThrusterConfig};
+pub use thruster::{GuardDirection, Pwpf, Side, Thruster, ThrusterConfig};

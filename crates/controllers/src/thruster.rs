@@ -23,6 +23,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, ControllerError};
 
+mod pwpf;
+pub use pwpf::Pwpf;
+
 /// Standard gravity `g0` (m/s^2), for propellant mass `impulse / (Isp g0)`.
 pub const G0: f64 = 9.80665;
 

@@ -2,6 +2,7 @@
 //! that cannot mean what they say. Findings name a key path; the loader turns them into
 //! located errors and warnings.
 
+mod modulator;
 mod sections;
 mod waypoints;
 mod work;
@@ -163,6 +164,7 @@ pub(crate) fn check(s: &Scenario) -> Report {
     c.positive("duration", s.duration, "run length, s");
     sections::check_plant(&mut c, &s.plant);
     sections::check_thrusters(&mut c, s);
+    modulator::check_modulator(&mut c, s);
     sections::check_controller(&mut c, s);
     sections::check_sensor(&mut c, s);
     sections::check_reference(&mut c, s);

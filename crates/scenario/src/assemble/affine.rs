@@ -60,6 +60,9 @@ impl ClosedLoop {
         for i in 0..self.plant_dim() {
             push(slot::PLANT + i);
         }
+        for k in 0..self.filter_dim() {
+            push(slot::FILTER + k);
+        }
         for k in 0..self.reference.exo_dim() {
             push(slot::EXO + k);
         }
@@ -77,6 +80,9 @@ impl ClosedLoop {
         let exo = self.reference.exosystem(self.piece_time(t, mode));
         Inputs {
             plant: std::array::from_fn(|i| Row::unit(slot::PLANT + i)),
+            filters: self
+                .pwpf
+                .map(|_| [Row::unit(slot::FILTER), Row::unit(slot::FILTER + 1)]),
             ad: Row::exo(exo.outputs[2]),
             vd: Row::exo(exo.outputs[1]),
             held: (self.sample_period > 0.0)
@@ -104,6 +110,7 @@ impl AffineModel for ClosedLoop {
         for (zi, &s) in z[..n].iter_mut().zip(&map[..n]) {
             *zi = match s {
                 slot::ONE => 1.0,
+                s if s >= slot::FILTER => x[self.plant_dim() + s - slot::FILTER],
                 s if s >= slot::HELD => held[s - slot::HELD],
                 s if s >= slot::EXO => exo.state[s - slot::EXO],
                 s => x[s],
@@ -124,6 +131,9 @@ impl AffineModel for ClosedLoop {
         }
         for (k, row) in exo.matrix.iter().enumerate() {
             rows[slot::EXO + k] = Row::exo(*row);
+        }
+        for k in 0..self.filter_dim() {
+            rows[slot::FILTER + k] = a.filter_rates[k];
         }
         // Held commands and the constant: zero rows.
         for (r, &sr) in map[..n].iter().enumerate() {

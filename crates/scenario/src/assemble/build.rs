@@ -1,13 +1,13 @@
 //! From a validated [`Scenario`] to the closed loop, its initial state and mode.
 
 use oosim_controllers::{
-    Backstepping, ControllerError, Manipulator, OnOffPd, Reference, Side, Thruster, ThrusterConfig,
-    VelocityNoise,
+    Backstepping, ControllerError, Manipulator, OnOffPd, Pwpf, Reference, Side, Thruster,
+    ThrusterConfig, VelocityNoise,
 };
 use oosim_plants::{FreeFlyers, PlantError, RigidBody};
 
 use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
-use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
+use crate::config::{ControllerConfig, Modulator, PlantConfig, ReferenceConfig, Scenario};
 
 /// Why a scenario could not be assembled. The loader's validation catches these first with a
 /// file position; this is the backstop for scenarios built in code.
@@ -90,6 +90,19 @@ pub(super) fn build(
         lag: t.lag[i],
         isp: t.isp,
     };
+    let pwpf = match t.modulator {
+        Modulator::Relay => None,
+        Modulator::Pwpf => {
+            if sample_period > 0.0 {
+                return Err(AssembleError::Combination(
+                    "thrusters.modulator = \"pwpf\" needs continuous-time control (controller.sample_period = 0)",
+                ));
+            }
+            Some(Pwpf::new(t.km, t.tau, t.u_on, t.u_off)?)
+        }
+    };
+    // With the PWPF modulator the valve's Schmitt trigger acts on the filter output.
+    let valve = |i: usize| pwpf.map_or(valve(i), |p| p.valve(valve(i)));
     let thrusters = [
         Thruster::new(valve(0), Side::Left)?,
         Thruster::new(valve(1), Side::Right)?,
@@ -165,6 +178,7 @@ pub(super) fn build(
         proportional_thrusters: false,
         cut_kinks: false,
         kinks,
+        pwpf,
     };
     let mode = LoopMode {
         thrusters,
@@ -177,7 +191,8 @@ pub(super) fn build(
         saturation: [0; 2],
     };
     // The integrator carries the state relative to the reference (see `plant_state`).
-    x.resize(model.plant_dim() + model.quadratures().len(), 0.0);
+    // PWPF filter states (at rest) and quadratures start at zero.
+    x.resize(oosim_hybrid::HybridModel::dim(&model), 0.0);
     let x = model.integrated_state(0.0, &x, &mode);
     Ok((model, x, mode))
 }

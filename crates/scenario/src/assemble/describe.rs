@@ -101,6 +101,17 @@ impl ControlRows {
     }
 }
 
+impl ControlRows {
+    /// Verification only: the thrust commands `c1`, `c2` become the constants `c` (N), so a
+    /// modulator or valve sees a constant input whatever the plant does.
+    pub(super) fn fix_thrust_commands(&mut self, c: [f64; 2]) {
+        for (row, c) in self.commands[2..].iter_mut().zip(c) {
+            *row = [0.0; INPUTS];
+            row[INPUTS - 1] = c;
+        }
+    }
+}
+
 /// The outputs `[u10, u02, c1, c2]` of eq. 7 and 8 for a unit value of error input `k`
 /// (`e0, e1, e2, e0', e1', e2', ad`): the coefficients of that input.
 fn unit_output(c: &Backstepping, masses: &[f64; 3], k: usize) -> [f64; 4] {
@@ -120,6 +131,8 @@ fn unit_output(c: &Backstepping, masses: &[f64; 3], k: usize) -> [f64; 4] {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Inputs<T> {
     pub plant: [T; 6],
+    /// The PWPF filter states `[f1, f2]` (N), with `modulator = "pwpf"`.
+    pub filters: Option<[T; 2]>,
     pub ad: T,
     pub vd: T,
     pub held: Option<[T; 4]>,
@@ -133,6 +146,9 @@ pub(super) struct Affine<T> {
     pub commands: [T; 4],
     pub forces: [T; 4],
     pub accelerations: [T; 3],
+    /// The PWPF filters' rates `f_k' = (km (c_k - u_k) - f_k) / tau` (N/s); zero without
+    /// the modulator.
+    pub filter_rates: [T; 2],
 }
 
 impl ClosedLoop {
@@ -191,10 +207,21 @@ impl ClosedLoop {
             }
             a.sub(inputs.ad)
         });
+        let filter_rates = match (&self.pwpf, inputs.filters) {
+            (Some(p), Some(f)) => std::array::from_fn(|k| {
+                commands[2 + k]
+                    .sub(forces[k])
+                    .scale(p.km)
+                    .sub(f[k])
+                    .scale(1.0 / p.tau)
+            }),
+            _ => [zero, zero],
+        };
         Affine {
             commands,
             forces,
             accelerations,
+            filter_rates,
         }
     }
 
@@ -213,7 +240,9 @@ impl ClosedLoop {
             // The valve's signed margin (eq. 9 with a Schmitt trigger), as `Thruster::guard`.
             GuardId::Thruster(k) => {
                 let valve = &mode.thrusters[k];
-                let c = a.commands[2 + k].scale(valve.side().sign());
+                // With the PWPF modulator the valve switches on the filter state.
+                let input = inputs.filters.map_or(a.commands[2 + k], |f| f[k]);
+                let c = input.scale(valve.side().sign());
                 (c.sub(T::constant(valve.threshold())), None)
             }
             GuardId::ForceSign(k) => (a.forces[2 + k], None),
@@ -263,6 +292,7 @@ impl ClosedLoop {
         plant[..n].copy_from_slice(&z[..n]);
         Inputs {
             plant,
+            filters: self.pwpf.map(|_| [z[n], z[n + 1]]),
             ad: d[2],
             vd: d[1],
             held: mode.held.map(|h| {

@@ -6,8 +6,8 @@
 /// Slots of a [`Row`]: the plant state in the reference's frame (up to 6 components, m and
 /// m/s), the reference's exosystem state (up to [`EXO_DIM_MAX`] = 5; a reference uses
 /// [`oosim_controllers::Reference::exo_dim`] of them), the held commands of a sampled
-/// controller (4, N) and the constant 1. A closed loop maps the slots it uses onto its
-/// augmented state.
+/// controller (4, N), the PWPF modulator's filter states (2, N; `modulator = "pwpf"` only)
+/// and the constant 1. A closed loop maps the slots it uses onto its augmented state.
 pub(super) mod slot {
     use oosim_controllers::EXO_DIM_MAX;
     /// First plant component.
@@ -16,8 +16,10 @@ pub(super) mod slot {
     pub const EXO: usize = 6;
     /// First held command: `[u10, u02, c1, c2]` (N).
     pub const HELD: usize = EXO + EXO_DIM_MAX;
+    /// First PWPF filter state `[f1, f2]` (N).
+    pub const FILTER: usize = HELD + 4;
     /// The constant 1.
-    pub const ONE: usize = HELD + 4;
+    pub const ONE: usize = FILTER + 2;
     /// Number of slots.
     pub const COUNT: usize = ONE + 1;
 }

@@ -120,6 +120,9 @@ pub struct ClosedLoop {
     kinks: Kinks,
     /// The controller's and the plant's coefficients, read off once (see [`describe`]).
     rows: describe::ControlRows,
+    /// The PWPF modulator (`thrusters.modulator = "pwpf"`): its filter states `[f1, f2]` (N)
+    /// follow the plant state, and the valves switch on them instead of the commands.
+    pwpf: Option<oosim_controllers::Pwpf>,
 }
 
 /// Indices of the kink guards of a closed loop (at most 6).
@@ -159,6 +162,14 @@ impl ClosedLoop {
     /// integrals.
     pub fn with_cut_kinks(mut self) -> Self {
         self.cut_kinks = true;
+        self
+    }
+
+    /// Verification only: the thrust commands `[c1, c2]` are the constants `c` (N) instead of
+    /// the control law's (the manipulators keep theirs), so the valves, or the PWPF
+    /// modulator, see a constant input: its pulse train has a closed form.
+    pub fn with_constant_thrust_commands(mut self, c: [f64; 2]) -> Self {
+        self.rows.fix_thrust_commands(c);
         self
     }
 
@@ -203,7 +214,22 @@ impl ClosedLoop {
         self.quadratures()
             .iter()
             .position(|&p| p == q)
-            .map(|i| self.plant_dim() + i)
+            .map(|i| self.plant_dim() + self.filter_dim() + i)
+    }
+
+    /// Number of PWPF filter states (2 with `modulator = "pwpf"`, else 0); they follow the
+    /// plant state, at indices `plant_dim()..plant_dim() + filter_dim()`.
+    pub fn filter_dim(&self) -> usize {
+        if self.pwpf.is_some() {
+            2
+        } else {
+            0
+        }
+    }
+
+    /// The PWPF modulator, if the valves switch on its filter outputs.
+    pub fn pwpf(&self) -> Option<&oosim_controllers::Pwpf> {
+        self.pwpf.as_ref()
     }
 
     /// What guard `i` watches.

@@ -45,12 +45,13 @@ impl HybridModel for ClosedLoop {
     type Mode = LoopMode;
 
     fn dim(&self) -> usize {
-        self.plant_dim() + self.quadratures().len()
+        self.plant_dim() + self.filter_dim() + self.quadratures().len()
     }
 
-    /// The quadratures follow the plant state; nothing reads them back.
+    /// The quadratures follow the plant state and the PWPF filter states; nothing reads them
+    /// back.
     fn quadrature_start(&self) -> usize {
-        self.plant_dim()
+        self.plant_dim() + self.filter_dim()
     }
 
     fn flow(&self, t: f64, z: &[f64], mode: &LoopMode, dx: &mut [f64]) {
@@ -64,6 +65,10 @@ impl HybridModel for ClosedLoop {
             f64::from(u8::from(mode.thrusters[1].is_firing())),
         ];
         let signed = |v: f64, positive: bool| if positive { v } else { -v };
+        let q = self.quadrature_start();
+        for k in 0..self.filter_dim() {
+            dx[self.plant_dim() + k] = a.filter_rates[k];
+        }
         match self.plant {
             Plant::FreeFlyers(_) => {
                 // In the reference's frame: z' = w (= v - vd), w' = a - ad.
@@ -71,7 +76,6 @@ impl HybridModel for ClosedLoop {
                     dx[xi] = z[vi];
                     dx[vi] = a.accelerations[k];
                 }
-                let q = oosim_plants::free_flyers::DIM;
                 let e0 = z[X0];
                 // P_k = u (v_k - v0): velocity differences are the same in either frame.
                 let (p1, p2) = (u10 * (z[V1] - z[V0]), u02 * (z[V2] - z[V0]));
@@ -89,7 +93,6 @@ impl HybridModel for ClosedLoop {
             Plant::Rigid(_) => {
                 dx[0] = z[1];
                 dx[1] = a.accelerations[0];
-                let q = oosim_plants::rigid_body::DIM;
                 let e0 = z[0];
                 let v = signed(z[1] + d[1], mode.velocity_positive[0]);
                 dx[q] = a1;
@@ -173,6 +176,10 @@ impl HybridModel for ClosedLoop {
         let GuardId::Thruster(k) = self.guards[i] else {
             return self.fd_rate(i, t, z, mode, dz);
         };
+        if self.pwpf.is_some() {
+            // The valve switches on the PWPF filter state, whose rate is in the flow.
+            return mode.thrusters[k].guard_rate(dz[self.plant_dim() + k]);
+        }
         // Sampled control has no thruster guards; these are continuous-time commands, linear
         // in (plant state, ad, 1): their rates are the same rows applied to (dz, xd''', 0).
         let d = self.desired(t, mode);
@@ -192,7 +199,7 @@ impl HybridModel for ClosedLoop {
                 if sampled {
                     self.sample(t, x, mode);
                 } else {
-                    let c = self.thrust_commands(t, x, mode);
+                    let c = self.valve_inputs(t, x, mode);
                     self.reevaluate_valves(t, c, mode);
                 }
                 self.set_branches(t, x, mode);
@@ -227,7 +234,7 @@ impl HybridModel for ClosedLoop {
                 if sampled && t + tiny >= self.sample_time(mode.samples) {
                     self.sample(t, x, mode);
                 }
-                let c = self.thrust_commands(t, x, mode);
+                let c = self.valve_inputs(t, x, mode);
                 for (valve, c) in mode.thrusters.iter_mut().zip(c) {
                     valve.on_time(t, c);
                 }

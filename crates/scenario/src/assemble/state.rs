@@ -65,6 +65,18 @@ impl ClosedLoop {
         }
     }
 
+    /// What the valves switch on at `(t, z)` (N): the PWPF filter states `[f1, f2]` with
+    /// `modulator = "pwpf"`, else the thrust commands `[c1, c2]`.
+    pub(super) fn valve_inputs(&self, t: f64, z: &[f64], mode: &LoopMode) -> [f64; 2] {
+        match self.pwpf {
+            Some(_) => {
+                let n = self.plant_dim();
+                [z[n], z[n + 1]]
+            }
+            None => self.thrust_commands(t, z, mode),
+        }
+    }
+
     /// The absolute plant state (`x0, v0, x1, v1, x2, v2` or `x, v`; m, m/s) at time `t` from
     /// the integrated state `z` (what the integrator and observers see).
     pub fn plant_state(&self, t: f64, z: &[f64], mode: &LoopMode) -> Vec<f64> {

@@ -21,7 +21,7 @@ pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig, Wa
 pub use sensor::SensorConfig;
 pub(crate) use solver::method_conflict;
 pub use solver::{Engine, Method, SolverSection, AUTO_CHOOSES_EXACT, GUARD_SAMPLES_MAX};
-pub use thrusters::{PerThruster, ThrustersConfig};
+pub use thrusters::{Modulator, PerThruster, ThrustersConfig};
 
 use serde::{Deserialize, Serialize};
 

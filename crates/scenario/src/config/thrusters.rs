@@ -30,6 +30,36 @@ pub struct ThrustersConfig {
     /// (default: none, no propellant mass is reported; > 0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub isp: Option<f64>,
+    /// What the valves switch on: `"relay"`, the commands themselves (paper eq. 4, 9), or
+    /// `"pwpf"`, the output of a pulse-width pulse-frequency modulator per thruster (default:
+    /// `"relay"`).
+    pub modulator: Modulator,
+    /// PWPF filter gain km, 1 (default: `1.0`; > 0; `"pwpf"` only).
+    pub km: f64,
+    /// PWPF filter time constant tau, in s (default: `0.5`; > 0; `"pwpf"` only).
+    pub tau: f64,
+    /// PWPF Schmitt on-threshold u_on on the filter output, in N (default: `40.0`; > `u_off`;
+    /// `"pwpf"` only).
+    pub u_on: f64,
+    /// PWPF Schmitt off-threshold u_off, in N (default: `10.0`; > 0; `"pwpf"` only).
+    pub u_off: f64,
+}
+
+/// `[thrusters] modulator`: what the valves switch on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Modulator {
+    /// The valve compares the command with its trigger (and hysteresis).
+    #[default]
+    Relay,
+    /// The valve's Schmitt trigger (on at `u_on`, off at `u_off`) acts on the output `f` of
+    /// the filter `tau f' = km (c - u) - f` of the command minus the delivered force.
+    Pwpf,
+}
+
+impl ThrustersConfig {
+    /// The PWPF modulator's default parameters `[km, tau (s), u_on (N), u_off (N)]`.
+    pub const PWPF_DEFAULTS: [f64; 4] = [1.0, 0.5, 40.0, 10.0];
 }
 
 impl Default for ThrustersConfig {
@@ -41,6 +71,11 @@ impl Default for ThrustersConfig {
             min_on_time: 0.0,
             lag: [0.0, 0.0],
             isp: None,
+            modulator: Modulator::Relay,
+            km: Self::PWPF_DEFAULTS[0],
+            tau: Self::PWPF_DEFAULTS[1],
+            u_on: Self::PWPF_DEFAULTS[2],
+            u_off: Self::PWPF_DEFAULTS[3],
         }
     }
 }
