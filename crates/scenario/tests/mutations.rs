@@ -262,9 +262,10 @@ fn replacing_any_value_by_a_string_is_rejected_as_a_wrong_type() {
             };
             let key = key.trim();
             // `name` and `description` are strings; `kind`s and `thrust_law` are checked as
-            // unknown values.
+            // unknown values; an array written over several lines is not one line's value.
             if ["name", "description", "kind", "thrust_law"].contains(&key)
                 || value.trim().starts_with('"')
+                || value.trim() == "["
             {
                 continue;
             }
