@@ -5,6 +5,7 @@
 //!
 //! ```text
 //! z = [plant state in the reference's frame (6 or 2: m, m/s);
+//!      PWPF filter states [f1, f2] (2, N; modulator = "pwpf" only);
 //!      the reference's exosystem state w (2, or 5 for waypoints: see
 //!      oosim_controllers::Exosystem);
 //!      held commands [u10, u02, c1, c2] (4, N; sampled control only);
@@ -12,7 +13,8 @@
 //! ```
 //!
 //! Within a mode `z' = M z`: the plant rows are eq. 5 (or 2) under the mode's forces, the
-//! exosystem rows the reference piece's generator, the held commands have zero derivative
+//! exosystem rows the reference piece's generator, the filter rows
+//! `tau f_k' = km (c_k - u_k) - f_k`, the held commands have zero derivative
 //! (so `M` is the same for every sample interval of a mode), and the constant stays 1. Every
 //! guard is one affine factor, or two for the reach guards `d (xm - d)` and the saturation
 //! margins `(limit - f)(limit + f) / (2 limit)`.

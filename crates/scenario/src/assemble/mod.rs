@@ -1,8 +1,10 @@
 //! The closed loop: plant + controller + thruster valves + manipulators + sensor, assembled
 //! from a [`Scenario`] into one [`oosim_hybrid::HybridModel`].
 //!
-//! State layout (free flyers): `[x0, v0, x1, v1, x2, v2]` (m, m/s), then the quadratures of
-//! [`Quadrature`]; rigid body: `[x, v]`, then the same quadratures less the manipulator ones.
+//! State layout (free flyers): `[x0, v0, x1, v1, x2, v2]` (m, m/s), then the PWPF filter
+//! states `[f1, f2]` (N; `thrusters.modulator = "pwpf"` only), then the quadratures of
+//! [`Quadrature`]; rigid body: `[x, v]`, then the same filters and quadratures less the
+//! manipulator ones.
 //! The integrals ride along as state components, so fuel and energy are integrated to the
 //! solver's tolerance, and the kinks of their integrands (`|u v|`, `max(P, 0)`) are kink guards,
 //! so no step straddles one.
