@@ -228,3 +228,31 @@ fn inline_waypoint_faults_are_located() {
         assert!(e.line().unwrap() >= 13, "{text}: {e}");
     }
 }
+
+/// A last waypoint after the end of the run is a warning (`reference_ends_after_run`), at
+/// `reference.times`; one at the end is not.
+#[test]
+fn waypoints_ending_after_the_run_warn() {
+    let text =
+        |last: f64| format!("{HEAD}times = [0.0, 2.0, {last:?}]\npositions = [0.0, 1.0, 2.0]\n");
+    let loaded = Scenario::from_toml_str(&text(8.0), "w.toml").unwrap();
+    let w: Vec<_> = loaded
+        .warnings
+        .iter()
+        .map(|w| (w.class, w.location.path.as_str()))
+        .collect();
+    assert_eq!(
+        w,
+        [(
+            oosim_scenario::WarningClass::ReferenceEndsAfterRun,
+            "reference.times"
+        )]
+    );
+    assert!(loaded.warnings[0]
+        .message
+        .contains("last waypoint is at 8 s"));
+    assert!(Scenario::from_toml_str(&text(4.0), "w.toml")
+        .unwrap()
+        .warnings
+        .is_empty());
+}

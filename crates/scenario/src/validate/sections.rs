@@ -249,7 +249,7 @@ pub(super) fn check_reference(c: &mut Checker, s: &Scenario) {
             c.finite("reference.offset", r.offset, "offset, m");
         }
         ReferenceConfig::Hold(r) => c.finite("reference.position", r.position, "set point, m"),
-        ReferenceConfig::Waypoints(w) => super::waypoints::check_waypoints(c, w),
+        ReferenceConfig::Waypoints(w) => super::waypoints::check_waypoints(c, w, s.duration),
     }
     let mass = s.plant.total_mass();
     let force = s.thrusters.force.each()[0].min(s.thrusters.force.each()[1]);

@@ -3,11 +3,12 @@
 
 use super::{num, Checker};
 use crate::config::WaypointsConfig;
-use crate::diagnostic::ErrorClass;
+use crate::diagnostic::{ErrorClass, WarningClass};
 
 /// Inline or from a file (not both, not neither), at least 2 points, equal lengths, finite
-/// values, times strictly increasing.
-pub(super) fn check_waypoints(c: &mut Checker, w: &WaypointsConfig) {
+/// values, times strictly increasing; a warning if the last waypoint is after the end of the
+/// run (`duration`, s).
+pub(super) fn check_waypoints(c: &mut Checker, w: &WaypointsConfig, duration: f64) {
     if w.file.is_some() {
         if w.times.is_some() || w.positions.is_some() || w.velocities.is_some() {
             c.conflict(
@@ -89,6 +90,19 @@ pub(super) fn check_waypoints(c: &mut Checker, w: &WaypointsConfig) {
     }
     if !lengths_ok {
         return;
+    }
+    let last = times[n - 1];
+    if last.is_finite() && duration.is_finite() && last > duration {
+        c.warn(
+            WarningClass::ReferenceEndsAfterRun,
+            "reference.times",
+            format!(
+                "`reference`: the last waypoint is at {} s, after the end of the run (`duration` = {} s): the run stops \
+                 while the reference still moves",
+                num(last),
+                num(duration)
+            ),
+        );
     }
     for i in 1..n {
         let (a, b) = (times[i - 1], times[i]);
