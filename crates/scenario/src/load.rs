@@ -74,7 +74,7 @@ impl Scenario {
         if let Some(e) = doc.shape_matches(&scenario) {
             return Err(e.into());
         }
-        waypoints_file::read_into(&doc, &mut scenario)?;
+        waypoints_file::read_into(&doc, &mut scenario).map_err(ScenarioError::Invalid)?;
         let report = validate::check(&scenario);
         let mut errors = report.errors.into_iter().map(|f| doc.finding_error(f));
         if let Some(first) = errors.next() {

@@ -1,5 +1,6 @@
-//! Desired body trajectories `xd(t)` (paper Section V), one file per kind: [`trapezoid`],
-//! [`sine`], [`waypoints`] (the hold is a constant); each smooth piece as an [`Exosystem`].
+//! Desired body trajectories `xd(t)` (paper Section V), one file per kind: `trapezoid.rs`,
+//! `sine.rs`, `waypoints.rs` ([`Waypoints`]; the hold is a constant); each smooth piece as an
+//! [`Exosystem`].
 
 mod exosystem;
 mod sine;

@@ -141,8 +141,8 @@ fn exosystem_reproduces_the_derivatives_and_their_rates() {
                 assert!((rate - d[k + 1]).abs() <= tol, "{r:?} t={t} k={k}");
             }
             // The unused components stay zero and at rest.
-            for k in e.dim..EXO_DIM_MAX {
-                assert_eq!((e.state[k], dw[k]), (0.0, 0.0));
+            for (w, rate) in e.state.iter().zip(dw).skip(e.dim) {
+                assert_eq!((*w, rate), (0.0, 0.0));
             }
         }
     }
@@ -177,9 +177,9 @@ fn quintic(t: f64) -> [f64; 4] {
     let c = [0.3, -1.2, 0.45, 0.08, -0.011, 0.0004];
     let mut d = [0.0; 4];
     for (k, dk) in d.iter_mut().enumerate() {
-        for j in k..6 {
+        for (j, cj) in c.iter().enumerate().skip(k) {
             let falling: f64 = ((j - k + 1)..=j).map(|m| m as f64).product();
-            *dk += c[j] * falling * t.powi((j - k) as i32);
+            *dk += cj * falling * t.powi((j - k) as i32);
         }
     }
     d

@@ -134,9 +134,8 @@ impl AffineModel for ClosedLoop {
         for (k, row) in exo.matrix.iter().enumerate() {
             rows[slot::EXO + k] = Row::exo(*row);
         }
-        for k in 0..self.filter_dim() {
-            rows[slot::FILTER + k] = a.filter_rates[k];
-        }
+        let f = self.filter_dim();
+        rows[slot::FILTER..slot::FILTER + f].copy_from_slice(&a.filter_rates[..f]);
         // Held commands and the constant: zero rows.
         for (r, &sr) in map[..n].iter().enumerate() {
             for (c, &sc) in map[..n].iter().enumerate() {

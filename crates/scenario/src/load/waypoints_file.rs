@@ -25,7 +25,7 @@ const KEY: &str = "reference.file";
 pub(super) fn read_into(
     doc: &Document<'_>,
     scenario: &mut Scenario,
-) -> Result<(), InvalidScenario> {
+) -> Result<(), Box<InvalidScenario>> {
     let ReferenceConfig::Waypoints(w) = &mut scenario.reference else {
         return Ok(());
     };
@@ -39,13 +39,13 @@ pub(super) fn read_into(
     let path = base.join(&file);
     let shown = path.display().to_string();
     let bytes = crate::read::read_input_file(&path).map_err(|e| {
-        doc.error(
+        Box::new(doc.error(
             ErrorClass::Read,
             doc.value_location(KEY),
             format!("`{KEY}` = {file:?}: cannot read the waypoint file `{shown}`: {e}"),
             format!("{file:?}"),
             "a readable CSV file `t,x[,v]`, named relative to the scenario file".to_owned(),
-        )
+        ))
     })?;
     let text = match crate::read::utf8_text(&bytes) {
         Ok(text) => text.to_owned(),
@@ -90,9 +90,9 @@ fn csv_error(
     message: String,
     found: String,
     allowed: &str,
-) -> InvalidScenario {
+) -> Box<InvalidScenario> {
     let arc: Arc<str> = Arc::from(src);
-    InvalidScenario::new(
+    Box::new(InvalidScenario::new(
         class,
         file,
         &arc,
@@ -100,7 +100,7 @@ fn csv_error(
         message,
         found,
         allowed.to_owned(),
-    )
+    ))
 }
 
 /// The fields of a line with their byte ranges in the whole text (spaces trimmed).
@@ -117,7 +117,7 @@ fn fields(line: &str, start: usize) -> Vec<(&str, Range<usize>)> {
 }
 
 /// Parses and checks the text of a waypoint file named `file` (for messages).
-pub(crate) fn parse(file: &str, text: &str) -> Result<Points, InvalidScenario> {
+pub(crate) fn parse(file: &str, text: &str) -> Result<Points, Box<InvalidScenario>> {
     let err = |class, span: Range<usize>, message: String, found: String, allowed: &str| {
         csv_error(
             file,
@@ -246,7 +246,7 @@ pub(crate) fn parse(file: &str, text: &str) -> Result<Points, InvalidScenario> {
 mod tests {
     use super::*;
 
-    fn fault(text: &str) -> InvalidScenario {
+    fn fault(text: &str) -> Box<InvalidScenario> {
         parse("p.csv", text).unwrap_err()
     }
 
