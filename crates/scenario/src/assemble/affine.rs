@@ -5,13 +5,16 @@
 //!
 //! ```text
 //! z = [plant state in the reference's frame (6 or 2: m, m/s);
-//!      the reference's exosystem state w (2, see oosim_controllers::Exosystem);
+//!      PWPF filter states [f1, f2] (2, N; modulator = "pwpf" only);
+//!      the reference's exosystem state w (2, or 5 for waypoints: see
+//!      oosim_controllers::Exosystem);
 //!      held commands [u10, u02, c1, c2] (4, N; sampled control only);
 //!      1]
 //! ```
 //!
 //! Within a mode `z' = M z`: the plant rows are eq. 5 (or 2) under the mode's forces, the
-//! exosystem rows the reference piece's generator, the held commands have zero derivative
+//! exosystem rows the reference piece's generator, the filter rows
+//! `tau f_k' = km (c_k - u_k) - f_k`, the held commands have zero derivative
 //! (so `M` is the same for every sample interval of a mode), and the constant stays 1. Every
 //! guard is one affine factor, or two for the reach guards `d (xm - d)` and the saturation
 //! margins `(limit - f)(limit + f) / (2 limit)`.
@@ -42,7 +45,8 @@ impl ClosedLoop {
         let reference = match self.reference {
             oosim_controllers::Reference::Trapezoid { .. }
             | oosim_controllers::Reference::Sine { .. }
-            | oosim_controllers::Reference::Hold { .. } => Ok(()),
+            | oosim_controllers::Reference::Hold { .. }
+            | oosim_controllers::Reference::Waypoints(_) => Ok(()),
         };
         plant.and(law).and(reference)
     }
@@ -58,8 +62,12 @@ impl ClosedLoop {
         for i in 0..self.plant_dim() {
             push(slot::PLANT + i);
         }
-        push(slot::EXO);
-        push(slot::EXO + 1);
+        for k in 0..self.filter_dim() {
+            push(slot::FILTER + k);
+        }
+        for k in 0..self.reference.exo_dim() {
+            push(slot::EXO + k);
+        }
         if self.sample_period > 0.0 {
             for k in 0..4 {
                 push(slot::HELD + k);
@@ -74,6 +82,9 @@ impl ClosedLoop {
         let exo = self.reference.exosystem(self.piece_time(t, mode));
         Inputs {
             plant: std::array::from_fn(|i| Row::unit(slot::PLANT + i)),
+            filters: self
+                .pwpf
+                .map(|_| [Row::unit(slot::FILTER), Row::unit(slot::FILTER + 1)]),
             ad: Row::exo(exo.outputs[2]),
             vd: Row::exo(exo.outputs[1]),
             held: (self.sample_period > 0.0)
@@ -101,6 +112,7 @@ impl AffineModel for ClosedLoop {
         for (zi, &s) in z[..n].iter_mut().zip(&map[..n]) {
             *zi = match s {
                 slot::ONE => 1.0,
+                s if s >= slot::FILTER => x[self.plant_dim() + s - slot::FILTER],
                 s if s >= slot::HELD => held[s - slot::HELD],
                 s if s >= slot::EXO => exo.state[s - slot::EXO],
                 s => x[s],
@@ -119,8 +131,11 @@ impl AffineModel for ClosedLoop {
             rows[slot::PLANT + 2 * k] = Row::unit(slot::PLANT + 2 * k + 1);
             rows[slot::PLANT + 2 * k + 1] = a.accelerations[k];
         }
-        rows[slot::EXO] = Row::exo(exo.matrix[0]);
-        rows[slot::EXO + 1] = Row::exo(exo.matrix[1]);
+        for (k, row) in exo.matrix.iter().enumerate() {
+            rows[slot::EXO + k] = Row::exo(*row);
+        }
+        let f = self.filter_dim();
+        rows[slot::FILTER..slot::FILTER + f].copy_from_slice(&a.filter_rates[..f]);
         // Held commands and the constant: zero rows.
         for (r, &sr) in map[..n].iter().enumerate() {
             for (c, &sc) in map[..n].iter().enumerate() {
