@@ -152,6 +152,48 @@ fn only_re_runs_one_run_with_its_row_s_numbers_and_emit_prints_its_scenario() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("runs 0 to 3"));
 }
 
+/// Regression: a Monte Carlo run's scenario.toml named its noise stream only in a comment, so
+/// `oosim run` on that file alone drew other noise than the sweep's row. It now carries
+/// `sensor.stream` and replays the row's numbers.
+#[test]
+fn a_monte_carlo_run_s_scenario_toml_replays_its_noise_alone() {
+    let dir = temp_dir(&sweep_text(4));
+    ok(&oosim(&dir, &["sweep", "mc.toml", "--out", "all", "-q"]));
+    ok(&oosim(
+        &dir,
+        &["sweep", "mc.toml", "--only", "3", "--out", "run3", "-q"],
+    ));
+    let text = read(dir.join("run3/scenario.toml"));
+    assert!(text.contains("stream = 3"), "{text}");
+    std::fs::write(dir.join("replay.toml"), &text).unwrap();
+    ok(&oosim(
+        &dir,
+        &[
+            "run",
+            "replay.toml",
+            "--out",
+            "replay",
+            "--reproducible",
+            "-q",
+        ],
+    ));
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(dir.join("replay/summary.json"))).unwrap();
+    let csv = read(dir.join("all/runs.csv"));
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(4).unwrap().split(',').collect();
+    assert_eq!(row[0], "3");
+    for metric in [
+        "max_abs_body_error",
+        "rms_body_error",
+        "thruster_impulse",
+        "firings",
+    ] {
+        let c = header.iter().position(|h| *h == metric).unwrap();
+        assert_eq!(row[c], summary[metric].to_string(), "{metric}");
+    }
+}
+
 #[test]
 fn a_bad_sweep_file_exits_2_naming_line_and_key() {
     let dir = temp_dir(&sweep_text(4).replace(

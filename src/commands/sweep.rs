@@ -256,7 +256,8 @@ fn run_header(sw: &Sweep, spec: &sweep::RunSpec) -> String {
 }
 
 /// `--only K`: the run alone, with events.csv, trajectory.csv, summary.json and its
-/// scenario.toml, on the same noise stream as in the sweep.
+/// scenario.toml, on the same noise stream as in the sweep (written into it as
+/// `sensor.stream`, so the file alone replays the run).
 fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
     let spec = sw.spec(k);
     let scenario = match sw.scenario(&spec, true) {
@@ -266,8 +267,9 @@ fn only(sw: &Sweep, k: u64, dir: &Path, quiet: bool) -> ExitCode {
             return ExitCode::from(exit::USAGE);
         }
     };
+    // The noise stream is in the run's scenario (`sensor.stream`), as its scenario.toml says.
     let options = RunOptions {
-        stream: sw.noise_stream(&spec),
+        stream: 0,
         reproducible: true,
     };
     if let Err(e) = oosim_scenario::assemble::ClosedLoop::from_scenario(&scenario, options.stream) {

@@ -266,7 +266,7 @@ pub(super) fn check_target(
         for v in probes(domain) {
             let mut tree = base.tree.clone();
             if let Mode::MonteCarlo { seed, .. } = mode {
-                super::plan::set_noise_seed(&mut tree, *seed);
+                super::plan::set_noise(&mut tree, *seed, 0);
             }
             target.path.set(&mut tree, target.apply(&v)).map_err(|e| {
                 cx.err(span.clone(), key.clone(), format!("{}{in_base}", e.message))

@@ -158,7 +158,8 @@ pub fn run_one_within(
         Err(e) => (Status::Invalid, Some(e), None),
         Ok(scenario) => {
             let options = RunOptions {
-                stream: sweep.noise_stream(spec),
+                // The noise stream is in the scenario (`sensor.stream`).
+                stream: 0,
                 reproducible: true,
             };
             let mut sink = Deadline {

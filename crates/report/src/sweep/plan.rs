@@ -99,7 +99,7 @@ impl Sweep {
         let values = spec.values.as_ref().map_err(Clone::clone)?;
         let mut tree = self.bases[spec.base].tree.clone();
         if let Mode::MonteCarlo { seed, .. } = self.mode {
-            set_noise_seed(&mut tree, seed);
+            set_noise(&mut tree, seed, self.noise_stream(spec));
         }
         for (p, v) in self.params.iter().zip(values) {
             for t in &p.targets {
@@ -155,12 +155,15 @@ impl Sweep {
 }
 
 /// Sets `sensor.seed`.
-pub(crate) fn set_noise_seed(tree: &mut Table, seed: u64) {
+pub(crate) fn set_noise(tree: &mut Table, seed: u64, stream: u64) {
     let sensor = tree
         .entry("sensor")
         .or_insert_with(|| Value::Table(Table::new()));
     if let Value::Table(s) = sensor {
+        // Both fit in TOML's i64: the seed was read from TOML, the stream is a sample index
+        // below `MAX_RUNS`.
         s.insert("seed".to_owned(), Value::Integer(seed as i64));
+        s.insert("stream".to_owned(), Value::Integer(stream as i64));
     }
 }
 

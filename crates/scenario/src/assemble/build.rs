@@ -114,6 +114,8 @@ pub(super) fn build(
                 "velocity noise needs a sampled controller: set controller.sample_period > 0",
             ));
         }
+        // The run's extra stream (an API caller's) is added to the scenario's own.
+        let stream = s.sensor.stream.wrapping_add(stream);
         Some(VelocityNoise::new(variance, s.sensor.seed, stream)?)
     } else {
         None

@@ -135,8 +135,8 @@ struct Kinks {
 }
 
 impl ClosedLoop {
-    /// Assembles the scenario's closed loop. `stream` selects the noise stream (run index of
-    /// a sweep; 0 for a single run). Returns the model, its initial integrated state (plant
+    /// Assembles the scenario's closed loop. `stream` is added (modulo 2^64) to the
+    /// scenario's `sensor.stream` to select the noise stream (0: the scenario as written). Returns the model, its initial integrated state (plant
     /// state relative to the reference, see [`ClosedLoop::plant_state`]; quadratures zero) and
     /// initial mode.
     pub fn from_scenario(

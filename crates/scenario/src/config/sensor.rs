@@ -12,6 +12,10 @@ pub struct SensorConfig {
     pub velocity_noise_variance: f64,
     /// Seed of the noise generator (default: `1`).
     pub seed: u64,
+    /// Stream of the noise generator (ChaCha8's stream for `seed`; default: `0`). A Monte
+    /// Carlo sweep writes its sample's index here, so the `scenario.toml` of one of its runs
+    /// replays that run's noise on its own.
+    pub stream: u64,
 }
 
 impl Default for SensorConfig {
@@ -19,6 +23,7 @@ impl Default for SensorConfig {
         Self {
             velocity_noise_variance: 0.0,
             seed: 1,
+            stream: 0,
         }
     }
 }

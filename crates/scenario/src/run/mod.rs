@@ -35,7 +35,8 @@ use recorder::Recorder;
 /// How to run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RunOptions {
-    /// Noise stream (the run index of a sweep; 0 for a single run).
+    /// Added (modulo 2^64) to the scenario's `sensor.stream` to pick the noise stream: 0 runs
+    /// the scenario as written.
     pub stream: u64,
     /// Write `solver_seconds = 0` so that identical inputs give identical bytes.
     pub reproducible: bool,
