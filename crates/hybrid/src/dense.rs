@@ -12,6 +12,14 @@ pub trait ContinuousExtension {
     fn dim(&self) -> usize;
     /// The state at time `t` (s) into `out` (`dim()` long); `t` should lie within the segment.
     fn eval(&self, t: f64, out: &mut [f64]);
+    /// The first `out.len()` components at `t` (s): the state without the quadratures that
+    /// follow it, for observers that read no integral (the exact engine integrates those on
+    /// demand). By default [`ContinuousExtension::eval`] into scratch, truncated.
+    fn eval_head(&self, t: f64, out: &mut [f64]) {
+        let mut full = vec![0.0; self.dim()];
+        self.eval(t, &mut full);
+        out.copy_from_slice(&full[..out.len()]);
+    }
 }
 
 impl ContinuousExtension for DenseOutput {
@@ -20,6 +28,11 @@ impl ContinuousExtension for DenseOutput {
     }
     fn eval(&self, t: f64, out: &mut [f64]) {
         DenseOutput::eval(self, t, out)
+    }
+    fn eval_head(&self, t: f64, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.eval_component(t, i);
+        }
     }
 }
 

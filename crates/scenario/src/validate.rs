@@ -172,6 +172,13 @@ pub(crate) fn check(s: &Scenario) -> Report {
         work::check_contradictions(&mut c, s);
     }
     c.non_negative("output.step", s.output.step, "output grid spacing, s");
+    if let Some(band) = s.output.settling_band {
+        c.positive(
+            "output.settling_band",
+            band,
+            "settling band of the body error, m",
+        );
+    }
     let rows = s.duration / s.output.step;
     if s.output.step > 0.0 && s.duration > 0.0 && rows > MAX_TRAJECTORY_ROWS {
         let message = format!(

@@ -196,6 +196,14 @@ const EXPECTED: &[Row] = &[
     ),
     ("output_rows_too_many", Conflict, 10, 8, "output.step", None),
     (
+        "settling_band_zero",
+        OutOfRange,
+        10,
+        17,
+        "output.settling_band",
+        None,
+    ),
+    (
         "noise_without_sampling",
         Conflict,
         10,

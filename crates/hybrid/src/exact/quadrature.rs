@@ -293,6 +293,14 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
             .borrow_mut()
             .advance(&mut f, (self.t_piece, self.q_piece), t, &mut out[q..]);
     }
+    fn eval_head(&self, t: f64, out: &mut [f64]) {
+        let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj, self.floor);
+        if out.len() > f.q {
+            return self.eval(t, out);
+        }
+        f.state(t);
+        out.copy_from_slice(&f.x[..out.len()]);
+    }
 }
 
 #[cfg(test)]

@@ -85,6 +85,31 @@ impl ClosedLoop {
         z
     }
 
+    /// The rates `[u10', u02']` (N/s) of the delivered manipulator forces at time `t`, given
+    /// the integrated state's rate `dz` (the flow; while sliding, its Filippov combination):
+    /// eq. 7's rows applied to `(dz, xd''', 0)`, times the efficiency. Zero on a saturated
+    /// branch, under a sampled controller (the forces are held) and for the rigid body.
+    pub fn manipulator_force_rates(&self, t: f64, dz: &[f64], mode: &LoopMode) -> [f64; 2] {
+        let super::Law::Backstepping { manipulators, .. } = &self.law else {
+            return [0.0; 2];
+        };
+        if mode.held.is_some() {
+            return [0.0; 2];
+        }
+        let d = self.desired(t, mode);
+        let mut rates = [0.0; 6];
+        let n = self.plant_dim();
+        rates[..n].copy_from_slice(&dz[..n]);
+        let c = self.law_commands(&rates, d[3], 0.0);
+        std::array::from_fn(|k| {
+            if mode.saturation[k] == 0 {
+                c[k] * manipulators[k].efficiency
+            } else {
+                0.0
+            }
+        })
+    }
+
     /// The signals at `(t, x)`: reference, body error, distances, delivered forces. `sliding`
     /// gives the Filippov fraction and the two side modes while the run slides.
     pub fn signals(

@@ -3,6 +3,7 @@
 
 mod fault;
 mod files;
+mod metrics;
 mod number;
 mod outdir;
 mod provenance;
@@ -20,6 +21,7 @@ pub use files::{
     run_in, run_in_with, run_to_dir, run_to_dir_on, run_to_dir_with, CsvSink, OutputFiles,
     RunError, SUMMARY_RESERVE,
 };
+pub use metrics::{rest_from, MetricFigures, Metrics, BAND_FRACTION, BAND_WITHOUT_STEP};
 pub use number::csv_number;
 pub use outdir::{claim, lock_input, DirLock, Layout, OutputDirError, LOCK_FILE, RUN_FILES};
 pub use provenance::{resolved_toml, sha256_hex, Provenance, WarningRecord, OOSIM_VERSION};
@@ -84,7 +86,14 @@ pub fn simulate<S: Sink>(
         .engine(model.affine().is_ok())
         .map_err(AssembleError::Combination)?;
     let mut sim = Simulator::new(scenario.to_solver_config());
-    let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration);
+    let solver = scenario.to_solver_config();
+    let metrics = Metrics::new(
+        &model,
+        scenario.output.settling_band,
+        solver.event_rtol,
+        solver.max_root_iterations,
+    );
+    let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration, metrics);
     let start = Instant::now();
     let result = match engine {
         Engine::Exact => sim.run_affine(
@@ -171,6 +180,9 @@ pub fn simulate<S: Sink>(
             .map(|(t, distance, value)| ReachViolation { t, distance, value }),
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
+        metrics: recorder
+            .metrics
+            .figures(&model, t_end.min(scenario.duration), &x),
         engine: engine.name(),
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,

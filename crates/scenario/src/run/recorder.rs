@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use oosim_hybrid::{EventKind, EventRecord, Observer, Outcome, StepView};
 
+use super::metrics::Metrics;
 use super::rows::{classify_rows, EventRow, EventRowKind, TrajectoryRow};
 use crate::assemble::{ClosedLoop, GuardId, LoopMode};
 
@@ -98,10 +99,12 @@ pub(crate) struct Recorder<'s, S: Sink> {
     pub io_error: Option<io::Error>,
     /// Time spent in the sink (writing), subtracted from the solver's wall time.
     pub sink_time: Duration,
+    /// The metrics people report, located on every step and event.
+    pub metrics: Metrics,
 }
 
 impl<'s, S: Sink> Recorder<'s, S> {
-    pub fn new(sink: &'s mut S, step: f64, duration: f64) -> Self {
+    pub fn new(sink: &'s mut S, step: f64, duration: f64, metrics: Metrics) -> Self {
         Self {
             sink,
             step,
@@ -117,6 +120,7 @@ impl<'s, S: Sink> Recorder<'s, S> {
             last_event: None,
             io_error: None,
             sink_time: Duration::ZERO,
+            metrics,
         }
     }
 
@@ -171,10 +175,12 @@ impl<'s, S: Sink> Recorder<'s, S> {
 
 impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
     fn wants_steps(&self) -> bool {
-        self.step > 0.0
+        // The metrics locate their roots on every step's continuous extension.
+        true
     }
 
     fn on_step(&mut self, step: &StepView<'_, ClosedLoop>) {
+        self.metrics.on_step(step);
         if self.step <= 0.0 {
             return;
         }
@@ -209,6 +215,7 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
     }
 
     fn on_event(&mut self, e: &EventRecord<'_, ClosedLoop>) {
+        self.metrics.on_event(e);
         let model = e.model;
         match e.kind {
             EventKind::Guard { guard, .. } => match model.guard_id(guard) {

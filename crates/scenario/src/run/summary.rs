@@ -67,6 +67,10 @@ pub struct Summary {
     pub first_reach_violation: Option<ReachViolation>,
     /// Whether both distances stayed inside `(0, reach)` throughout.
     pub within_reach: bool,
+    /// The metrics people report (settling, overshoot, peak forces, opposing firing, the
+    /// impulse per phase; docs/outputs.md, "Metrics"), one block of keys.
+    #[serde(flatten)]
+    pub metrics: super::MetricFigures,
     /// The engine that propagated the loop: `"exact"` or `"dp5"` (`solver.method`).
     pub engine: &'static str,
     /// Accepted integrator steps.
