@@ -51,6 +51,23 @@ fn init_writes_a_scenario_that_validates_and_equals_the_defaults() {
             assert!(text.contains(key), "{kind}: {key} in\n{text}");
         }
         assert!(text.starts_with("# "), "commented: {text}");
+        // One comment line above every key (what it is, unit, allowed values).
+        let lines: Vec<&str> = text.lines().collect();
+        let mut keys = 0;
+        for (i, line) in lines.iter().enumerate() {
+            if line.contains(" = ") && !line.starts_with('#') {
+                keys += 1;
+                let above = lines[i - 1];
+                assert!(
+                    above.starts_with("# ") && above.len() > 10,
+                    "{kind}: `{line}` has no comment above it"
+                );
+            }
+        }
+        assert!(keys >= 20, "{kind}: {keys} keys");
+        // The keys absent by default are listed, commented out.
+        assert!(text.contains("# isp (optional"), "{kind}");
+        assert!(text.contains("# settling_band (optional"), "{kind}");
         let v = oosim(&["validate", file.to_str().unwrap()]);
         assert_eq!(v.status.code(), Some(0), "{kind}");
     }

@@ -1,7 +1,8 @@
 //! `oosim init [--kind free_flyers|rigid_body] FILE`: a complete scenario to start from, every
-//! key with its default. The file is not written by hand: a seed of the keys that have no
-//! default goes through the loader, which fills in every default, and the resolved scenario
-//! is serialised by the serialiser of `scenario.toml`; so it cannot drift from the schema.
+//! key with its default and a comment. The file is not written by hand: a seed of the keys
+//! that have no default goes through the loader, which fills in every default, and the
+//! resolved scenario is serialised by the serialiser of `scenario.toml`; so it cannot drift
+//! from the schema. The comments come from one table ([`super::key_docs`]).
 
 use std::fs::OpenOptions;
 use std::io::Write;
@@ -11,6 +12,7 @@ use std::process::ExitCode;
 use oosim_scenario::run::resolved_toml;
 use oosim_scenario::Scenario;
 
+use super::key_docs::commented;
 use crate::exit;
 
 /// The keys without a default, per plant kind: a name, a duration, a reference (a hold at
@@ -38,10 +40,11 @@ pub fn text(kind: &str) -> Result<String, String> {
     let loaded = Scenario::from_toml_str(seed, "seed").map_err(|e| e.to_string())?;
     Ok(format!(
         "# A complete oosim scenario ({kind}): every key with its default value, written by\n\
-         # `oosim init`. Each key and its units are described in docs/scenarios.md; keys that\n\
-         # are absent (thrusters.isp, solver.h_max, ...) mean \"none\" when absent.\n\
-         # Check an edit with `oosim validate FILE`, run it with `oosim run FILE`.\n\n{}",
-        resolved_toml(&loaded.scenario)
+         # `oosim init`. Above each key: what it is, its unit, what is allowed (docs/scenarios.md\n\
+         # has the details); keys whose absence means \"none\" are listed at the end of their\n\
+         # section, commented out. Check an edit with `oosim validate FILE`, run it with\n\
+         # `oosim run FILE`.\n\n{}",
+        commented(&resolved_toml(&loaded.scenario))
     ))
 }
 

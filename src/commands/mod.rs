@@ -2,6 +2,7 @@
 
 pub mod compare;
 pub mod init;
+pub mod key_docs;
 pub mod load;
 pub mod merge;
 pub mod paper;

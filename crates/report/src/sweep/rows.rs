@@ -27,6 +27,11 @@ fn num(v: f64) -> String {
     }
 }
 
+/// An optional figure as a field: empty when absent (`null` in summary.json).
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), num)
+}
+
 macro_rules! metric {
     ($name:literal, $unit:literal, |$s:ident| $e:expr) => {
         Metric {
@@ -82,6 +87,38 @@ pub const METRICS: &[Metric] = &[
     metric!("reach", "m", |s| s.reach.map_or(String::new(), num)),
     metric!("within_reach", "", |s| s.within_reach.to_string()),
     metric!("reach_violations", "", |s| s.reach_violations.to_string()),
+    metric!("settling_band", "m", |s| num(s.metrics.settling_band)),
+    metric!("settling_time", "s", |s| opt(s.metrics.settling_time)),
+    metric!("overshoot", "m", |s| opt(s.metrics.overshoot)),
+    metric!("overshoot_relative", "", |s| opt(s
+        .metrics
+        .overshoot_relative)),
+    metric!("peak_manipulator_force_1", "N", |s| s
+        .metrics
+        .peak_manipulator_force
+        .map_or(String::new(), |f| num(f[0]))),
+    metric!("peak_manipulator_force_2", "N", |s| s
+        .metrics
+        .peak_manipulator_force
+        .map_or(String::new(), |f| num(f[1]))),
+    metric!("time_at_force_limit_1", "s", |s| s
+        .metrics
+        .time_at_force_limit
+        .map_or(String::new(), |f| num(f[0]))),
+    metric!("time_at_force_limit_2", "s", |s| s
+        .metrics
+        .time_at_force_limit
+        .map_or(String::new(), |f| num(f[1]))),
+    metric!("opposing_firing_time", "s", |s| num(s
+        .metrics
+        .opposing_firing_time)),
+    metric!("opposing_impulse", "N s", |s| num(s
+        .metrics
+        .opposing_impulse)),
+    metric!("impulse_manoeuvre", "N s", |s| num(s
+        .metrics
+        .impulse_manoeuvre)),
+    metric!("impulse_hold", "N s", |s| num(s.metrics.impulse_hold)),
     metric!("steps", "", |s| s.steps.to_string()),
     metric!("rejected_steps", "", |s| s.rejected_steps.to_string()),
     metric!("rhs_evals", "", |s| s.rhs_evals.to_string()),

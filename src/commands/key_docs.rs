@@ -1,0 +1,368 @@
+//! One line of documentation per scenario key: what it is, its unit, what is allowed (the
+//! short form of docs/scenarios.md). `oosim init` puts each above its key; keys that are
+//! absent by default (absence is their value) are listed as comments at the end of their
+//! section, so a new user sees that they exist.
+
+/// The documentation of one key.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KeyDoc {
+    /// Dotted path: `section.key`, or `key` at the top level.
+    pub path: &'static str,
+    /// Only where this kind is in the file (a section's `kind`: `free_flyers`,
+    /// `backstepping`, ...); `None`: everywhere the key appears.
+    pub only: Option<&'static str>,
+    /// Absent by default (its absence means "none"): listed, commented out.
+    pub optional: bool,
+    /// What it is, unit, allowed values: one line.
+    pub doc: &'static str,
+}
+
+const fn key(path: &'static str, doc: &'static str) -> KeyDoc {
+    KeyDoc {
+        path,
+        only: None,
+        optional: false,
+        doc,
+    }
+}
+
+const fn of(kind: &'static str, path: &'static str, doc: &'static str) -> KeyDoc {
+    KeyDoc {
+        path,
+        only: Some(kind),
+        optional: false,
+        doc,
+    }
+}
+
+const fn optional(kind: Option<&'static str>, path: &'static str, doc: &'static str) -> KeyDoc {
+    KeyDoc {
+        path,
+        only: kind,
+        optional: true,
+        doc,
+    }
+}
+
+/// Every key of a scenario file.
+pub const KEY_DOCS: &[KeyDoc] = &[
+    key(
+        "name",
+        "scenario name; names the output directory out/NAME (a plain file name)",
+    ),
+    key("duration", "run length, s; > 0"),
+    optional(None, "description", "free text about the scenario"),
+    key(
+        "plant.kind",
+        "\"free_flyers\" (body held by two robots) or \"rigid_body\" (one rigid assembly)",
+    ),
+    of(
+        "free_flyers",
+        "plant.body_mass",
+        "passive body mass m0, kg; > 0",
+    ),
+    of(
+        "rigid_body",
+        "plant.body_mass",
+        "mass of the whole assembly, kg; > 0",
+    ),
+    key(
+        "plant.robot_masses",
+        "robot masses [left m1, right m2], kg; each > 0",
+    ),
+    key(
+        "plant.reach",
+        "manipulator reach xm, m; > 0; the grasp needs 0 < d < reach",
+    ),
+    key(
+        "thrusters.force",
+        "thrust fm, N; > 0; one number for both or [thruster1, thruster2]",
+    ),
+    key(
+        "thrusters.trigger",
+        "relay threshold ft of the command, N; > 0; one number or [thruster1, thruster2]",
+    ),
+    key(
+        "thrusters.hysteresis",
+        "Schmitt half-width h, N; >= 0 and < trigger (on at ft + h, off at ft - h)",
+    ),
+    key(
+        "thrusters.min_on_time",
+        "minimum on-time of a firing, s; >= 0",
+    ),
+    key(
+        "thrusters.lag",
+        "valve lag [thruster1, thruster2], s; each >= 0",
+    ),
+    optional(
+        None,
+        "thrusters.isp",
+        "specific impulse, s; > 0; gives propellant_mass = impulse / (isp g0)",
+    ),
+    key(
+        "controller.kind",
+        "\"backstepping\" (free flyers) or \"pd_on_off\" (rigid body)",
+    ),
+    key(
+        "controller.gains",
+        "backstepping gains [K0, K1, K2], 1/s; each > 0",
+    ),
+    key(
+        "controller.thrust_law",
+        "\"paper\" (eq. 8 as printed) or \"consistent\" (re-derived, docs/model.md)",
+    ),
+    key(
+        "controller.sample_period",
+        "controller sample period, s; >= 0 and < duration; 0 = continuous time",
+    ),
+    key(
+        "controller.mass_errors",
+        "relative mass-estimate errors [body, left, right], 1; each > -1",
+    ),
+    optional(
+        Some("backstepping"),
+        "controller.mass_estimates",
+        "mass estimates [m0, m1, m2], kg; each > 0; in place of mass_errors",
+    ),
+    key(
+        "controller.manipulator_efficiency",
+        "delivered / commanded manipulator force [left, right], 1; each in (0, 1]",
+    ),
+    optional(
+        Some("backstepping"),
+        "controller.manipulator_force_limit",
+        "manipulator force limit, N; > 0; absent = unlimited",
+    ),
+    key("controller.kp", "on-off PD stiffness kp, N/m; > 0"),
+    key("controller.kd", "on-off PD damping kd, N s/m; >= 0"),
+    key(
+        "sensor.velocity_noise_variance",
+        "velocity measurement noise variance, m^2/s^2; >= 0; > 0 needs sample_period > 0",
+    ),
+    key("sensor.seed", "noise seed, integer >= 0"),
+    key(
+        "reference.kind",
+        "desired body trajectory: \"trapezoid\", \"sine\" or \"hold\"",
+    ),
+    key(
+        "reference.accel",
+        "trapezoid acceleration, m/s^2; finite, negative moves towards -x",
+    ),
+    key("reference.ramp_time", "trapezoid ramp length, s; > 0"),
+    key(
+        "reference.cruise_time",
+        "trapezoid constant-velocity length, s; >= 0",
+    ),
+    key("reference.start", "time the trapezoid starts, s; >= 0"),
+    key(
+        "reference.origin",
+        "position held before the trapezoid starts, m; finite",
+    ),
+    key("reference.amplitude", "sine amplitude, m; finite"),
+    key("reference.omega", "sine angular frequency, rad/s; > 0"),
+    key("reference.phase", "sine phase at t = 0, rad; finite"),
+    key("reference.offset", "sine centre, m; finite"),
+    key("reference.position", "position held, m; finite"),
+    optional(
+        None,
+        "initial.x0",
+        "initial body position, m; finite; absent = 0",
+    ),
+    optional(
+        None,
+        "initial.v0",
+        "initial body velocity, m/s; finite; absent = 0",
+    ),
+    optional(
+        Some("free_flyers"),
+        "initial.x1",
+        "initial left robot position, m; absent = x0 - reach/2; 0 < x0 - x1 < reach",
+    ),
+    optional(
+        Some("free_flyers"),
+        "initial.v1",
+        "initial left robot velocity, m/s; absent = 0",
+    ),
+    optional(
+        Some("free_flyers"),
+        "initial.x2",
+        "initial right robot position, m; absent = x0 + reach/2; 0 < x2 - x0 < reach",
+    ),
+    optional(
+        Some("free_flyers"),
+        "initial.v2",
+        "initial right robot velocity, m/s; absent = 0",
+    ),
+    key("solver.rtol", "relative tolerance, 1; in [1e-14, 1e-2]"),
+    key("solver.atol", "absolute tolerance, state units; in (0, 1]"),
+    optional(
+        None,
+        "solver.h_max",
+        "largest step, s; > 0; absent = bounded by the run",
+    ),
+    key(
+        "solver.max_steps",
+        "most step attempts before the run fails, integer >= 1",
+    ),
+    key(
+        "solver.zeno_max_jumps",
+        "most jumps within zeno_window before the run fails (Zeno), integer >= 1",
+    ),
+    key("solver.zeno_window", "window of the Zeno check, s; >= 0"),
+    key(
+        "solver.guard_samples",
+        "interior points per step where guards are sampled, integer in [0, 64]",
+    ),
+    key(
+        "solver.error_norm",
+        "step error norm: \"max\" (every component) or \"rms\"",
+    ),
+    key(
+        "solver.method",
+        "engine: \"exact\" (matrix exponential), \"dp5\" (Dormand-Prince) or \"auto\"",
+    ),
+    key(
+        "output.step",
+        "trajectory.csv grid spacing, s; >= 0; 0 = events only",
+    ),
+    optional(
+        None,
+        "output.settling_band",
+        "settling band of the body error, m; > 0; absent = 2 % of the step, or 0.01 m",
+    ),
+];
+
+/// The documentation of `path` where the file has the kinds `kinds`.
+pub fn doc_of(path: &str, kinds: &[String]) -> Option<&'static KeyDoc> {
+    let fits = |d: &&KeyDoc| d.path == path && d.only.is_none_or(|k| kinds.iter().any(|s| s == k));
+    KEY_DOCS
+        .iter()
+        .filter(fits)
+        .find(|d| d.only.is_some())
+        .or_else(|| KEY_DOCS.iter().find(fits))
+}
+
+/// `toml` (as the serialiser of scenario.toml writes it: `[section]` headers and `key =
+/// value` lines) with each key's documentation on the line above it, and the optional keys
+/// a section does not set listed as comments at its end. A key without documentation is
+/// left bare (the tests check that none is).
+pub fn commented(toml: &str) -> String {
+    let mut out = String::new();
+    let mut section = String::new();
+    let mut kinds: Vec<String> = Vec::new();
+    let mut seen: Vec<String> = Vec::new();
+    let close = |section: &str, seen: &[String], kinds: &[String], out: &mut String| {
+        let prefix = if section.is_empty() {
+            String::new()
+        } else {
+            format!("{section}.")
+        };
+        let missing: Vec<&KeyDoc> = KEY_DOCS
+            .iter()
+            .filter(|d| {
+                d.optional
+                    && d.path
+                        .strip_prefix(&prefix)
+                        .is_some_and(|k| !k.contains('.'))
+            })
+            .filter(|d| !seen.iter().any(|s| s == d.path))
+            .filter(|d| d.only.is_none_or(|k| kinds.iter().any(|s| s == k)))
+            .collect();
+        for d in missing {
+            let key = &d.path[prefix.len()..];
+            out.push_str(&format!("# {key} (optional, absent here): {}\n", d.doc));
+        }
+    };
+    for line in toml.lines() {
+        let trimmed = line.trim();
+        if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
+            // The blank line the serialiser puts before a header stays before it.
+            let blank = out.ends_with("\n\n");
+            if blank {
+                out.pop();
+            }
+            close(&section, &seen, &kinds, &mut out);
+            if blank {
+                out.push('\n');
+            }
+            section = name.to_owned();
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        if let Some((k, v)) = trimmed.split_once(" = ") {
+            let path = if section.is_empty() {
+                k.to_owned()
+            } else {
+                format!("{section}.{k}")
+            };
+            if k == "kind" {
+                kinds.push(v.trim_matches('"').to_owned());
+            }
+            if let Some(d) = doc_of(&path, &kinds) {
+                out.push_str(&format!("# {}\n", d.doc));
+            }
+            seen.push(path);
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    close(&section, &seen, &kinds, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every key of every scenario shipped (all plant, controller and reference kinds), as
+    /// the serialiser of scenario.toml writes it, has a line in the table.
+    #[test]
+    fn every_key_of_the_shipped_scenarios_is_documented() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+        let mut files = 0;
+        for dir in ["paper", "examples"] {
+            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_none_or(|e| e != "toml") {
+                    continue;
+                }
+                files += 1;
+                let loaded = oosim_scenario::Scenario::from_path(&path).unwrap();
+                let toml = oosim_scenario::run::resolved_toml(&loaded.scenario);
+                let text = commented(&toml);
+                let lines: Vec<&str> = text.lines().collect();
+                for (i, line) in lines.iter().enumerate() {
+                    if line.contains(" = ") && !line.starts_with('#') {
+                        assert!(
+                            i > 0 && lines[i - 1].starts_with("# "),
+                            "{}: `{line}` has no comment",
+                            path.display()
+                        );
+                    }
+                }
+            }
+        }
+        assert!(files >= 10, "{files}");
+    }
+
+    /// A kind-specific line wins over the general one, and a key of another kind has none.
+    #[test]
+    fn the_documentation_follows_the_kinds_of_the_file() {
+        let rigid = ["rigid_body".to_owned()];
+        let free = ["free_flyers".to_owned()];
+        assert!(doc_of("plant.body_mass", &rigid)
+            .unwrap()
+            .doc
+            .contains("whole assembly"));
+        assert!(doc_of("plant.body_mass", &free)
+            .unwrap()
+            .doc
+            .contains("passive body"));
+        assert!(doc_of("initial.x1", &rigid).is_none());
+        assert!(doc_of("thrusters.nonsense", &free).is_none());
+        let text = commented("[initial]\n");
+        assert!(!text.contains("x1"), "{text}");
+        assert!(text.contains("# x0 (optional"), "{text}");
+    }
+}
