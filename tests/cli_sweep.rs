@@ -130,9 +130,37 @@ fn only_re_runs_one_run_with_its_row_s_numbers_and_emit_prints_its_scenario() {
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let row: Vec<&str> = csv.lines().nth(3).unwrap().split(',').collect();
     assert_eq!(row[0], "2");
-    for metric in ["max_abs_body_error", "thruster_impulse", "rhs_evals"] {
+    // The metrics located on the steps too: the sweep's run records no trajectory, the
+    // --only run does (output.step of the base), and the figures are the same.
+    for metric in [
+        "max_abs_body_error",
+        "thruster_impulse",
+        "rhs_evals",
+        "settling_band",
+        "settling_time",
+        "overshoot",
+        "opposing_firing_time",
+        "opposing_impulse",
+        "impulse_manoeuvre",
+        "impulse_hold",
+    ] {
         let c = header.iter().position(|h| *h == metric).unwrap();
-        assert_eq!(row[c], summary[metric].to_string(), "{metric}");
+        let want = match &summary[metric] {
+            serde_json::Value::Null => String::new(),
+            v => v.to_string(),
+        };
+        assert_eq!(row[c], want, "{metric}");
+    }
+    for (k, column) in ["peak_manipulator_force_1", "peak_manipulator_force_2"]
+        .iter()
+        .enumerate()
+    {
+        let c = header.iter().position(|h| h == column).unwrap();
+        assert_eq!(
+            row[c],
+            summary["peak_manipulator_force"][k].to_string(),
+            "{column}"
+        );
     }
     assert!(dir.join("run2/trajectory.csv").exists());
     let o = oosim(&dir, &["sweep", "mc.toml", "--emit", "2"]);

@@ -2,8 +2,10 @@
 //! `e0` (zeros of `e0'`) and of the manipulator forces (zeros of `u'`), and the crossings of
 //! the settling band `|e0| = band`.
 //!
-//! Each step is sampled at its ends and [`INTERIOR`] points between them (as the integrator
-//! samples its guards); a sign change of a rate between two samples brackets an extremum,
+//! Each step is sampled at its ends and [`INTERIOR`] points between them for the body error
+//! (as the integrator samples its guards), and at [`FORCE_INTERIOR`] for the forces (each
+//! such sample costs a flow evaluation); a sign change of a rate between two samples brackets
+//! an extremum,
 //! which the Illinois root finder of the integrator narrows to the event tolerance. Between
 //! two consecutive samples or extrema `e0` is monotone, so the set where `|e0| <= band` is an
 //! interval there, and the band's last entry is one located root of `e0 -+ band`.
@@ -13,8 +15,12 @@ use oosim_hybrid::{HybridModel, StepView};
 
 use crate::assemble::{ClosedLoop, Plant};
 
-/// Interior samples per step.
+/// Interior samples of the body error per step (as the integrator's default
+/// `guard_samples`).
 const INTERIOR: usize = 4;
+
+/// Interior samples of the manipulator forces per step (each costs a flow evaluation).
+const FORCE_INTERIOR: usize = 1;
 
 /// The body error's velocity `e0' = v0 - vd` below this (m/s) is rounding noise, not a sign
 /// (as the integrator's own extremum guard reads it).
@@ -51,11 +57,16 @@ struct Probe<'v, 's, 'a> {
     x: &'s mut Vec<f64>,
     dz: &'s mut Vec<f64>,
     dm: &'s mut Vec<f64>,
-    free_flyers: bool,
+    /// The manipulator forces move within the step (free flyers under continuous control;
+    /// a sampled controller holds them, the rigid body has none).
+    forces_move: bool,
+    /// The forces where they do not move (N).
+    held: [f64; 2],
 }
 
 impl Probe<'_, '_, '_> {
-    fn at(&mut self, t: f64) -> Sample {
+    /// The sample at `t`; the forces and their rates only `with_forces` (they cost a flow).
+    fn at(&mut self, t: f64, with_forces: bool) -> Sample {
         let step = self.step;
         let model = step.model();
         // The plant state only: nothing here reads the quadratures (which stay as they are in
@@ -65,12 +76,12 @@ impl Probe<'_, '_, '_> {
         let x = &*self.x;
         // Slots 0 and 1 hold e0 = x0 - xd and e0' = v0 - vd for both plants.
         let (e0, de0) = (x[0], x[1]);
-        if !self.free_flyers {
+        if !(self.forces_move && with_forces) {
             return Sample {
                 t,
                 e0,
                 de0,
-                u: [0.0; 2],
+                u: self.held,
                 du: [0.0; 2],
             };
         }
@@ -125,45 +136,70 @@ impl Scan {
         for b in [&mut x, &mut dz, &mut dm] {
             b.resize(n, 0.0);
         }
+        let model = step.model();
+        let free_flyers = matches!(model.plant(), Plant::FreeFlyers(_));
         let mut probe = Probe {
             step,
             x: &mut x,
             dz: &mut dz,
             dm: &mut dm,
-            free_flyers: matches!(step.model().plant(), Plant::FreeFlyers(_)),
+            forces_move: free_flyers && step.mode().held.is_none(),
+            held: [0.0; 2],
         };
-        let mut prev = probe.at(t0);
-        self.point(&prev);
-        for k in 1..=INTERIOR + 1 {
-            let t = if k == INTERIOR + 1 {
+        if free_flyers && !probe.forces_move {
+            // Held forces are constant over the step (the state does not enter them).
+            let m = model.plant_dim();
+            step.dense().eval_head(t0, &mut probe.x[..m]);
+            probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
+        }
+        let sample_time = |k: usize, m: usize| {
+            if k == m + 1 {
                 t1
             } else {
-                t0 + (t1 - t0) * (k as f64) / ((INTERIOR + 1) as f64)
-            };
-            let next = probe.at(t);
-            // Extrema of the forces between the samples.
-            for f in 0..2 {
-                if changes(prev.du[f], next.du[f]) {
-                    let r = illinois(
-                        |tau| probe.at(tau).du[f],
-                        prev.t,
-                        prev.du[f],
-                        next.t,
-                        next.du[f],
-                        tol,
-                        max_iter,
-                    );
-                    let tau = r.map_or_else(|b| b.hi, |b| b.hi);
-                    let s = probe.at(tau);
-                    self.force_peak[f] = self.force_peak[f].max(s.u[f].abs());
-                }
+                t0 + (t1 - t0) * (k as f64) / ((m + 1) as f64)
             }
+        };
+        // The forces, at the ends and the middle: an extremum between two samples is a sign
+        // change of the rate.
+        if probe.forces_move {
+            let mut prev = probe.at(t0, true);
+            self.point(&prev);
+            for k in 1..=FORCE_INTERIOR + 1 {
+                let next = probe.at(sample_time(k, FORCE_INTERIOR), true);
+                for f in 0..2 {
+                    if changes(prev.du[f], next.du[f]) {
+                        let r = illinois(
+                            |tau| probe.at(tau, true).du[f],
+                            prev.t,
+                            prev.du[f],
+                            next.t,
+                            next.du[f],
+                            tol,
+                            max_iter,
+                        );
+                        let tau = r.map_or_else(|b| b.hi, |b| b.hi);
+                        let s = probe.at(tau, true);
+                        self.force_peak[f] = self.force_peak[f].max(s.u[f].abs());
+                    }
+                }
+                self.point(&next);
+                prev = next;
+            }
+        } else {
+            let s = probe.at(t0, false);
+            self.point(&s);
+        }
+        // The body error, at the ends and INTERIOR points between them.
+        let mut prev = probe.at(t0, false);
+        self.point(&prev);
+        for k in 1..=INTERIOR + 1 {
+            let next = probe.at(sample_time(k, INTERIOR), false);
             // An extremum of e0 between the samples splits the interval in two monotone
             // pieces.
             let (da, db) = (denoise(prev.de0), denoise(next.de0));
             if changes(da, db) {
                 let r = illinois(
-                    |tau| probe.at(tau).de0,
+                    |tau| probe.at(tau, false).de0,
                     prev.t,
                     prev.de0,
                     next.t,
@@ -172,7 +208,7 @@ impl Scan {
                     max_iter,
                 );
                 let tau = r.map_or_else(|b| b.hi, |b| b.hi);
-                let mid = probe.at(tau);
+                let mid = probe.at(tau, false);
                 self.point(&mid);
                 self.monotone(&mut probe, &prev, &mid, band, tol, max_iter);
                 self.monotone(&mut probe, &mid, &next, band, tol, max_iter);
@@ -211,7 +247,7 @@ impl Scan {
             // Entering the band: through +band from above or -band from below.
             let level = if a.e0 > band { band } else { -band };
             let r = illinois(
-                |tau| probe.at(tau).e0 - level,
+                |tau| probe.at(tau, false).e0 - level,
                 a.t,
                 a.e0 - level,
                 b.t,
