@@ -2,8 +2,10 @@
 //! kept as columns and handed to Python as raw little-endian `f64` bytes that numpy wraps
 //! without a copy, and `run_to_dir` for the CLI's files.
 
+use std::cell::{Cell, RefCell};
 use std::io;
 use std::path::PathBuf;
+use std::time::{Duration, Instant};
 
 use oosim_scenario::config::PlantConfig;
 use oosim_scenario::run::{self, EventRow, MemorySink, RunOptions, Sink, Summary, TrajectoryRow};
@@ -27,6 +29,40 @@ const EVENT_FREE_FLYERS: &[&str] = &["t", "value", "x0", "v0", "x1", "v1", "x2",
 /// Numeric event columns of the rigid body.
 const EVENT_RIGID: &[&str] = &["t", "value", "x", "v"];
 
+/// How often (wall time) a run looks for a pending Ctrl-C.
+const SIGNAL_POLL: Duration = Duration::from_millis(50);
+
+/// Ctrl-C during a run with the GIL released: after an accepted step, once every
+/// [`SIGNAL_POLL`], the GIL is taken for `check_signals`; the exception a signal handler
+/// raised (`KeyboardInterrupt` for Ctrl-C) is kept and stops the run, and [`simulate`]
+/// raises it once the integrator has returned.
+#[derive(Default)]
+struct Interrupt {
+    next: Cell<Option<Instant>>,
+    error: RefCell<Option<PyErr>>,
+}
+
+impl Interrupt {
+    /// Whether the run should stop: a signal handler raised (now or earlier).
+    fn poll(&self) -> bool {
+        if self.error.borrow().is_some() {
+            return true;
+        }
+        let now = Instant::now();
+        if self.next.get().is_some_and(|next| now < next) {
+            return false;
+        }
+        self.next.set(Some(now + SIGNAL_POLL));
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => false,
+            Err(e) => {
+                *self.error.borrow_mut() = Some(e);
+                true
+            }
+        }
+    }
+}
+
 /// A [`Sink`] that keeps the rows as columns, ready for numpy: one `Vec<f64>` per numeric
 /// column (no allocation per row), the event kinds and actuators as static strings.
 struct ColumnSink {
@@ -35,6 +71,7 @@ struct ColumnSink {
     events: Vec<Vec<f64>>,
     kinds: Vec<&'static str>,
     actuators: Vec<&'static str>,
+    interrupt: Interrupt,
 }
 
 impl ColumnSink {
@@ -50,6 +87,7 @@ impl ColumnSink {
             events: vec![Vec::new(); ev.len()],
             kinds: Vec::new(),
             actuators: Vec::new(),
+            interrupt: Interrupt::default(),
         }
     }
 }
@@ -87,6 +125,18 @@ impl Sink for ColumnSink {
         self.kinds.push(r.kind.name());
         self.actuators.push(r.actuator);
         Ok(())
+    }
+
+    fn should_stop(&self) -> bool {
+        self.interrupt.poll()
+    }
+
+    fn stop_reason(&self) -> Option<String> {
+        self.interrupt
+            .error
+            .borrow()
+            .as_ref()
+            .map(|_| "interrupted (Ctrl-C)".to_owned())
     }
 }
 
@@ -132,6 +182,7 @@ fn assemble_error(scenario: &PyScenario, e: impl std::fmt::Display) -> PyErr {
 
 /// Runs `scenario` into memory with the GIL released. Returns a dict: `summary`, `failure`
 /// (the reason a run stopped part-way, or None), `trajectory` and `events` as columns.
+/// Ctrl-C stops the run within about [`SIGNAL_POLL`] and raises `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, stream = 0, reproducible = false))]
 pub fn simulate<'py>(
@@ -152,6 +203,9 @@ pub fn simulate<'py>(
             run::simulate(sc, options, &mut sink).map(|r| (r, sink))
         })
         .map_err(|e| assemble_error(scenario, e))?;
+    if let Some(e) = sink.interrupt.error.take() {
+        return Err(e);
+    }
     let mut result = result;
     result.summary.scenario_sha256 = scenario.provenance.scenario_sha256.clone();
     result.summary.warnings = scenario.provenance.warnings.clone();

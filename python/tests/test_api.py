@@ -1,7 +1,13 @@
 """The rest of the API: set and get, to_toml round trip, the numpy fallback without pandas,
-the HTML of a run."""
+the HTML of a run, Ctrl-C during a run."""
 
 from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 
 import numpy as np
 
@@ -75,3 +81,34 @@ def test_paper_writes_the_report(tmp_path):
     assert out["failed"] == [] and out["runs"] >= 6
     html = (tmp_path / "report" / "report.html").read_text()
     assert html.startswith("<!DOCTYPE html>") or "<html" in html[:200]
+
+
+def test_ctrl_c_interrupts_a_long_run():
+    """SIGINT during `oosim.run` of a scenario far longer than the test (the paper's on-off PD
+    limit cycle for 1e8 s: 0.17 s per 1e5 s measured, so some 170 s to the end) raises
+    KeyboardInterrupt within a fraction of a second instead of running to the end."""
+    scenario = PAPER / "fig03_pd_limit_cycle.toml"
+    script = textwrap.dedent(
+        f"""
+        import sys, time, oosim
+        s = oosim.Scenario.from_file({str(scenario)!r})
+        s = s.set("duration", 1.0e8).set("output.step", 0.0)
+        print("start", flush=True)
+        try:
+            oosim.run(s)
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(3)
+        print("finished", flush=True)
+        """
+    )
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    sent = time.monotonic()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=120)
+    waited = time.monotonic() - sent
+    assert p.returncode == 3, out
+    assert out.strip() == "interrupted"
+    assert waited < 5.0, waited
