@@ -237,6 +237,14 @@ const EXPECTED: &[Row] = &[
         None,
     ),
     (
+        "settling_band_zero",
+        "out_of_range",
+        10,
+        17,
+        "output.settling_band",
+        None,
+    ),
+    (
         "noise_without_sampling",
         "conflict",
         10,
