@@ -170,7 +170,7 @@ impl From<OutputDirError> for RunError {
 }
 
 /// Bytes reserved in `.summary.json.tmp` before the run, so that the summary of a run whose
-/// disk filled up can still be written: a summary is about 1.5 KiB, its error message at most
+/// disk filled up can still be written: a summary is about 2 KiB, its error message at most
 /// a few hundred bytes more.
 pub const SUMMARY_RESERVE: usize = 16 * 1024;
 
