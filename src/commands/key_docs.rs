@@ -100,6 +100,26 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "specific impulse, s; > 0; gives propellant_mass = impulse / (isp g0)",
     ),
     key(
+        "thrusters.modulator",
+        "\"relay\" (valves switch on the command) or \"pwpf\" (pulse-width pulse-frequency modulator; continuous control only)",
+    ),
+    key(
+        "thrusters.km",
+        "PWPF filter gain km, dimensionless; > 0 (\"pwpf\" only; keep 1 with \"relay\")",
+    ),
+    key(
+        "thrusters.tau",
+        "PWPF filter time constant, s; > 0 (\"pwpf\" only)",
+    ),
+    key(
+        "thrusters.u_on",
+        "PWPF Schmitt on-threshold on the filter output, N; > u_off (\"pwpf\" only)",
+    ),
+    key(
+        "thrusters.u_off",
+        "PWPF Schmitt off-threshold, N; > 0 (\"pwpf\" only)",
+    ),
+    key(
         "controller.kind",
         "\"backstepping\" (free flyers) or \"pd_on_off\" (rigid body)",
     ),
@@ -141,8 +161,12 @@ pub const KEY_DOCS: &[KeyDoc] = &[
     ),
     key("sensor.seed", "noise seed, integer >= 0"),
     key(
+        "sensor.stream",
+        "noise stream of the seed, integer >= 0 (a Monte Carlo sweep writes its sample here)",
+    ),
+    key(
         "reference.kind",
-        "desired body trajectory: \"trapezoid\", \"sine\" or \"hold\"",
+        "desired body trajectory: \"trapezoid\", \"sine\", \"hold\" or \"waypoints\"",
     ),
     key(
         "reference.accel",
@@ -163,6 +187,24 @@ pub const KEY_DOCS: &[KeyDoc] = &[
     key("reference.phase", "sine phase at t = 0, rad; finite"),
     key("reference.offset", "sine centre, m; finite"),
     key("reference.position", "position held, m; finite"),
+    key(
+        "reference.times",
+        "waypoint times, s; at least 2, strictly increasing (unless file)",
+    ),
+    key(
+        "reference.positions",
+        "waypoint positions, m; finite, as many as times (unless file)",
+    ),
+    optional(
+        Some("waypoints"),
+        "reference.velocities",
+        "waypoint velocities, m/s; finite, as many as times; absent = estimated",
+    ),
+    optional(
+        Some("waypoints"),
+        "reference.file",
+        "CSV of waypoints (header t,x or t,x,v), relative to the scenario, instead of times/positions",
+    ),
     optional(
         None,
         "initial.x0",
