@@ -49,6 +49,18 @@ impl GuardRows {
     }
 }
 
+/// One term `(a . z)(b . z)` of a quadrature's integrand (filled by
+/// [`AffineModel::quadrature_terms`]): quadrature component `component` (counted from
+/// [`HybridModel::quadrature_start`]) integrates the sum of its terms. A linear term has the
+/// constant's unit row as `b`, a constant one both.
+#[derive(Debug, Clone, PartialEq)]
+pub struct QuadratureTerm {
+    /// The quadrature component, counted from `quadrature_start` (0 is `x[q]`).
+    pub component: usize,
+    /// The two rows, each [`AffineModel::augmented_dim`] long.
+    pub factors: [Vec<f64>; 2],
+}
+
 /// A hybrid model that is affine within each mode on an augmented state (see the module
 /// documentation for the contract).
 pub trait AffineModel: HybridModel {
@@ -72,5 +84,30 @@ pub trait AffineModel: HybridModel {
     /// exactly zero (rounding noise of a quantity that is analytically zero); 0 by default.
     fn guard_band(&self, _i: usize) -> f64 {
         0.0
+    }
+
+    /// A key of the phase of `mode` at `t` for reuse: where two calls return the same
+    /// `Some(key)`, [`AffineModel::flow_matrix`], [`AffineModel::guard_rows`] and
+    /// [`AffineModel::quadrature_terms`] give the same values for both (they must not depend
+    /// on anything the key leaves out, such as values carried in `z`), and the engine computes
+    /// them once per key and run. `None` (the default): computed at every segment start.
+    fn phase_key(&self, _t: f64, _mode: &Self::Mode) -> Option<u128> {
+        None
+    }
+
+    /// The quadratures' integrands in `mode` (valid on the same span as
+    /// [`AffineModel::flow_matrix`]) as sums of products of two affine forms of `z`, into
+    /// `out` (cleared first): then the engine integrates them in closed form along the
+    /// segment's expansion instead of by adaptive quadrature. Returns `false` (the default)
+    /// where they are not of that form in this mode; every quadrature must be covered when it
+    /// returns `true` (a component without terms has a zero integrand). Must agree with
+    /// `flow(t, x, mode)[q..]` up to rounding.
+    fn quadrature_terms(
+        &self,
+        _t: f64,
+        _mode: &Self::Mode,
+        _out: &mut Vec<QuadratureTerm>,
+    ) -> bool {
+        false
     }
 }

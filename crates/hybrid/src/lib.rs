@@ -62,7 +62,7 @@ pub mod sliding;
 pub mod stats;
 mod step_control;
 
-pub use affine::{AffineModel, GuardRows};
+pub use affine::{AffineModel, GuardRows, QuadratureTerm};
 pub use config::{ErrorNorm, SolverConfig, Tolerance};
 pub use dense::{ContinuousExtension, DenseOutput};
 pub use error::SimError;

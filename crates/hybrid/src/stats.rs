@@ -29,6 +29,9 @@ pub struct Stats {
     pub expm_computations: u64,
     /// Exact engine: propagations served from the `expm(M h)` cache; 0 for DP5.
     pub expm_cache_hits: u64,
+    /// Exact engine: chunks whose end was evaluated on the chunk's Taylor expansion instead
+    /// (a chunk length met for the first time, not worth an exponential); 0 for DP5.
+    pub taylor_propagations: u64,
     /// Exact engine: intervals examined by the certified root isolation (excluded, shown
     /// monotone or split); 0 for DP5.
     pub isolation_intervals: u64,

@@ -2,14 +2,18 @@
 //! file (and variants with the features no file uses: force limits, lag, noise, the
 //! consistent law, proportional thrusters), at states, times and modes reached during a DP5
 //! run, `flow(t, x, mode)[..q]` equals `(M z)[..q]` and every active guard equals the product
-//! of its rows on `z = lift(t, x, mode)`; within a mode the matrix of a sampled loop is the
-//! same at every sample interval.
+//! of its rows on `z = lift(t, x, mode)`, the quadratures' integrands `flow(..)[q..]` equal
+//! the sums of their terms' products; the matrix, the guard rows and the integrand terms are
+//! the same wherever the phase key is (so the engine may reuse them), and within a mode the
+//! matrix of a sampled loop is the same at every sample interval.
 
 mod common;
 
 use std::collections::HashMap;
 
-use oosim_hybrid::{AffineModel, GuardRows, HybridModel, Observer, Simulator, StepView};
+use oosim_hybrid::{
+    AffineModel, GuardRows, HybridModel, Observer, QuadratureTerm, Simulator, StepView,
+};
 use oosim_scenario::assemble::{ClosedLoop, LoopMode};
 use oosim_scenario::config::{ControllerConfig, ThrustLaw};
 use oosim_scenario::Scenario;
@@ -31,7 +35,18 @@ struct Checker {
     /// Sampled loops: the matrix of each discrete state seen.
     matrices: HashMap<(bool, bool, [i8; 2], u64), Vec<f64>>,
     distinct_intervals: usize,
+    /// What each phase key gave first: the matrix, the integrand terms, the guard rows.
+    phases: HashMap<u128, Phase>,
+    phase_repeats: usize,
+    /// Points where the integrand terms were checked.
+    terms_checked: usize,
 }
+
+type Phase = (
+    Vec<f64>,
+    Option<Vec<QuadratureTerm>>,
+    Vec<(usize, GuardRows)>,
+);
 
 impl Checker {
     fn check(&mut self, m: &ClosedLoop, t: f64, x: &[f64], mode: &LoopMode) {
@@ -63,17 +78,33 @@ impl Checker {
                 scale,
             );
         }
+        let dot = |r: &[f64]| {
+            r.iter()
+                .zip(&z)
+                .fold((0.0, 0.0), |(s, a), (c, v)| (s + c * v, a + (c * v).abs()))
+        };
+        let mut terms = Vec::new();
+        let has_terms = m.quadrature_terms(t, mode, &mut terms);
+        if has_terms {
+            let mut sums = vec![(0.0, 0.0); m.dim() - q];
+            for term in &terms {
+                let ((a, sa), (b, sb)) = (dot(&term.factors[0]), dot(&term.factors[1]));
+                sums[term.component].0 += a * b;
+                sums[term.component].1 += sa * sb;
+            }
+            for (j, (v, scale)) in sums.into_iter().enumerate() {
+                self.compare(format!("t={t} integrand {j}"), dx[q + j], v, scale);
+            }
+            self.terms_checked += 1;
+        }
+        let mut all_rows = Vec::new();
         let mut rows = GuardRows::new(n);
         for i in 0..m.guard_count() {
             if m.guard_spec(i, mode).is_none() {
                 continue;
             }
             m.guard_rows(i, t, mode, &mut rows);
-            let dot = |r: &[f64]| {
-                r.iter()
-                    .zip(&z)
-                    .fold((0.0, 0.0), |(s, a), (c, v)| (s + c * v, a + (c * v).abs()))
-            };
+            all_rows.push((i, rows.clone()));
             let (v1, s1) = dot(&rows.rows[0]);
             let (value, scale) = if rows.factors == 2 {
                 let (v2, s2) = dot(&rows.rows[1]);
@@ -92,6 +123,32 @@ impl Checker {
                 value,
                 scale,
             );
+        }
+        let phase: Phase = (mat.clone(), has_terms.then_some(terms), all_rows);
+        let key = m
+            .phase_key(t, mode)
+            .expect("the closed loop keys its phases");
+        match self.phases.get(&key) {
+            Some(prev) => {
+                assert!(
+                    prev.0 == phase.0,
+                    "t={t}: the matrix differs under one phase key"
+                );
+                assert!(
+                    prev.1 == phase.1,
+                    "t={t}: the integrand terms differ under one phase key"
+                );
+                // Guards active in both (the active set follows the mode).
+                for (i, r) in &phase.2 {
+                    if let Some((_, p)) = prev.2.iter().find(|(j, _)| j == i) {
+                        assert!(p == r, "t={t}: guard {i}'s rows differ under one phase key");
+                    }
+                }
+                self.phase_repeats += 1;
+            }
+            None => {
+                self.phases.insert(key, phase);
+            }
         }
         if m.sample_period() > 0.0 {
             let key = (
@@ -168,6 +225,12 @@ fn run(s: &Scenario, label: &str, proportional: bool) -> Checker {
     let c = probe.0;
     assert!(c.checked > 20, "{label}: only {} points", c.checked);
     assert!(c.failures.is_empty(), "{label}: {:#?}", c.failures);
+    assert!(c.phase_repeats > 0, "{label}: no phase key seen twice");
+    assert_eq!(
+        c.terms_checked > 0,
+        !proportional,
+        "{label}: integrand terms exactly where the thrusters are on-off"
+    );
     eprintln!(
         "{label}: {} points, worst relative {:.1e}",
         c.checked, c.worst

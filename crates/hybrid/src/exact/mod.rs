@@ -20,10 +20,13 @@
 //! [`crate::SimError::SlidingNotAffine`].
 
 mod isolate;
+mod phase;
 mod propagator;
 mod quadrature;
 
-use crate::affine::{AffineModel, GuardRows};
+use std::sync::Arc;
+
+use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
 use crate::error::SimError;
 use crate::events::{Crossing, Slot};
 use crate::model::{Direction, GuardKind};
@@ -33,20 +36,14 @@ use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
-use propagator::{matrix_hash, norm_inf, row_mat, ExpmCache, Taylor};
-use quadrature::{Buffers, ExactView, Integrand, Running, ATOL_FRACTION};
+use phase::{Phase, PhaseCache, SlotRows};
+use propagator::{row_mat, ExpmCache, Served, Taylor};
+use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTION};
 
 /// Longest chunk (s).
 const CHUNK_MAX: f64 = 1.0;
 /// Largest `|M|_inf h` of a chunk (the Taylor expansion's radius in units of `1 / |M|`).
 const CHUNK_NORM: f64 = 2.0;
-
-/// The rows of one active slot in the current phase.
-#[derive(Debug, Clone, Default)]
-struct SlotRows {
-    factors: Vec<Vec<f64>>,
-    band: f64,
-}
 
 /// The exact propagator's state (allocated once per run).
 #[derive(Debug, Clone)]
@@ -54,13 +51,18 @@ pub(crate) struct Exact {
     nz: usize,
     q: usize,
     cache: ExpmCache,
-    /// The current phase's matrix (row-major `N` x `N`), its hash and `|M|_inf`.
-    m: Vec<f64>,
-    m_key: u64,
-    rho: f64,
+    /// The phases read from the model, and the current one's index in `phases.list`.
+    phases: PhaseCache,
+    cur: usize,
+    /// Scratch for the model's quadrature terms.
+    term_scratch: Vec<QuadratureTerm>,
+    /// The current chunk's closed-form quadratures (valid with `taylor`), if the phase has
+    /// quadrature terms.
+    forms: ChunkForms,
+    forms_ready: bool,
     /// Longest chunk of the phase (s).
     h_max: f64,
-    rows: Vec<SlotRows>,
+    rows: Vec<Arc<SlotRows>>,
     guard_rows: GuardRows,
     /// Start of the current chunk (s) and the augmented state there.
     t_a: f64,
@@ -104,9 +106,11 @@ impl Exact {
             nz,
             q,
             cache: ExpmCache::default(),
-            m: vec![0.0; nz * nz],
-            m_key: 0,
-            rho: 0.0,
+            phases: PhaseCache::default(),
+            cur: 0,
+            term_scratch: Vec::new(),
+            forms: ChunkForms::default(),
+            forms_ready: false,
             h_max: CHUNK_MAX,
             rows: Vec::new(),
             guard_rows: GuardRows::new(nz),
@@ -135,8 +139,8 @@ impl Exact {
         }
     }
 
-    /// The sliding matrix `M_s = M- - b (c M-) / (c b)` into `self.m` and the exit rows
-    /// `c M+`, `c M-`.
+    /// The sliding matrix `M_s = M- - b (c M-) / (c b)` as the phase `phases.list[0]`, and
+    /// the exit rows `c M+`, `c M-`.
     fn sliding_phase<M: AffineModel>(
         &mut self,
         model: &M,
@@ -175,11 +179,14 @@ impl Exact {
         row_mat(&c, &self.mm, &mut cm);
         let mut cp = vec![0.0; n];
         row_mat(&c, &self.mp, &mut cp);
-        for ((row, minus), bi) in self.m.chunks_mut(n).zip(self.mm.chunks(n)).zip(&b) {
+        let mut ms = vec![0.0; n * n];
+        for ((row, minus), bi) in ms.chunks_mut(n).zip(self.mm.chunks(n)).zip(&b) {
             for ((o, mij), cmj) in row.iter_mut().zip(minus).zip(&cm) {
                 *o = mij - bi * cmj / cb;
             }
         }
+        self.phases.list[0] = Phase::from_matrix(ms, n);
+        self.cur = 0;
         Ok((cp, cm))
     }
 
@@ -189,8 +196,16 @@ impl Exact {
             return;
         }
         let len = self.t1 - self.t_a;
-        self.taylor
-            .build(&self.m, self.rho, self.t_a, len, &self.z_a);
+        let ph = &self.phases.list[self.cur];
+        let rho = ph.rho;
+        self.taylor.build(&ph.m, rho, self.t_a, len, &self.z_a);
+        self.forms_ready = match &ph.terms {
+            Some(terms) => {
+                self.forms.build(&self.taylor, terms, self.q_piece.len());
+                true
+            }
+            None => false,
+        };
         let k = self.taylor.degree;
         let gamma = 4.0 * (self.nz + k + 4) as f64 * f64::EPSILON;
         let size = self.taylor.magnitude;
@@ -203,7 +218,7 @@ impl Exact {
                 self.taylor.coefficients(c, &mut f.a);
                 let cn: f64 = c.iter().map(|v| v.abs()).sum();
                 f.t_val = cn * (tv + gamma * size);
-                f.t_der = cn * (td + gamma * size * self.rho);
+                f.t_der = cn * (td + gamma * size * rho);
             }
         }
         self.taylor_ready = true;
@@ -214,18 +229,26 @@ impl Exact {
         if self.z1_ready {
             return Ok(());
         }
-        let hit = self.cache.propagate(
-            &self.m,
-            self.m_key,
-            self.t1 - self.t_a,
+        let ph = &self.phases.list[self.cur];
+        // A chunk length met for the first time is evaluated on the expansion, which the
+        // guards' certification needs anyway where guards are active.
+        let decline = !core.active.is_empty() || self.taylor_ready;
+        let served = self.cache.propagate(
+            &ph.m,
+            ph.m_key,
+            (self.t1 - self.t_a, decline),
             &self.z_a,
             &mut self.z1,
             &mut self.scratch,
         );
-        if hit {
-            core.stats.expm_cache_hits += 1;
-        } else {
-            core.stats.expm_computations += 1;
+        match served {
+            Served::Hit => core.stats.expm_cache_hits += 1,
+            Served::Computed => core.stats.expm_computations += 1,
+            Served::Declined => {
+                self.ensure_taylor();
+                self.taylor.z_at(self.t1, &mut self.z1);
+                core.stats.taylor_propagations += 1;
+            }
         }
         if let Some(i) = self.z1.iter().position(|v| !v.is_finite()) {
             return Err(SimError::NonFiniteState {
@@ -265,6 +288,7 @@ impl Exact {
             &self.floor,
             std::mem::take(&mut self.ibuf),
         );
+        f.forms = self.forms_ready.then_some(&self.forms);
         let q = self.q;
         self.taylor.z_at(t, &mut f.z);
         out[..q].copy_from_slice(&f.z[..q]);
@@ -359,39 +383,32 @@ impl<M: AffineModel> Engine<M> for Exact {
         model.lift(t, x, core.mode, &mut self.z_a);
         let exits = match core.sliding.as_ref() {
             None => {
-                model.flow_matrix(t, core.mode, &mut self.m);
+                self.cur = self
+                    .phases
+                    .select(model, t, core.mode, &mut self.term_scratch);
                 None
             }
             Some(s) => Some(self.sliding_phase(model, t, s)?),
         };
-        self.m_key = matrix_hash(&self.m);
-        self.rho = norm_inf(&self.m, self.nz);
-        self.h_max = if self.rho > 0.0 {
-            CHUNK_MAX.min(CHUNK_NORM / self.rho)
+        let ph = &mut self.phases.list[self.cur];
+        self.h_max = if ph.rho > 0.0 {
+            CHUNK_MAX.min(CHUNK_NORM / ph.rho)
         } else {
             CHUNK_MAX
         };
-        self.rows.resize_with(core.active.len(), SlotRows::default);
-        for (r, a) in self.rows.iter_mut().zip(&core.active) {
-            match a.slot {
-                Slot::Model(i) => {
-                    model.guard_rows(i, t, core.mode, &mut self.guard_rows);
-                    let k = self.guard_rows.factors.clamp(1, 2);
-                    r.factors.resize(k, Vec::new());
-                    for (f, row) in r.factors.iter_mut().zip(&self.guard_rows.rows) {
-                        f.clear();
-                        f.extend_from_slice(row);
-                    }
-                    r.band = model.guard_band(i);
-                }
+        self.rows.clear();
+        for a in &core.active {
+            self.rows.push(match a.slot {
+                Slot::Model(i) => ph.guard_rows(model, (i, t, core.mode), &mut self.guard_rows),
                 Slot::ExitPlus | Slot::ExitMinus => {
                     let (cp, cm) = exits.as_ref().expect("exit slots exist only while sliding");
                     let row = if a.slot == Slot::ExitPlus { cp } else { cm };
-                    r.factors.clear();
-                    r.factors.push(row.clone());
-                    r.band = 0.0;
+                    Arc::new(SlotRows {
+                        factors: vec![row.clone()],
+                        band: 0.0,
+                    })
                 }
-            }
+            });
         }
         // A re-lift inside a chunk (at a quadrature kink) keeps the chunk's end; its state
         // there is propagated again from the new start when needed.
@@ -552,6 +569,7 @@ impl<M: AffineModel> Engine<M> for Exact {
             mode: &*core.mode,
             sliding: core.sliding.as_ref(),
             traj: &self.taylor,
+            forms: self.forms_ready.then_some(&self.forms),
             floor: &self.floor,
             t_piece: self.t_piece,
             q_piece: &self.q_piece,

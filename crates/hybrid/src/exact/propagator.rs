@@ -80,6 +80,19 @@ impl Hasher for KeyHasher {
 struct MatrixEntry {
     m: Vec<f64>,
     exps: Vec<(u64, Vec<f64>)>,
+    /// Length keys asked for once and declined (the most recent [`MAX_LENGTHS`]).
+    once: Vec<u64>,
+}
+
+/// How [`ExpmCache::propagate`] served a chunk.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Served {
+    /// From a cached exponential.
+    Hit,
+    /// By an exponential computed now (and cached).
+    Computed,
+    /// Not at all: the length was met for the first time; `z1` is left to the caller.
+    Declined,
 }
 
 /// `expm(M h)` per `(M, h)`: a few matrices of a run (its modes) times a few chunk lengths
@@ -96,16 +109,19 @@ const MAX_LENGTHS: usize = 16;
 
 impl ExpmCache {
     /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`), using `scratch` (`2 n`).
-    /// Returns whether the exponential came from the cache.
+    /// With `decline_new`, a chunk length not met before with this matrix is declined (and
+    /// remembered: the second time it is computed and cached), since one chunk of a length
+    /// that never recurs (the stretch from an event to the next sample) is cheaper on the
+    /// chunk's Taylor expansion than with a new exponential.
     pub fn propagate(
         &mut self,
         m: &[f64],
         key: u64,
-        h: f64,
+        (h, decline_new): (f64, bool),
         z0: &[f64],
         z1: &mut [f64],
         scratch: &mut [f64],
-    ) -> bool {
+    ) -> Served {
         let n = z0.len();
         let h_bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
         let h_key = f64::from_bits(h_bits);
@@ -115,14 +131,31 @@ impl ExpmCache {
         let entry = self.entries.entry(key).or_insert_with(|| MatrixEntry {
             m: m.to_vec(),
             exps: Vec::new(),
+            once: Vec::new(),
         });
         if entry.m != m {
             // A hash collision: this matrix replaces the other.
             entry.m = m.to_vec();
             entry.exps.clear();
+            entry.once.clear();
         }
-        let (hit, e) = match entry.exps.iter().position(|(b, _)| *b == h_bits) {
-            Some(p) => (true, &entry.exps[p].1),
+        let cached = entry.exps.iter().position(|(b, _)| *b == h_bits);
+        if cached.is_none() && decline_new {
+            match entry.once.iter().position(|b| *b == h_bits) {
+                Some(p) => {
+                    entry.once.remove(p);
+                }
+                None => {
+                    if entry.once.len() >= MAX_LENGTHS {
+                        entry.once.remove(0);
+                    }
+                    entry.once.push(h_bits);
+                    return Served::Declined;
+                }
+            }
+        }
+        let (hit, e) = match cached {
+            Some(p) => (Served::Hit, &entry.exps[p].1),
             None => {
                 let scaled = nalgebra::DMatrix::from_row_slice(n, n, m) * h_key;
                 let ex = scaled.exp();
@@ -137,7 +170,7 @@ impl ExpmCache {
                     entry.exps.remove(0);
                 }
                 entry.exps.push((h_bits, e));
-                (false, &entry.exps.last().expect("just pushed").1)
+                (Served::Computed, &entry.exps.last().expect("just pushed").1)
             }
         };
         mat_vec(e, z0, z1);
@@ -300,10 +333,24 @@ mod tests {
         let mut z1 = [0.0; 2];
         let mut scratch = [0.0; 4];
         for (i, &h) in [0.01, 0.01 + 1e-17, 0.3, 0.01].iter().enumerate() {
-            let hit = cache.propagate(&m, key, h, &[1.0, 0.0], &mut z1, &mut scratch);
-            assert_eq!(hit, i == 1 || i == 3, "{i}");
+            let hit = cache.propagate(&m, key, (h, false), &[1.0, 0.0], &mut z1, &mut scratch);
+            let want = if i == 1 || i == 3 {
+                Served::Hit
+            } else {
+                Served::Computed
+            };
+            assert_eq!(hit, want, "{i}");
             assert!((z1[0] - h.cos()).abs() < 4e-16 && (z1[1] + h.sin()).abs() < 4e-16);
         }
+        // Declining new lengths: the first request of 0.2 s is declined, the second computes.
+        let served: Vec<Served> = (0..3)
+            .map(|_| cache.propagate(&m, key, (0.2, true), &[1.0, 0.0], &mut z1, &mut scratch))
+            .collect();
+        assert_eq!(served, [Served::Declined, Served::Computed, Served::Hit]);
+        assert!((z1[0] - 0.2f64.cos()).abs() < 4e-16);
+        // A cached length is served at once.
+        let s = cache.propagate(&m, key, (0.3, true), &[1.0, 0.0], &mut z1, &mut scratch);
+        assert_eq!(s, Served::Hit);
         let mut t = Taylor::default();
         t.build(&m, norm_inf(&m, 2), 1.0, 2.0, &[1.0, 0.0]);
         let mut z = [0.0; 2];

@@ -1,12 +1,90 @@
 //! Quadratures along the exact trajectory: the components `q..` of the state are integrals of
-//! [`crate::HybridModel::flow`]'s integrands, integrated by adaptive Gauss–Kronrod 7/15 quadrature
+//! [`crate::HybridModel::flow`]'s integrands. Where the model gives them as sums of products of
+//! affine forms ([`crate::AffineModel::quadrature_terms`]) they are integrated in closed form on
+//! the chunk's expansion ([`ChunkForms`]); otherwise by adaptive Gauss–Kronrod 7/15 quadrature
 //! on the exact `z(t)` of a chunk, between the located kinks (where each integrand is smooth).
 
 use crate::dense::ContinuousExtension;
 use crate::model::HybridModel;
 use crate::sliding::SlidingState;
 
+use super::phase::{SparseRow, SparseTerm};
 use super::propagator::Taylor;
+
+/// The antiderivatives of the quadratures' integrands on one chunk, in closed form: with
+/// `z(t_a + s) = sum_k v_k s^k` (the chunk's expansion), a term `(a . z)(b . z)` is the
+/// polynomial `sum_m (sum_{j+k=m} (a . v_j)(b . v_k)) s^m`, and its antiderivative from the
+/// chunk's start is `F(s) = sum_m c_m s^(m+1) / (m+1)`; `int_s0^s1 = F(s1) - F(s0)`. Exact to
+/// the expansion's tail (below `2^-60 |z|`) and rounding.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ChunkForms {
+    t_a: f64,
+    /// Coefficients of `F` per component (`stride` each), from `s^0` (always 0) up.
+    f: Vec<f64>,
+    stride: usize,
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+}
+
+/// `(row . v_k)` for `k = 0..=K` into `out`, trailing zeros dropped.
+fn projections(row: &SparseRow, t: &Taylor, out: &mut Vec<f64>) {
+    let n = t.nz;
+    out.clear();
+    out.extend((0..=t.degree).map(|k| {
+        let v = &t.v[k * n..(k + 1) * n];
+        row.iter().map(|&(i, c)| c * v[i]).sum::<f64>()
+    }));
+    while out.last() == Some(&0.0) {
+        out.pop();
+    }
+}
+
+impl ChunkForms {
+    /// The antiderivatives of `terms` (components `0..nq` from `q`) on the chunk `t`.
+    pub fn build(&mut self, t: &Taylor, terms: &[SparseTerm], nq: usize) {
+        self.t_a = t.t_a;
+        self.stride = 2 * t.degree + 2;
+        self.f.clear();
+        self.f.resize(nq * self.stride, 0.0);
+        let (mut alpha, mut beta) = (
+            std::mem::take(&mut self.alpha),
+            std::mem::take(&mut self.beta),
+        );
+        for term in terms {
+            projections(&term.a, t, &mut alpha);
+            projections(&term.b, t, &mut beta);
+            let f = &mut self.f[term.component * self.stride..(term.component + 1) * self.stride];
+            for (j, aj) in alpha.iter().enumerate() {
+                for (k, bk) in beta.iter().enumerate() {
+                    f[j + k + 1] += aj * bk;
+                }
+            }
+        }
+        self.alpha = alpha;
+        self.beta = beta;
+        for f in self.f.chunks_mut(self.stride) {
+            for (m, c) in f.iter_mut().enumerate().skip(1) {
+                *c /= m as f64;
+            }
+        }
+    }
+
+    /// `F_j(s)` of component `j` at `s = t - t_a` (Horner).
+    fn antiderivative(&self, j: usize, t: f64) -> f64 {
+        let s = t - self.t_a;
+        self.f[j * self.stride..(j + 1) * self.stride]
+            .iter()
+            .rev()
+            .fold(0.0, |acc, c| acc * s + c)
+    }
+
+    /// Adds `int_a^b` of every component's integrand to `out`.
+    pub fn integrate(&self, a: f64, b: f64, out: &mut [f64]) {
+        for (j, o) in out.iter_mut().enumerate() {
+            *o += self.antiderivative(j, b) - self.antiderivative(j, a);
+        }
+    }
+}
 
 /// Gauss–Kronrod 7/15 nodes on `[-1, 1]` (positive half, the Kronrod points at odd indices,
 /// the Gauss points at even ones and 0 last) with the 15-point Kronrod weights.
@@ -71,6 +149,9 @@ pub(crate) struct Integrand<'a, M: HybridModel> {
     pub mode: &'a M::Mode,
     pub sliding: Option<&'a SlidingState<M::Mode>>,
     pub traj: &'a Taylor,
+    /// The chunk's closed-form quadratures, where the phase has them (then used instead of
+    /// the adaptive rule).
+    pub forms: Option<&'a ChunkForms>,
     /// Absolute floor of each quadrature component per second of panel
     /// (`ATOL_FRACTION atol_i`, units of the component per second).
     pub floor: &'a [f64],
@@ -117,6 +198,7 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
             mode,
             sliding,
             traj,
+            forms: None,
             floor,
             q: model.quadrature_start(),
             x: b.x,
@@ -197,6 +279,10 @@ impl<'a, M: HybridModel> Integrand<'a, M> {
         if b <= a || out.is_empty() {
             return;
         }
+        if let Some(forms) = self.forms {
+            forms.integrate(a, b, out);
+            return;
+        }
         self.refine(a, b, 0, out);
     }
 
@@ -273,6 +359,7 @@ pub(crate) struct ExactView<'a, M: HybridModel> {
     pub mode: &'a M::Mode,
     pub sliding: Option<&'a SlidingState<M::Mode>>,
     pub traj: &'a Taylor,
+    pub forms: Option<&'a ChunkForms>,
     pub floor: &'a [f64],
     /// Start of the open piece (s) and the quadratures there.
     pub t_piece: f64,
@@ -286,6 +373,7 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
     }
     fn eval(&self, t: f64, out: &mut [f64]) {
         let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj, self.floor);
+        f.forms = self.forms;
         let q = f.q;
         f.state(t);
         out[..q].copy_from_slice(&f.x[..q]);

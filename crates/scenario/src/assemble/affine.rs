@@ -14,12 +14,16 @@
 //! exosystem rows the reference piece's generator, the held commands have zero derivative
 //! (so `M` is the same for every sample interval of a mode), and the constant stays 1. Every
 //! guard is one affine factor, or two for the reach guards `d (xm - d)` and the saturation
-//! margins `(limit - f)(limit + f) / (2 limit)`.
+//! margins `(limit - f)(limit + f) / (2 limit)`. The quadratures' integrands (`|u|`, the
+//! valves' on-time, `|u| |v|` on the mode's `|v|` branch, `e0^2`, `P_k = u (v_k - v0)` and
+//! its positive branch) are sums of products of two affine forms within a mode, except with
+//! proportional thrusters (`|u|` of an affine command), which keep the adaptive quadrature.
 
-use oosim_hybrid::{AffineModel, GuardRows};
+use oosim_hybrid::{AffineModel, GuardRows, QuadratureTerm};
+use oosim_plants::free_flyers::{V0, V1, V2, X0};
 
 use super::describe::Inputs;
-use super::lin::{slot, Row};
+use super::lin::{slot, Lin, Row};
 use super::model::VELOCITY_NOISE;
 use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
 
@@ -67,6 +71,56 @@ impl ClosedLoop {
         }
         push(slot::ONE);
         (map, n)
+    }
+
+    /// The quadratures' integrands of `mode` as terms `(component, a, b)` over the slots,
+    /// the same as [`oosim_hybrid::HybridModel::flow`]'s `dx[q..]`; `None` with proportional
+    /// thrusters.
+    fn integrand_rows(&self, t: f64, mode: &LoopMode) -> Option<Vec<(usize, Row, Row)>> {
+        if self.proportional_thrusters {
+            return None;
+        }
+        let inputs = self.row_inputs(t, mode);
+        let a = self.describe(mode, &inputs);
+        let one = Row::constant(1.0);
+        let [u1, u2, u10, u02] = a.forces;
+        // The thrusters' forces are the mode's constants.
+        let (a1, a2) = (u1.0[slot::ONE].abs(), u2.0[slot::ONE].abs());
+        let on = mode
+            .thrusters
+            .each_ref()
+            .map(|v| f64::from(u8::from(v.is_firing())));
+        let signed = |r: Row, positive: bool| if positive { r } else { r.scale(-1.0) };
+        let plant = |i: usize| Row::unit(slot::PLANT + i);
+        let mut terms = vec![
+            (0, Row::constant(a1), one),
+            (1, Row::constant(a2), one),
+            (2, Row::constant(on[0]), one),
+            (3, Row::constant(on[1]), one),
+        ];
+        match self.plant {
+            Plant::FreeFlyers(_) => {
+                let v1 = signed(plant(V1).add(inputs.vd), mode.velocity_positive[0]);
+                let v2 = signed(plant(V2).add(inputs.vd), mode.velocity_positive[1]);
+                terms.push((4, v1.scale(a1), one));
+                terms.push((4, v2.scale(a2), one));
+                terms.push((5, plant(X0), plant(X0)));
+                let p1 = (u10, plant(V1).sub(plant(V0)));
+                let p2 = (u02, plant(V2).sub(plant(V0)));
+                for (k, p) in [p1, p2].into_iter().enumerate() {
+                    if mode.power_positive(k) {
+                        terms.push((6, p.0, p.1));
+                    }
+                    terms.push((7, p.0, p.1));
+                }
+            }
+            Plant::Rigid(_) => {
+                let v = signed(plant(1).add(inputs.vd), mode.velocity_positive[0]);
+                terms.push((4, v.scale(a1 + a2), one));
+                terms.push((5, plant(0), plant(0)));
+            }
+        }
+        Some(terms)
     }
 
     /// The description's inputs as rows, on the mode's reference piece at `t`.
@@ -143,6 +197,48 @@ impl AffineModel for ClosedLoop {
                 }
             }
         }
+    }
+
+    /// The valves (firing, commanded: the threshold), the saturation branches, the
+    /// integrands' branches, whether commands are held, and the reference piece (by its end
+    /// corner): everything `M`, the guard rows and the integrand terms read from the mode
+    /// (the held values themselves are states of `z`).
+    fn phase_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
+        let flags = [
+            mode.thrusters[0].is_firing(),
+            mode.thrusters[1].is_firing(),
+            mode.thrusters[0].is_commanded_on(),
+            mode.thrusters[1].is_commanded_on(),
+            mode.force_positive[0],
+            mode.force_positive[1],
+            mode.relative_velocity_positive[0],
+            mode.relative_velocity_positive[1],
+            mode.velocity_positive[0],
+            mode.velocity_positive[1],
+            mode.held.is_some(),
+        ];
+        let mut bits = flags
+            .iter()
+            .enumerate()
+            .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
+        for (k, &s) in mode.saturation.iter().enumerate() {
+            bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
+        }
+        Some((u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits))
+    }
+
+    fn quadrature_terms(&self, t: f64, mode: &LoopMode, out: &mut Vec<QuadratureTerm>) -> bool {
+        let Some(terms) = self.integrand_rows(t, mode) else {
+            return false;
+        };
+        let (map, n) = self.layout();
+        let lift = |r: &Row| map[..n].iter().map(|&sc| r.0[sc]).collect::<Vec<f64>>();
+        out.clear();
+        out.extend(terms.iter().map(|(component, a, b)| QuadratureTerm {
+            component: *component,
+            factors: [lift(a), lift(b)],
+        }));
+        true
     }
 
     fn guard_band(&self, i: usize) -> f64 {
