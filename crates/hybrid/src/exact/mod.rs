@@ -36,7 +36,7 @@ use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
-use phase::{Phase, PhaseCache, SlotRows};
+use phase::{dot, Phase, PhaseCache, SlotRows};
 use propagator::{row_mat, ExpmCache, Served, Taylor};
 use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTION};
 
@@ -198,7 +198,7 @@ impl Exact {
         let len = self.t1 - self.t_a;
         let ph = &self.phases.list[self.cur];
         let rho = ph.rho;
-        self.taylor.build(&ph.m, rho, self.t_a, len, &self.z_a);
+        self.taylor.build(&ph.sparse, rho, self.t_a, len, &self.z_a);
         self.forms_ready = match &ph.terms {
             Some(terms) => {
                 self.forms.build(&self.taylor, terms, self.q_piece.len());
@@ -216,7 +216,7 @@ impl Exact {
             p.factors.resize_with(r.factors.len(), Factor::default);
             for (f, c) in p.factors.iter_mut().zip(&r.factors) {
                 self.taylor.coefficients(c, &mut f.a);
-                let cn: f64 = c.iter().map(|v| v.abs()).sum();
+                let cn: f64 = c.iter().map(|(_, v)| v.abs()).sum();
                 f.t_val = cn * (tv + gamma * size);
                 f.t_der = cn * (td + gamma * size * rho);
             }
@@ -229,18 +229,20 @@ impl Exact {
         if self.z1_ready {
             return Ok(());
         }
-        let ph = &self.phases.list[self.cur];
         // A chunk length met for the first time is evaluated on the expansion, which the
         // guards' certification needs anyway where guards are active.
         let decline = !core.active.is_empty() || self.taylor_ready;
-        let served = self.cache.propagate(
-            &ph.m,
-            ph.m_key,
-            (self.t1 - self.t_a, decline),
-            &self.z_a,
-            &mut self.z1,
-            &mut self.scratch,
-        );
+        let h = (self.t1 - self.t_a, decline);
+        let ph = &mut self.phases.list[self.cur];
+        let served = if self.cur == 0 {
+            let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
+            self.cache
+                .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc)
+        } else {
+            let m = (&ph.m[..], &ph.sparse);
+            ph.lengths
+                .propagate(m, h, &self.z_a, &mut self.z1, &mut self.scratch)
+        };
         match served {
             Served::Hit => core.stats.expm_cache_hits += 1,
             Served::Computed => core.stats.expm_computations += 1,
@@ -264,11 +266,7 @@ impl Exact {
     /// The value of slot `j` at the augmented state `z` (zero inside its band).
     fn slot_value(&self, j: usize, z: &[f64]) -> f64 {
         let r = &self.rows[j];
-        let v: f64 = r
-            .factors
-            .iter()
-            .map(|c| c.iter().zip(z).map(|(a, b)| a * b).sum::<f64>())
-            .product();
+        let v: f64 = r.factors.iter().map(|c| dot(c, z)).product();
         if v.abs() <= r.band {
             0.0
         } else {
@@ -403,10 +401,7 @@ impl<M: AffineModel> Engine<M> for Exact {
                 Slot::ExitPlus | Slot::ExitMinus => {
                     let (cp, cm) = exits.as_ref().expect("exit slots exist only while sliding");
                     let row = if a.slot == Slot::ExitPlus { cp } else { cm };
-                    Arc::new(SlotRows {
-                        factors: vec![row.clone()],
-                        band: 0.0,
-                    })
+                    Arc::new(SlotRows::single(row))
                 }
             });
         }

@@ -9,29 +9,41 @@ use std::sync::Arc;
 
 use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
 
-use super::propagator::{matrix_hash, norm_inf};
+use super::propagator::{matrix_hash, norm_inf, Lengths, Sparse};
 
 /// Largest number of phases kept (the cache is cleared past it).
 const MAX_PHASES: usize = 1024;
 
-/// The rows of one active slot in the current phase.
+/// The rows of one active slot in the current phase (sparse), and its noise band.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct SlotRows {
-    pub factors: Vec<Vec<f64>>,
+    pub factors: Vec<SparseRow>,
     pub band: f64,
 }
 
 impl SlotRows {
-    /// Copies the model's rows `g` (and `band`) in.
-    pub fn set(&mut self, g: &GuardRows, band: f64) {
+    /// The model's rows `g` with `band`.
+    pub fn new(g: &GuardRows, band: f64) -> Self {
         let k = g.factors.clamp(1, 2);
-        self.factors.resize(k, Vec::new());
-        for (f, row) in self.factors.iter_mut().zip(&g.rows) {
-            f.clear();
-            f.extend_from_slice(row);
+        Self {
+            factors: g.rows[..k].iter().map(|r| sparse(r)).collect(),
+            band,
         }
-        self.band = band;
     }
+
+    /// The single row `c` without band (a sliding phase's exit).
+    pub fn single(c: &[f64]) -> Self {
+        Self {
+            factors: vec![sparse(c)],
+            band: 0.0,
+        }
+    }
+}
+
+/// `c . z` for a sparse row.
+#[inline]
+pub(crate) fn dot(c: &SparseRow, z: &[f64]) -> f64 {
+    c.iter().map(|&(i, v)| v * z[i]).sum()
 }
 
 /// A row as its nonzero entries `(index, coefficient)`.
@@ -58,12 +70,16 @@ fn sparse(row: &[f64]) -> SparseRow {
 pub(crate) struct Phase {
     /// `M` (row-major `N` x `N`), its hash and `|M|_inf`.
     pub m: Vec<f64>,
+    /// `M`'s nonzero entries.
+    pub sparse: Sparse,
     pub m_key: u64,
     pub rho: f64,
     /// The quadratures' integrand terms, or `None` (adaptive quadrature).
     pub terms: Option<Vec<SparseTerm>>,
     /// Rows of model guard `i` (read on first use), by guard index.
     rows: Vec<Option<Arc<SlotRows>>>,
+    /// The exponentials of `m` (a kept phase; `list[0]` uses the engine's [`super::ExpmCache`]).
+    pub lengths: Lengths,
 }
 
 impl Phase {
@@ -90,9 +106,11 @@ impl Phase {
         Self {
             m_key: matrix_hash(&m),
             rho: norm_inf(&m, n),
+            sparse: Sparse::from_dense(&m, n),
             m,
             terms,
             rows: Vec::new(),
+            lengths: Lengths::default(),
         }
     }
 
@@ -101,9 +119,11 @@ impl Phase {
         Self {
             m_key: matrix_hash(&m),
             rho: norm_inf(&m, n),
+            sparse: Sparse::from_dense(&m, n),
             m,
             terms: None,
             rows: Vec::new(),
+            lengths: Lengths::default(),
         }
     }
 
@@ -120,9 +140,7 @@ impl Phase {
         self.rows[i]
             .get_or_insert_with(|| {
                 model.guard_rows(i, t, mode, g);
-                let mut r = SlotRows::default();
-                r.set(g, model.guard_band(i));
-                Arc::new(r)
+                Arc::new(SlotRows::new(g, model.guard_band(i)))
             })
             .clone()
     }

@@ -14,16 +14,47 @@ const KEY_DROPPED_BITS: u32 = 24;
 /// Largest Taylor degree of a chunk.
 pub(crate) const MAX_DEGREE: usize = 40;
 
-/// `out = M v` (row-major `n` x `n`).
-#[inline]
-pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
-    let n = v.len();
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = m[i * n..(i + 1) * n]
-            .iter()
-            .zip(v)
-            .map(|(a, b)| a * b)
-            .sum();
+/// A matrix as its nonzero entries, row by row (`M` of the loops here is mostly zeros: held
+/// inputs and the constant have zero rows, positions one unit entry), and its products.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct Sparse {
+    /// Start of each row's entries in `idx` and `val` (`n + 1` long).
+    ptr: Vec<usize>,
+    idx: Vec<usize>,
+    val: Vec<f64>,
+}
+
+impl Sparse {
+    /// The nonzero entries of the row-major `n` x `n` matrix `m`.
+    pub fn from_dense(m: &[f64], n: usize) -> Self {
+        let mut s = Sparse {
+            ptr: Vec::with_capacity(n + 1),
+            ..Sparse::default()
+        };
+        s.ptr.push(0);
+        for row in m.chunks(n) {
+            for (j, &v) in row.iter().enumerate() {
+                if v != 0.0 {
+                    s.idx.push(j);
+                    s.val.push(v);
+                }
+            }
+            s.ptr.push(s.idx.len());
+        }
+        s
+    }
+
+    /// `out = M v` (the same sums as the dense product, zero terms left out).
+    #[inline]
+    pub fn mat_vec(&self, v: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let (a, b) = (self.ptr[i], self.ptr[i + 1]);
+            *o = self.idx[a..b]
+                .iter()
+                .zip(&self.val[a..b])
+                .map(|(&j, c)| c * v[j])
+                .sum();
+        }
     }
 }
 
@@ -76,15 +107,21 @@ impl Hasher for KeyHasher {
 }
 
 /// The exponentials of one matrix, by chunk-length key.
-#[derive(Debug, Clone)]
-struct MatrixEntry {
-    m: Vec<f64>,
-    exps: Vec<(u64, Vec<f64>)>,
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Lengths {
+    exps: Vec<(u64, Sparse)>,
     /// Length keys asked for once and declined (the most recent [`MAX_LENGTHS`]).
     once: Vec<u64>,
 }
 
-/// How [`ExpmCache::propagate`] served a chunk.
+/// A matrix and its exponentials.
+#[derive(Debug, Clone)]
+struct MatrixEntry {
+    m: Vec<f64>,
+    lengths: Lengths,
+}
+
+/// How [`Lengths::propagate`] served a chunk.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Served {
     /// From a cached exponential.
@@ -108,15 +145,42 @@ const MAX_MATRICES: usize = 512;
 const MAX_LENGTHS: usize = 16;
 
 impl ExpmCache {
-    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`), using `scratch` (`2 n`).
-    /// With `decline_new`, a chunk length not met before with this matrix is declined (and
+    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`): the matrix's entry
+    /// (checked against a stored copy), then [`Lengths::propagate`].
+    pub fn propagate(
+        &mut self,
+        (m, sp): (&[f64], &Sparse),
+        key: u64,
+        h: (f64, bool),
+        z0: &[f64],
+        z1: &mut [f64],
+        scratch: &mut [f64],
+    ) -> Served {
+        if self.entries.len() >= MAX_MATRICES && !self.entries.contains_key(&key) {
+            self.entries.clear();
+        }
+        let entry = self.entries.entry(key).or_insert_with(|| MatrixEntry {
+            m: m.to_vec(),
+            lengths: Lengths::default(),
+        });
+        if entry.m != m {
+            // A hash collision: this matrix replaces the other.
+            entry.m = m.to_vec();
+            entry.lengths = Lengths::default();
+        }
+        entry.lengths.propagate((m, sp), h, z0, z1, scratch)
+    }
+}
+
+impl Lengths {
+    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`) these exponentials belong to, using
+    /// `scratch` (`2 n`). With `decline_new`, a chunk length not met before is declined (and
     /// remembered: the second time it is computed and cached), since one chunk of a length
     /// that never recurs (the stretch from an event to the next sample) is cheaper on the
     /// chunk's Taylor expansion than with a new exponential.
     pub fn propagate(
         &mut self,
-        m: &[f64],
-        key: u64,
+        (m, sp): (&[f64], &Sparse),
         (h, decline_new): (f64, bool),
         z0: &[f64],
         z1: &mut [f64],
@@ -125,20 +189,7 @@ impl ExpmCache {
         let n = z0.len();
         let h_bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
         let h_key = f64::from_bits(h_bits);
-        if self.entries.len() >= MAX_MATRICES && !self.entries.contains_key(&key) {
-            self.entries.clear();
-        }
-        let entry = self.entries.entry(key).or_insert_with(|| MatrixEntry {
-            m: m.to_vec(),
-            exps: Vec::new(),
-            once: Vec::new(),
-        });
-        if entry.m != m {
-            // A hash collision: this matrix replaces the other.
-            entry.m = m.to_vec();
-            entry.exps.clear();
-            entry.once.clear();
-        }
+        let entry = self;
         let cached = entry.exps.iter().position(|(b, _)| *b == h_bits);
         if cached.is_none() && decline_new {
             match entry.once.iter().position(|b| *b == h_bits) {
@@ -169,17 +220,17 @@ impl ExpmCache {
                 if entry.exps.len() >= MAX_LENGTHS {
                     entry.exps.remove(0);
                 }
-                entry.exps.push((h_bits, e));
+                entry.exps.push((h_bits, Sparse::from_dense(&e, n)));
                 (Served::Computed, &entry.exps.last().expect("just pushed").1)
             }
         };
-        mat_vec(e, z0, z1);
+        e.mat_vec(z0, z1);
         let d = h - h_key;
         if d != 0.0 {
             // expm(M h) = expm(M d) expm(M h_key), expm(M d) = I + d M + d^2 M^2 / 2 to rounding.
             let (a, b) = scratch.split_at_mut(n);
-            mat_vec(m, z1, a);
-            mat_vec(m, a, b);
+            sp.mat_vec(z1, a);
+            sp.mat_vec(a, b);
             for i in 0..n {
                 z1[i] += d * a[i] + 0.5 * d * d * b[i];
             }
@@ -221,7 +272,7 @@ impl Taylor {
     /// `n_K = |v_K|_inf len^K` and `r = |M|_inf len / (K + 1)`, so the tail is at most
     /// `n_K r / (1 - r)`; a `v_K` that is exactly zero (a nilpotent `M`) makes the expansion
     /// exact.
-    pub fn build(&mut self, m: &[f64], rho: f64, t_a: f64, len: f64, z0: &[f64]) {
+    pub fn build(&mut self, m: &Sparse, rho: f64, t_a: f64, len: f64, z0: &[f64]) {
         let n = z0.len();
         self.t_a = t_a;
         self.len = len;
@@ -240,7 +291,7 @@ impl Taylor {
             let (done, rest) = self.v.split_at_mut(k * n);
             let prev = &done[(k - 1) * n..];
             let cur = &mut rest[..n];
-            mat_vec(m, prev, cur);
+            m.mat_vec(prev, cur);
             let inv = 1.0 / k as f64;
             let mut norm = 0.0f64;
             for c in cur.iter_mut() {
@@ -287,14 +338,12 @@ impl Taylor {
 
     /// The coefficients `a_k = c . v_k` of the guard factor `c . z(t_a + s)` into `out`
     /// (`K + 1` long).
-    pub fn coefficients(&self, c: &[f64], out: &mut Vec<f64>) {
+    pub fn coefficients(&self, c: &[(usize, f64)], out: &mut Vec<f64>) {
         let n = self.nz;
         out.clear();
         out.extend((0..=self.degree).map(|k| {
-            c.iter()
-                .zip(&self.v[k * n..(k + 1) * n])
-                .map(|(a, b)| a * b)
-                .sum::<f64>()
+            let v = &self.v[k * n..(k + 1) * n];
+            c.iter().map(|&(i, a)| a * v[i]).sum::<f64>()
         }));
     }
 }
@@ -308,7 +357,13 @@ mod tests {
         // z' = [[0, 1], [-1, 0]] z over 2 s: the degree-K sum against the rotation.
         let m = [0.0, 1.0, -1.0, 0.0];
         let mut t = Taylor::default();
-        t.build(&m, norm_inf(&m, 2), 0.0, 2.0, &[1.0, 0.0]);
+        t.build(
+            &Sparse::from_dense(&m, 2),
+            norm_inf(&m, 2),
+            0.0,
+            2.0,
+            &[1.0, 0.0],
+        );
         assert!(t.degree > 10 && t.degree < MAX_DEGREE, "{}", t.degree);
         assert!(t.tail_val > 0.0 && t.tail_val < 1e-18, "{}", t.tail_val);
         // The first omitted term alone, |v_{K+1}| 2^(K+1) = 2^(K+1) / (K+1)!, is within it.
@@ -317,7 +372,13 @@ mod tests {
         // A nilpotent matrix (x'' = -g): the expansion stops at degree 2, exactly.
         let m = [0.0, 1.0, 0.0, 0.0, 0.0, -9.81, 0.0, 0.0, 0.0];
         let mut t = Taylor::default();
-        t.build(&m, norm_inf(&m, 3), 0.0, 0.2, &[10.0, 0.0, 1.0]);
+        t.build(
+            &Sparse::from_dense(&m, 3),
+            norm_inf(&m, 3),
+            0.0,
+            0.2,
+            &[10.0, 0.0, 1.0],
+        );
         assert_eq!((t.degree, t.tail_val), (2, 0.0));
         let mut z = [0.0; 3];
         t.z_at(0.2, &mut z);
@@ -330,10 +391,18 @@ mod tests {
         let m = [0.0, 1.0, -1.0, 0.0];
         let mut cache = ExpmCache::default();
         let key = matrix_hash(&m);
+        let sp = Sparse::from_dense(&m, 2);
         let mut z1 = [0.0; 2];
         let mut scratch = [0.0; 4];
         for (i, &h) in [0.01, 0.01 + 1e-17, 0.3, 0.01].iter().enumerate() {
-            let hit = cache.propagate(&m, key, (h, false), &[1.0, 0.0], &mut z1, &mut scratch);
+            let hit = cache.propagate(
+                (&m, &sp),
+                key,
+                (h, false),
+                &[1.0, 0.0],
+                &mut z1,
+                &mut scratch,
+            );
             let want = if i == 1 || i == 3 {
                 Served::Hit
             } else {
@@ -344,15 +413,37 @@ mod tests {
         }
         // Declining new lengths: the first request of 0.2 s is declined, the second computes.
         let served: Vec<Served> = (0..3)
-            .map(|_| cache.propagate(&m, key, (0.2, true), &[1.0, 0.0], &mut z1, &mut scratch))
+            .map(|_| {
+                cache.propagate(
+                    (&m, &sp),
+                    key,
+                    (0.2, true),
+                    &[1.0, 0.0],
+                    &mut z1,
+                    &mut scratch,
+                )
+            })
             .collect();
         assert_eq!(served, [Served::Declined, Served::Computed, Served::Hit]);
         assert!((z1[0] - 0.2f64.cos()).abs() < 4e-16);
         // A cached length is served at once.
-        let s = cache.propagate(&m, key, (0.3, true), &[1.0, 0.0], &mut z1, &mut scratch);
+        let s = cache.propagate(
+            (&m, &sp),
+            key,
+            (0.3, true),
+            &[1.0, 0.0],
+            &mut z1,
+            &mut scratch,
+        );
         assert_eq!(s, Served::Hit);
         let mut t = Taylor::default();
-        t.build(&m, norm_inf(&m, 2), 1.0, 2.0, &[1.0, 0.0]);
+        t.build(
+            &Sparse::from_dense(&m, 2),
+            norm_inf(&m, 2),
+            1.0,
+            2.0,
+            &[1.0, 0.0],
+        );
         let mut z = [0.0; 2];
         t.z_at(3.0, &mut z);
         assert!((z[0] - 2f64.cos()).abs() < 1e-15 && (z[1] + 2f64.sin()).abs() < 1e-15);
