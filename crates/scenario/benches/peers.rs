@@ -1,8 +1,9 @@
 //! oosim against a peer, side by side in one run: the paper trapezoid (Figs. 5-6) and the
-//! paper sine (Figs. 7-8) at rtol 1e-9 through `simulate` (no outputs), and through
-//! `ode_solvers`' Dopri5 with root finding on its continuous output (`support/peer.rs`);
-//! thruster switching times of each against the exact matrix-exponential reference
-//! (`support/exact.rs`) are printed before the timings.
+//! paper sine (Figs. 7-8) through `simulate` (no outputs) with the DP5 engine at rtol 1e-9 and
+//! with the exact engine (`[solver] method = "exact"`), and through `ode_solvers`' Dopri5 with
+//! root finding on its continuous output at rtol 1e-9 (`support/peer.rs`); thruster switching
+//! times of each against the exact matrix-exponential reference (`support/exact.rs`) are
+//! printed before the timings.
 //!
 //! `cargo bench -p oosim-scenario --bench peers`
 
@@ -15,6 +16,7 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use oosim_scenario::config::Method;
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, NullSink, RunOptions};
 use oosim_scenario::Scenario;
 
@@ -25,6 +27,7 @@ fn paper(file: &str) -> Scenario {
     let mut s = Scenario::from_path(&path).expect("loads").scenario;
     s.output.step = 0.0;
     s.solver.rtol = 1e-9;
+    s.solver.method = Method::Dp5;
     s
 }
 
@@ -64,8 +67,11 @@ fn bench(c: &mut Criterion) {
         ("sine", "fig07_08_sine.toml"),
     ] {
         let s = paper(file);
+        let mut se = s.clone();
+        se.solver.method = Method::Exact;
         let reference = exact::solve(&s);
         let ours = switchings(&s);
+        let exact_engine = switchings(&se);
         let theirs = peer::run(&s);
         let m = simulate(&s, RunOptions::default(), &mut NullSink)
             .expect("runs")
@@ -80,8 +86,16 @@ fn bench(c: &mut Criterion) {
             max_dt(&theirs.events, &reference.events),
             reference.events.len()
         );
-        g.bench_function(format!("{label}/oosim_simulate"), |b| {
+        eprintln!(
+            "{label}: oosim exact engine {} switchings, max |dt| vs the reference {:.2e} s",
+            exact_engine.len(),
+            max_dt(&exact_engine, &reference.events)
+        );
+        g.bench_function(format!("{label}/oosim_dp5"), |b| {
             b.iter(|| simulate(black_box(&s), RunOptions::default(), &mut NullSink).expect("runs"))
+        });
+        g.bench_function(format!("{label}/oosim_exact"), |b| {
+            b.iter(|| simulate(black_box(&se), RunOptions::default(), &mut NullSink).expect("runs"))
         });
         g.bench_function(format!("{label}/ode_solvers_dopri5"), |b| {
             b.iter(|| peer::run(black_box(&s)))
