@@ -19,6 +19,7 @@ use oosim_scenario::Scenario;
 /// 3.2e-11 s), the same conditioning as the switching times in
 /// `oosim-scenario`'s `high_precision_events.rs` (5e-11 s there). A modelling slip is far
 /// outside this (the pulse time `2 tau` alone is 0.5 % of the period).
+const PERIOD_TOL: f64 = 5e-11;
 
 fn fig03() -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
