@@ -52,7 +52,11 @@ fn worst_period_error(s: &Scenario) -> (f64, usize) {
         .iter()
         .position(|&(_, k, v)| valve.min_impulse_cycle_through(k, v).is_ok())
         .expect("the run reaches the cycle");
-    assert!(ons[start].0 < 100.0, "on the cycle only at {} s", ons[start].0);
+    assert!(
+        ons[start].0 < 100.0,
+        "on the cycle only at {} s",
+        ons[start].0
+    );
     let mut worst = 0.0f64;
     let mut checked = 0;
     for (j, &(t, k, v)) in ons.iter().enumerate().skip(start) {

@@ -79,12 +79,12 @@ impl Engine {
     }
 }
 
-/// Whether `"auto"` picks the exact engine for an affine loop. Not yet: measured on this
-/// branch, `Simulator::run_affine` fails on two scenario files (event location on a guard with
-/// a noise band does not converge: `examples/ideal_relay_pd.toml` on `velocity1_sign` at
-/// 41.1 s, `examples/sine_from_rest.toml` on `body_error_extremum` at 37.0 s) and takes 5.3 s
-/// on the paper trapezoid (DP5: 2 ms), so the default stays DP5 until it passes on every
-/// scenario file at DP5's cost or better.
+/// Whether `"auto"` picks the exact engine for an affine loop. Not yet: every scenario file
+/// runs with `Simulator::run_affine` (same event kinds as DP5 on all but
+/// `examples/ideal_relay_pd.toml`, where the exact engine stays on its sliding surface to the
+/// end), but it is still slower than DP5 at the files' `rtol` on most of them
+/// (docs/integrator.md, "Costs measured"), so the default stays DP5 until it is at DP5's cost
+/// or better.
 pub const AUTO_CHOOSES_EXACT: bool = false;
 
 impl Method {
