@@ -116,25 +116,31 @@ fn dp5_switchings_agree_with_the_double_double_replay() {
     }
 }
 
-/// The exact engine on the paper scenarios. Ignored by default: on this branch
-/// `Simulator::run_affine` takes 5.3 s (release) on the paper trapezoid, minutes in a debug
-/// build; run it with `cargo test --release -p oosim-scenario --test high_precision_events
-/// -- --ignored`. Measured: 6.9e-12 s (trapezoid), 1.7e-12 s (PD trapezoid), 2.0e-11 s (PD
-/// limit cycle), and 1.2e-11 s on the sine, which fails the 1e-11 s bound (the sine is
-/// well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s); impulses
-/// and on-times within 7.5e-14.
+/// The exact engine on the paper scenarios but the sine (below).
 #[test]
-#[ignore = "minutes in a debug build; see the doc comment"]
 fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
-    let only = std::env::var("OOSIM_ONLY").unwrap_or_default();
-    for path in PAPER.iter().filter(|p| p.contains(only.as_str())) {
-        let (dt, integrals) = compare(path, Method::Exact);
-        let tol = if path.contains("fig03") {
-            EXACT_TOL_PD_LIMIT_CYCLE
-        } else {
-            EXACT_TOL
-        };
-        assert!(dt < tol, "{path}: {dt:e} s");
-        assert!(integrals < EXACT_INTEGRAL_RTOL, "{path}: {integrals:e}");
+    for path in PAPER.iter().filter(|p| !p.contains("fig07")) {
+        check_exact(path);
     }
+}
+
+/// The exact engine on the paper sine. Ignored: it misses the bound, measured 1.2e-11 s (the
+/// sine is well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s, so
+/// this is the engine's own error, not yet found). Run it with `cargo test -p oosim-scenario
+/// --test high_precision_events -- --ignored`.
+#[test]
+#[ignore = "misses 1e-11 s (1.2e-11 s measured); see the doc comment"]
+fn exact_engine_sine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
+    check_exact("scenarios/paper/fig07_08_sine.toml");
+}
+
+fn check_exact(path: &str) {
+    let (dt, integrals) = compare(path, Method::Exact);
+    let tol = if path.contains("fig03") {
+        EXACT_TOL_PD_LIMIT_CYCLE
+    } else {
+        EXACT_TOL
+    };
+    assert!(dt < tol, "{path}: {dt:e} s");
+    assert!(integrals < EXACT_INTEGRAL_RTOL, "{path}: {integrals:e}");
 }
