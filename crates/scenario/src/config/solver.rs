@@ -83,7 +83,7 @@ impl Engine {
 /// runs with `Simulator::run_affine` (same event kinds as DP5 on all but
 /// `examples/ideal_relay_pd.toml`, where the exact engine stays on its sliding surface to the
 /// end), but it is still slower than DP5 at the files' `rtol` on most of them
-/// (docs/integrator.md, "Costs measured"), so the default stays DP5 until it is at DP5's cost
+/// (docs/exact_engine.md, "Costs measured"), so the default stays DP5 until it is at DP5's cost
 /// or better.
 pub const AUTO_CHOOSES_EXACT: bool = false;
 
