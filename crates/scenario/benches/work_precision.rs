@@ -8,10 +8,9 @@
 //! `cargo bench -p oosim-scenario --bench work_precision` (prints a Markdown table).
 
 #[path = "../tests/support/dd.rs"]
-#[allow(dead_code, unused_imports)]
+#[allow(unused_imports)]
 mod dd;
 #[path = "../tests/support/replay.rs"]
-#[allow(dead_code)]
 mod replay;
 
 use std::path::Path;
