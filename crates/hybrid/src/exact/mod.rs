@@ -8,12 +8,17 @@
 //! - **Propagation** (`propagator.rs`): at every segment start (after the initial jump, a jump
 //!   group, a time event, a quadrature kink) the state is lifted, `z = lift(t, x, mode)`, and
 //!   the segment is chained in chunks of at most `min(1 s, 2 / |M|_inf)`, each
-//!   `z(t_a + h) = expm(M h) z(t_a)` with `expm(M h)` from nalgebra, cached per `(M, h)`.
+//!   `z(t_a + h) = expm(M h) z(t_a)` with `expm(M h)` from nalgebra, cached per `(M, h)`
+//!   (a length met once is evaluated on the chunk's Taylor expansion instead). What the model
+//!   gives per phase (`M`, guard rows, integrand terms) is read once per phase key
+//!   (`phase.rs`).
 //! - **Crossings** (`isolate.rs`): each chunk carries the Taylor expansion of `z`, and every
 //!   guard factor `c . z` its polynomial with a rigorous remainder bound; intervals are
 //!   certified root-free or monotone before they are skipped, so no crossing is missed.
 //! - **Quadratures** (`quadrature.rs`): the components from `quadrature_start` on are
-//!   integrated along the exact `z(t)` by adaptive Gauss–Kronrod 7/15 between the kinks.
+//!   integrated along the exact `z(t)`: in closed form on the chunk's expansion where the model
+//!   gives its integrands as products of affine forms, else by adaptive Gauss–Kronrod 7/15
+//!   between the kinks.
 //!
 //! Filippov sliding on a guard `c . z` whose two sides' matrices differ only in the constant
 //! column (by `b`) is affine too: `M_s = M- - b (c M-) / (c b)`; other sliding phases fail with
