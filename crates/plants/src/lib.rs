@@ -15,6 +15,7 @@
 
 mod error;
 pub mod free_flyers;
+pub mod planar;
 pub mod rigid_body;
 
 pub use error::PlantError;
