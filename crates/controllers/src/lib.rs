@@ -43,6 +43,7 @@ pub mod backstepping;
 mod error;
 pub mod manipulator;
 pub mod pd;
+pub mod planar;
 pub mod reference;
 pub mod sensor;
 pub mod thruster;
