@@ -2,5 +2,7 @@
 //! to the plane (docs/model.md, "Planar family").
 
 pub mod allocation;
+pub mod backstepping;
 
 pub use allocation::{AllocatedThruster, Allocation, AllocationConfig, Competitor, MAX_ALLOCATED};
+pub use backstepping::{PlanarBackstepping, RobotCommand};
