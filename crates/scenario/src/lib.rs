@@ -20,6 +20,7 @@ pub mod config;
 mod diagnostic;
 mod load;
 mod out_name;
+pub mod planar;
 mod read;
 pub mod run;
 mod validate;

@@ -1,0 +1,14 @@
+//! The planar family's closed loop: a passive body moved in the plane by `N` robots with
+//! on-off thrusters (allocated per robot) and manipulators at the grasps, assembled into one
+//! [`oosim_hybrid::HybridModel`] for the DP5 engine (docs/model.md, "Planar family").
+//!
+//! It shares the valve model (`oosim_controllers::Thruster`), the references and the
+//! integrator with the one-dimensional loop of [`crate::assemble`]; what is planar (the plant,
+//! the plume rule, the allocation, the control law) lives in `oosim_plants::planar` and
+//! `oosim_controllers::planar`.
+
+mod build;
+mod model;
+
+pub use build::{PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
+pub use model::{PlanarGuard, PlanarMode};

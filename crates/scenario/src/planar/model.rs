@@ -1,0 +1,335 @@
+//! The planar closed loop as a hybrid system: flow, guards, reset map, time events.
+
+use oosim_controllers::planar::RobotCommand;
+use oosim_controllers::Thruster;
+use oosim_hybrid::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
+use oosim_plants::planar::{
+    block, dot, norm, rotate, spin, RobotInput, MAX_ROBOTS, OMEGA, THETA, VX, VY, X, Y,
+};
+use oosim_plants::Desired;
+
+use super::build::PlanarLoop;
+
+const TIME_EPS: f64 = 4.0 * f64::EPSILON;
+
+/// What each guard of the planar loop watches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum PlanarGuard {
+    /// Robot `j`'s allocation margin (N^2): falls through zero where the thrust command
+    /// leaves the region of command space in which the current subset is chosen (a jump).
+    Allocation(usize),
+    /// Robot `j`'s manipulator power `P_j` (W): a kink of `max(P_j, 0)`.
+    ManipulatorPower(usize),
+    /// `force_limit - |fj|` (N) of robot `j`'s commanded manipulator force: a kink.
+    ForceLimit(usize),
+    /// `torque_limit - |tauj|` (N m) of robot `j`'s commanded manipulator torque: a kink.
+    TorqueLimit(usize),
+    /// The power of robot `j`'s `k`-th enabled thruster while it fires (W; `1` while it
+    /// does not): a kink of the work integrand `|p|`.
+    ThrusterPower(usize, usize),
+    /// `reach - |pj - rj|` (m) of robot `j`: observed (an event where the grasp leaves reach).
+    Reach(usize),
+}
+
+impl PlanarGuard {
+    /// The guard's short name in events and diagnostics.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlanarGuard::Allocation(_) => "allocation",
+            PlanarGuard::ManipulatorPower(_) => "manipulator_power",
+            PlanarGuard::ForceLimit(_) => "force_limit",
+            PlanarGuard::TorqueLimit(_) => "torque_limit",
+            PlanarGuard::ThrusterPower(..) => "thruster_power",
+            PlanarGuard::Reach(_) => "reach",
+        }
+    }
+}
+
+/// The discrete state of the planar loop.
+#[derive(Debug, Clone)]
+pub struct PlanarMode {
+    /// Per robot: the subset of its enabled thrusters the allocation commands (bit `k` =
+    /// enabled thruster `k`).
+    pub subsets: Vec<u16>,
+    /// Per robot: one valve per enabled thruster, commanded 1 or 0 by the allocation.
+    pub valves: Vec<Vec<Thruster>>,
+    /// The next reference corner (s) of any axis; the references are evaluated from the left
+    /// there.
+    pub segment_end: f64,
+}
+
+/// The controller's commands and what the actuators deliver, at one point.
+pub(super) struct Signals {
+    pub(super) commands: [RobotCommand; MAX_ROBOTS],
+    pub(super) inputs: [RobotInput; MAX_ROBOTS],
+    pub(super) desired: [Desired; 3],
+}
+
+impl PlanarLoop {
+    fn piece_time(t: f64, mode: &PlanarMode) -> f64 {
+        if t >= mode.segment_end {
+            mode.segment_end.next_down()
+        } else {
+            t
+        }
+    }
+
+    /// The body's desired motion on each axis (m or rad, and rates) for the reference piece
+    /// the mode is on.
+    pub(super) fn desired(&self, t: f64, mode: &PlanarMode) -> [Desired; 3] {
+        let tp = Self::piece_time(t, mode);
+        [0, 1, 2].map(|a| self.references[a].desired(tp))
+    }
+
+    fn next_corner(&self, t: f64) -> f64 {
+        self.references
+            .iter()
+            .filter_map(|r| r.next_breakpoint(t))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Commands and delivered wrenches at `(t, z)` in `mode`.
+    pub(super) fn signals(&self, t: f64, z: &[f64], mode: &PlanarMode) -> Signals {
+        let desired = self.desired(t, mode);
+        let n = self.plant.robot_count();
+        let mut commands = [RobotCommand::default(); MAX_ROBOTS];
+        self.controller
+            .output(&self.plant, z, &desired, &mut commands[..n]);
+        let mut inputs = [RobotInput::default(); MAX_ROBOTS];
+        for j in 0..n {
+            let r = &self.plant.robots[j];
+            let c = &commands[j];
+            let f = c.grasp_force;
+            let magnitude = norm(f);
+            let scale = if magnitude > r.force_limit {
+                r.force_limit / magnitude
+            } else {
+                1.0
+            };
+            let torque = r.torque_limit.map_or(0.0, |l| c.grasp_torque.clamp(-l, l));
+            let mut w = [0.0; 3];
+            for (m, valve) in self.mounts[j].iter().zip(&mode.valves[j]) {
+                if valve.is_firing() {
+                    let mw = m.wrench();
+                    for a in 0..3 {
+                        w[a] += mw[a];
+                    }
+                }
+            }
+            inputs[j] = RobotInput {
+                thrust: [w[0], w[1]],
+                torque: w[2],
+                grasp_force: [scale * f[0], scale * f[1]],
+                grasp_torque: torque,
+            };
+        }
+        Signals {
+            commands,
+            inputs,
+            desired,
+        }
+    }
+
+    /// The power (W) of robot `j`'s `k`-th enabled thruster when open:
+    /// `R(theta_j) F d . (v_j + omega_j x R(theta_j) rho_k)`.
+    fn thruster_power(&self, z: &[f64], j: usize, k: usize) -> f64 {
+        let b = block(j + 1);
+        let m = &self.mounts[j][k];
+        let th = z[b + THETA];
+        let force = rotate(th, [m.force * m.direction[0], m.force * m.direction[1]]);
+        let arm = rotate(th, m.position);
+        let v = spin(z[b + OMEGA], arm);
+        dot(force, [z[b + VX] + v[0], z[b + VY] + v[1]])
+    }
+
+    fn guard_value(&self, i: usize, z: &[f64], mode: &PlanarMode, s: &Signals) -> f64 {
+        match self.guards[i] {
+            PlanarGuard::Allocation(j) => {
+                self.allocations[j].margin(mode.subsets[j], s.commands[j].thrust)
+            }
+            PlanarGuard::ManipulatorPower(j) => {
+                let u = &s.inputs[j];
+                self.plant
+                    .manipulator_power(z, j, u.grasp_force, u.grasp_torque)
+            }
+            PlanarGuard::ForceLimit(j) => {
+                self.plant.robots[j].force_limit - norm(s.commands[j].grasp_force)
+            }
+            PlanarGuard::TorqueLimit(j) => {
+                self.plant.robots[j].torque_limit.unwrap_or(f64::INFINITY)
+                    - s.commands[j].grasp_torque.abs()
+            }
+            PlanarGuard::ThrusterPower(j, k) => {
+                if mode.valves[j][k].is_firing() {
+                    self.thruster_power(z, j, k)
+                } else {
+                    1.0
+                }
+            }
+            PlanarGuard::Reach(j) => {
+                self.plant.robots[j].reach - norm(self.plant.grasp_lever(z, j))
+            }
+        }
+    }
+
+    /// Sets robot `j`'s subset to `mask` and commands its valves accordingly at `t`.
+    fn command(&self, t: f64, j: usize, mask: u16, mode: &mut PlanarMode) {
+        mode.subsets[j] = mask;
+        for (k, valve) in mode.valves[j].iter_mut().enumerate() {
+            let on = mask >> k & 1 == 1;
+            if on != valve.is_commanded_on() {
+                valve.reevaluate(t, f64::from(u8::from(on)));
+            }
+        }
+    }
+
+    /// Every robot's allocation decided anew from its command (at `t = 0` and at corners,
+    /// where the commands jump with the reference's acceleration).
+    fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
+        let s = self.signals(t, z, mode);
+        for j in 0..self.plant.robot_count() {
+            let mask = self.allocations[j].choose(mode.subsets[j], s.commands[j].thrust);
+            self.command(t, j, mask, mode);
+        }
+    }
+}
+
+impl HybridModel for PlanarLoop {
+    type Mode = PlanarMode;
+
+    fn dim(&self) -> usize {
+        self.plant.dim() + self.quadrature_count()
+    }
+
+    fn quadrature_start(&self) -> usize {
+        self.plant.dim()
+    }
+
+    fn flow(&self, t: f64, z: &[f64], mode: &PlanarMode, dx: &mut [f64]) {
+        let s = self.signals(t, z, mode);
+        let n = self.plant.robot_count();
+        self.plant.flow(z, &s.inputs[..n], dx);
+        let mut work = 0.0;
+        let mut energy = 0.0;
+        let mut recuperated = 0.0;
+        for j in 0..n {
+            for (k, valve) in mode.valves[j].iter().enumerate() {
+                let q = self.impulse_index(j, k);
+                let on = valve.is_firing();
+                dx[q] = if on { self.mounts[j][k].force } else { 0.0 };
+                dx[q + 1] = f64::from(u8::from(on));
+                if on {
+                    work += self.thruster_power(z, j, k).abs();
+                }
+            }
+            let u = &s.inputs[j];
+            let p = self
+                .plant
+                .manipulator_power(z, j, u.grasp_force, u.grasp_torque);
+            energy += p.max(0.0);
+            recuperated += p;
+        }
+        let q = self.work_index();
+        let d = &s.desired;
+        let (ex, ey, eth) = (
+            z[X] - d[0].position,
+            z[Y] - d[1].position,
+            z[THETA] - d[2].position,
+        );
+        dx[q] = work;
+        dx[q + 1] = energy;
+        dx[q + 2] = recuperated;
+        dx[q + 3] = ex * ex + ey * ey;
+        dx[q + 4] = eth * eth;
+    }
+
+    fn guard_count(&self) -> usize {
+        self.guards.len()
+    }
+
+    fn guard_spec(&self, i: usize, mode: &PlanarMode) -> Option<GuardSpec> {
+        let id = self.guards[i];
+        let name = id.name();
+        Some(match id {
+            PlanarGuard::Allocation(j) => {
+                let spec = GuardSpec::new(name, Direction::Falling, GuardKind::Jump);
+                // A valve with a minimum on-time holds its force whatever the command does.
+                if mode.valves[j].iter().any(|v| v.config().min_on_time > 0.0) {
+                    spec.with_sliding(SlidingPolicy::Never)
+                } else {
+                    spec
+                }
+            }
+            PlanarGuard::ManipulatorPower(_)
+            | PlanarGuard::ForceLimit(_)
+            | PlanarGuard::TorqueLimit(_)
+            | PlanarGuard::ThrusterPower(..) => {
+                GuardSpec::new(name, Direction::Either, GuardKind::Kink)
+            }
+            PlanarGuard::Reach(_) => GuardSpec::new(name, Direction::Either, GuardKind::Observe),
+        })
+    }
+
+    fn guard(&self, i: usize, t: f64, z: &[f64], mode: &PlanarMode) -> f64 {
+        let s = self.signals(t, z, mode);
+        self.guard_value(i, z, mode, &s)
+    }
+
+    fn guards(&self, which: &[usize], t: f64, z: &[f64], mode: &PlanarMode, out: &mut [f64]) {
+        let s = self.signals(t, z, mode);
+        for (o, &i) in out.iter_mut().zip(which) {
+            *o = self.guard_value(i, z, mode, &s);
+        }
+    }
+
+    fn jump(&mut self, cause: Jump, t: f64, z: &mut [f64], mode: &mut PlanarMode) -> JumpAction {
+        match cause {
+            Jump::Initial => {
+                mode.segment_end = self.next_corner(t);
+                self.reallocate(t, z, mode);
+            }
+            Jump::Guard(i) => {
+                if let PlanarGuard::Allocation(j) = self.guards[i] {
+                    // The competitor that reached the current subset takes over.
+                    let s = self.signals(t, z, mode);
+                    if let Some(c) =
+                        self.allocations[j].competitor(mode.subsets[j], s.commands[j].thrust)
+                    {
+                        self.command(t, j, c.mask, mode);
+                    }
+                }
+            }
+            Jump::Time => {
+                let tiny = TIME_EPS * t.abs().max(1.0);
+                let corner = t + tiny >= mode.segment_end;
+                if corner {
+                    mode.segment_end = self.next_corner(t);
+                }
+                for j in 0..self.plant.robot_count() {
+                    let mask = mode.subsets[j];
+                    for (k, valve) in mode.valves[j].iter_mut().enumerate() {
+                        valve.on_time(t, f64::from(u8::from(mask >> k & 1 == 1)));
+                    }
+                }
+                if corner {
+                    self.reallocate(t, z, mode);
+                }
+            }
+        }
+        JumpAction::Continue
+    }
+
+    fn next_time_event(&self, t: f64, mode: &PlanarMode) -> Option<f64> {
+        let mut next = if mode.segment_end >= t {
+            mode.segment_end
+        } else {
+            f64::INFINITY
+        };
+        for valve in mode.valves.iter().flatten() {
+            if let Some(te) = valve.next_time_event(t) {
+                next = next.min(te);
+            }
+        }
+        (next.is_finite() && next >= t).then_some(next)
+    }
+}
