@@ -87,6 +87,46 @@ impl Scenario {
     }
 }
 
+/// Parses `src` and deserializes it as `T`, with the located errors of a scenario file: for
+/// another plant family's schema (`crate::planar`), which shares the loader's diagnostics.
+pub(crate) fn deserialize_located<T: serde::de::DeserializeOwned>(
+    src: &str,
+    file_name: &str,
+) -> Result<T, ScenarioError> {
+    let arc: Arc<str> = Arc::from(src);
+    let root = match DeTable::parse(src) {
+        Ok(root) => root,
+        Err(e) => return Err(syntax::syntax_error(src, &arc, file_name, &e).into()),
+    };
+    let doc = Document {
+        src,
+        arc: Arc::clone(&arc),
+        file: file_name,
+        root,
+    };
+    T::deserialize(doc.deserializer()).map_err(|e| doc.serde_error(&e).into())
+}
+
+/// The located error of `findings` (the first, with the others attached) in `src`, or
+/// `None` if there are none: for another plant family's checks.
+pub(crate) fn located_findings(
+    src: &str,
+    file_name: &str,
+    findings: Vec<crate::validate::Finding>,
+) -> Option<ScenarioError> {
+    let arc: Arc<str> = Arc::from(src);
+    let root = DeTable::parse(src).ok()?;
+    let doc = Document {
+        src,
+        arc,
+        file: file_name,
+        root,
+    };
+    let mut errors = findings.into_iter().map(|f| doc.finding_error(f));
+    let first = errors.next()?;
+    Some(first.with_related(errors.collect()).into())
+}
+
 /// One step of a key path.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) enum Seg {

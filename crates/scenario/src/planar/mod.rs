@@ -8,7 +8,12 @@
 //! `oosim_controllers::planar`.
 
 mod build;
+pub mod config;
+mod load;
 mod model;
+mod validate;
 
+pub use config::PlanarScenario;
+pub use load::is_planar;
 pub use build::{PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
 pub use model::{PlanarGuard, PlanarMode};
