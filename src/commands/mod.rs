@@ -6,5 +6,6 @@ pub mod load;
 pub mod merge;
 pub mod paper;
 pub mod run;
+pub mod run_planar;
 pub mod sweep;
 pub mod validate;

@@ -10,6 +10,9 @@ use crate::exit;
 
 /// Runs `path` into `out` (default `out/<name>`).
 pub fn run(path: &Path, out: Option<PathBuf>, reproducible: bool, quiet: bool) -> ExitCode {
+    if super::run_planar::is_planar_file(path) {
+        return super::run_planar::run(path, out, quiet);
+    }
     let Some((scenario, provenance)) = super::load::load_with_provenance(path) else {
         return ExitCode::from(exit::USAGE);
     };

@@ -11,6 +11,13 @@ use crate::exit;
 pub fn validate(paths: &[PathBuf]) -> ExitCode {
     let mut ok = true;
     for path in paths {
+        if super::run_planar::is_planar_file(path) {
+            match super::run_planar::load(path) {
+                Some((s, _)) => println!("{}: ok ({}, planar)", path.display(), s.name),
+                None => ok = false,
+            }
+            continue;
+        }
         match super::load::load(path) {
             Some(s) => match ClosedLoop::from_scenario(&s, 0) {
                 Ok(_) => println!("{}: ok ({})", path.display(), s.name),

@@ -3,64 +3,17 @@
 //! the one-dimensional paper trapezoid run (fig05_06): the same thruster switching times and
 //! the same impulse, thruster work and manipulator energy.
 
-use oosim_controllers::planar::{AllocationConfig, PlanarBackstepping};
-use oosim_controllers::{Reference, ThrustLaw, ThrusterConfig};
-use oosim_hybrid::{EventRecord, HybridModel, Observer, Simulator, SolverConfig, Tolerance};
-use oosim_plants::planar::{
-    Disabled, PlanarBody, PlanarPlant, PlanarRobot, PlumeCone, PlumeHit, Shape, ThrusterMount,
-};
-use oosim_scenario::planar::{PlanarLoop, PlanarSetup, RobotThrusters};
+use oosim_hybrid::{EventRecord, HybridModel, Observer, Simulator};
+use oosim_plants::planar::{Disabled, PlumeHit};
+use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions};
 use oosim_scenario::Scenario;
 
-fn collinear() -> PlanarSetup {
-    let robot = |side: f64| PlanarRobot {
-        mass: 90.0,
-        inertia: 10.0,
-        footprint_radius: 0.3,
-        grasp: [side * 0.5, 0.0],
-        base_offset: [side * 1.0, 0.0],
-        attitude: 0.0,
-        reach: 3.0,
-        force_limit: 1e6,
-        torque_limit: Some(1e6),
-    };
-    let plant = PlanarPlant::new(
-        PlanarBody {
-            mass: 400.0,
-            inertia: 50.0,
-            shape: Shape::Circle { radius: 0.5 },
-        },
-        vec![robot(-1.0), robot(1.0)],
-    )
-    .unwrap();
-    let mounts = vec![
-        ThrusterMount::new([-0.3, 0.0], [1.0, 0.0], 50.0).unwrap(),
-        ThrusterMount::new([0.3, 0.0], [-1.0, 0.0], 50.0).unwrap(),
-    ];
-    let valves = vec![ThrusterConfig::paper(); 2];
-    PlanarSetup {
-        plant,
-        thrusters: vec![
-            RobotThrusters {
-                mounts: mounts.clone(),
-                valves: valves.clone(),
-            },
-            RobotThrusters { mounts, valves },
-        ],
-        plume: PlumeCone::default(),
-        allocation: AllocationConfig::default(),
-        controller: PlanarBackstepping {
-            body_gain: 1.5,
-            robot_gains: vec![0.8, 0.8],
-            law: ThrustLaw::Paper,
-        },
-        references: [
-            Reference::paper_trapezoid(),
-            Reference::hold(0.0).unwrap(),
-            Reference::hold(0.0).unwrap(),
-        ],
-    }
+/// The planar file, loaded and checked as `oosim run` does.
+fn collinear() -> PlanarScenario {
+    let text = std::fs::read_to_string("../../scenarios/planar/collinear_fig05_06.toml").unwrap();
+    PlanarScenario::from_toml_str(&text, "collinear_fig05_06.toml")
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Delivered switchings `(t, robot, on)` from the valves' states on both sides of each event.
@@ -119,7 +72,8 @@ fn one_dimensional(rtol: f64, atol: f64) -> (Vec<(f64, usize, bool)>, [f64; 3]) 
 
 #[test]
 fn collinear_planar_run_reduces_to_the_one_dimensional_trapezoid() {
-    let (mut model, mut mode) = PlanarLoop::new(collinear()).unwrap();
+    let file = collinear();
+    let (mut model, mut mode) = PlanarLoop::new(file.to_setup()).unwrap();
     // The plume rule leaves each robot its outward thruster, as in the 1-D model.
     assert_eq!(
         model.disabled(),
@@ -137,16 +91,12 @@ fn collinear_planar_run_reduces_to_the_one_dimensional_trapezoid() {
         ]
     );
     let mut z = model.initial_state(0.0);
-    let config = SolverConfig {
-        rtol: Tolerance::Scalar(1e-13),
-        atol: Tolerance::Scalar(1e-15),
-        ..SolverConfig::default()
-    };
+    let config = file.solver_config();
     let mut obs = Switchings::default();
     let mut sim = Simulator::new(config);
     sim.run(&mut model, 0.0, &mut z, &mut mode, 100.0, &mut obs)
         .unwrap();
-    let (want, figures) = one_dimensional(1e-13, 1e-15);
+    let (want, figures) = one_dimensional(file.solver.rtol, file.solver.atol);
     let got: Vec<_> = obs.0.iter().copied().filter(|e| e.0 > 0.0).collect();
     let want: Vec<_> = want.into_iter().filter(|e| e.0 > 0.0).collect();
     assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");

@@ -235,6 +235,11 @@ impl PlanarLoop {
         &self.valve_configs[j][k]
     }
 
+    /// The body's desired pose `(x, y, theta)` (m, m, rad) at `t` (s), from the references.
+    pub fn desired_at(&self, t: f64, _z: &[f64]) -> [f64; 3] {
+        [0, 1, 2].map(|a| self.references[a].position(t))
+    }
+
     /// The nominal initial state (body at rest at the references' start, robots at their
     /// nominal poses), with the quadratures at zero; length [`oosim_hybrid::HybridModel::dim`].
     pub fn initial_state(&self, t0: f64) -> Vec<f64> {

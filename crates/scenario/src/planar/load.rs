@@ -16,12 +16,15 @@ pub fn is_planar(src: &str) -> bool {
         return false;
     };
     let plant = root.get_ref().iter().find(|(k, _)| k.get_ref() == "plant");
-    let Some((_, plant)) = plant else { return false };
+    let Some((_, plant)) = plant else {
+        return false;
+    };
     let DeValue::Table(t) = plant.get_ref() else {
         return false;
     };
-    t.iter()
-        .any(|(k, v)| k.get_ref() == "kind" && matches!(v.get_ref(), DeValue::String(s) if s == "planar"))
+    t.iter().any(|(k, v)| {
+        k.get_ref() == "kind" && matches!(v.get_ref(), DeValue::String(s) if s == "planar")
+    })
 }
 
 impl PlanarScenario {
@@ -46,7 +49,11 @@ impl PlanarScenario {
         let name = path.display().to_string();
         let src = match crate::read::utf8_text(&bytes) {
             Ok(src) => src,
-            Err(_) => return Err(crate::Scenario::from_toml_bytes(&bytes, &name).err().expect("not UTF-8")),
+            Err(_) => {
+                return Err(crate::Scenario::from_toml_bytes(&bytes, &name)
+                    .err()
+                    .expect("not UTF-8"))
+            }
         };
         let s = Self::from_toml_str(src, &name)?;
         Ok((s, bytes))

@@ -11,9 +11,12 @@ mod build;
 pub mod config;
 mod load;
 mod model;
+mod record;
+mod run;
 mod validate;
 
+pub use build::{PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
 pub use config::PlanarScenario;
 pub use load::is_planar;
-pub use build::{PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
 pub use model::{PlanarGuard, PlanarMode};
+pub use run::{run_planar_to_dir, DisabledRecord, PlanarSummary, ThrusterRecord};

@@ -17,16 +17,41 @@ use crate::validate::Finding;
 struct Findings(Vec<Finding>);
 
 impl Findings {
-    fn push(&mut self, class: ErrorClass, path: String, message: String, found: String, allowed: &str) {
-        self.0.push(Finding { class, path, message, found, allowed: allowed.to_owned() });
+    fn push(
+        &mut self,
+        class: ErrorClass,
+        path: String,
+        message: String,
+        found: String,
+        allowed: &str,
+    ) {
+        self.0.push(Finding {
+            class,
+            path,
+            message,
+            found,
+            allowed: allowed.to_owned(),
+        });
     }
 
     /// `value` at `path` must satisfy `ok` (`allowed` in words, with the unit).
     fn number(&mut self, path: &str, value: f64, ok: bool, allowed: &str) {
         if !value.is_finite() {
-            self.push(ErrorClass::NotFinite, path.into(), format!("`{path}` must be a finite number"), format!("{value}"), allowed);
+            self.push(
+                ErrorClass::NotFinite,
+                path.into(),
+                format!("`{path}` must be a finite number"),
+                format!("{value}"),
+                allowed,
+            );
         } else if !ok {
-            self.push(ErrorClass::OutOfRange, path.into(), format!("`{path}` = {value} is out of range"), format!("{value}"), allowed);
+            self.push(
+                ErrorClass::OutOfRange,
+                path.into(),
+                format!("`{path}` = {value} is out of range"),
+                format!("{value}"),
+                allowed,
+            );
         }
     }
 
@@ -57,7 +82,11 @@ fn shape_of(s: &PlanarScenario, f: &mut Findings) -> Option<Shape> {
             format!("plant.body.{key}"),
             format!("`plant.body.{key}` has no meaning for shape = \"{shape}\""),
             key.to_owned(),
-            if shape == "circle" { "radius" } else { "width and height" },
+            if shape == "circle" {
+                "radius"
+            } else {
+                "width and height"
+            },
         )
     };
     match b.shape.as_str() {
@@ -88,7 +117,10 @@ fn shape_of(s: &PlanarScenario, f: &mut Findings) -> Option<Shape> {
             };
             f.positive("plant.body.width", w, "m");
             f.positive("plant.body.height", h, "m");
-            Some(Shape::Rectangle { width: w, height: h })
+            Some(Shape::Rectangle {
+                width: w,
+                height: h,
+            })
         }
         other => {
             f.push(
@@ -119,7 +151,9 @@ fn robot_of(r: &RobotSection) -> PlanarRobot {
 
 fn reference_of(r: &ReferenceConfig) -> Result<Reference, oosim_controllers::ControllerError> {
     match r {
-        ReferenceConfig::Trapezoid(r) => Reference::trapezoid(r.accel, r.ramp_time, r.cruise_time, r.start, 0.0),
+        ReferenceConfig::Trapezoid(r) => {
+            Reference::trapezoid(r.accel, r.ramp_time, r.cruise_time, r.start, 0.0)
+        }
         ReferenceConfig::Sine(r) => Reference::sine(r.amplitude, r.omega, r.phase, r.offset),
         ReferenceConfig::Hold(r) => Reference::hold(r.position),
     }
@@ -130,14 +164,26 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
     let mut f = Findings(Vec::new());
     f.positive("duration", s.duration, "s");
     if s.plant.kind != "planar" {
-        f.push(ErrorClass::UnknownVariant, "plant.kind".into(), format!("unknown plant kind \"{}\"", s.plant.kind), format!("\"{}\"", s.plant.kind), "planar");
+        f.push(
+            ErrorClass::UnknownVariant,
+            "plant.kind".into(),
+            format!("unknown plant kind \"{}\"", s.plant.kind),
+            format!("\"{}\"", s.plant.kind),
+            "planar",
+        );
     }
     f.positive("plant.body.mass", s.plant.body.mass, "kg");
     f.positive("plant.body.inertia", s.plant.body.inertia, "kg m^2");
     let shape = shape_of(s, &mut f);
     let n = s.plant.robots.len();
     if !(1..=MAX_ROBOTS).contains(&n) {
-        f.push(ErrorClass::WrongLength, "plant.robots".into(), format!("`plant.robots` has {n} robots"), format!("{n}"), "1 to 6 robots");
+        f.push(
+            ErrorClass::WrongLength,
+            "plant.robots".into(),
+            format!("`plant.robots` has {n} robots"),
+            format!("{n}"),
+            "1 to 6 robots",
+        );
     }
     for (i, r) in s.plant.robots.iter().enumerate() {
         let p = |k: &str| format!("plant.robots[{i}].{k}");
@@ -156,23 +202,49 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
                 f.push(
                     ErrorClass::OutOfRange,
                     p("grasp"),
-                    format!("`{}` = [{}, {}] is not on the body's outline ({d} m from it)", p("grasp"), r.grasp[0], r.grasp[1]),
+                    format!(
+                        "`{}` = [{}, {}] is not on the body's outline ({d} m from it)",
+                        p("grasp"),
+                        r.grasp[0],
+                        r.grasp[1]
+                    ),
                     format!("[{}, {}]", r.grasp[0], r.grasp[1]),
                     "a point on the body's outline (body frame, m)",
                 );
             }
         }
         let len = r.base_offset[0].hypot(r.base_offset[1]);
-        f.number(&p("base_offset"), len, len > 0.0 && len < r.reach, "a vector of length in (0, reach) m");
+        f.number(
+            &p("base_offset"),
+            len,
+            len > 0.0 && len < r.reach,
+            "a vector of length in (0, reach) m",
+        );
         if let Some(ts) = &r.thrusters {
             if ts.is_empty() {
-                f.push(ErrorClass::WrongLength, p("thrusters"), format!("`{}` is empty", p("thrusters")), "0 thrusters".into(), "at least one thruster, or no key for the default eight");
+                f.push(
+                    ErrorClass::WrongLength,
+                    p("thrusters"),
+                    format!("`{}` is empty", p("thrusters")),
+                    "0 thrusters".into(),
+                    "at least one thruster, or no key for the default eight",
+                );
             }
             for (k, t) in ts.iter().enumerate() {
                 let q = |key: &str| format!("plant.robots[{i}].thrusters[{k}].{key}");
                 let dl = t.direction[0].hypot(t.direction[1]);
-                f.number(&q("direction"), dl, dl > 0.0, "a non-zero vector (robot frame)");
-                f.number(&q("position"), t.position[0].hypot(t.position[1]), true, "finite (m, robot frame)");
+                f.number(
+                    &q("direction"),
+                    dl,
+                    dl > 0.0,
+                    "a non-zero vector (robot frame)",
+                );
+                f.number(
+                    &q("position"),
+                    t.position[0].hypot(t.position[1]),
+                    true,
+                    "finite (m, robot frame)",
+                );
                 if let Some(force) = t.force {
                     f.positive(&q("force"), force, "N");
                 }
@@ -188,24 +260,58 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
     if let Some(isp) = th.isp {
         f.positive("thrusters.isp", isp, "s");
     }
-    f.number("thrusters.plume_half_angle", th.plume_half_angle, th.plume_half_angle > 0.0 && th.plume_half_angle < 90.0, "in (0, 90) degrees");
+    f.number(
+        "thrusters.plume_half_angle",
+        th.plume_half_angle,
+        th.plume_half_angle > 0.0 && th.plume_half_angle < 90.0,
+        "in (0, 90) degrees",
+    );
     f.positive("thrusters.plume_length", th.plume_length, "m");
     f.positive("allocation.torque_length", s.allocation.torque_length, "m");
-    f.non_negative("allocation.propellant_weight", s.allocation.propellant_weight, "N");
+    f.non_negative(
+        "allocation.propellant_weight",
+        s.allocation.propellant_weight,
+        "N",
+    );
     let c = &s.controller;
     if c.kind != "backstepping" {
-        f.push(ErrorClass::UnknownVariant, "controller.kind".into(), format!("unknown planar controller kind \"{}\"", c.kind), format!("\"{}\"", c.kind), "backstepping");
+        f.push(
+            ErrorClass::UnknownVariant,
+            "controller.kind".into(),
+            format!("unknown planar controller kind \"{}\"", c.kind),
+            format!("\"{}\"", c.kind),
+            "backstepping",
+        );
     }
     f.positive("controller.body_gain", c.body_gain, "1/s");
     if c.robot_gains.len() != n {
-        f.push(ErrorClass::WrongLength, "controller.robot_gains".into(), format!("`controller.robot_gains` has {} gains for {n} robots", c.robot_gains.len()), format!("{} elements", c.robot_gains.len()), "one gain per robot (1/s)");
+        f.push(
+            ErrorClass::WrongLength,
+            "controller.robot_gains".into(),
+            format!(
+                "`controller.robot_gains` has {} gains for {n} robots",
+                c.robot_gains.len()
+            ),
+            format!("{} elements", c.robot_gains.len()),
+            "one gain per robot (1/s)",
+        );
     }
     for (j, k) in c.robot_gains.iter().enumerate() {
         f.positive(&format!("controller.robot_gains[{j}]"), *k, "1/s");
     }
-    for (axis, r) in [("x", &s.reference.x), ("y", &s.reference.y), ("theta", &s.reference.theta)] {
+    for (axis, r) in [
+        ("x", &s.reference.x),
+        ("y", &s.reference.y),
+        ("theta", &s.reference.theta),
+    ] {
         if let Err(e) = reference_of(r) {
-            f.push(ErrorClass::OutOfRange, format!("reference.{axis}"), format!("`reference.{axis}`: {e}"), r.kind().into(), "a valid reference (docs/scenarios.md)");
+            f.push(
+                ErrorClass::OutOfRange,
+                format!("reference.{axis}"),
+                format!("`reference.{axis}`: {e}"),
+                r.kind().into(),
+                "a valid reference (docs/scenarios.md)",
+            );
         }
     }
     if !method_allowed(s.solver.method) {
@@ -228,7 +334,9 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
 
 /// Checks that need the whole plant: the grasp matrix's rank, the enabled thrusters' count.
 fn plant_level(s: &PlanarScenario, f: &mut Findings) {
-    let Ok(setup) = to_setup_unchecked(s) else { return };
+    let Ok(setup) = to_setup_unchecked(s) else {
+        return;
+    };
     if !PlanarBackstepping::distributable(&setup.plant) {
         f.push(
             ErrorClass::Conflict,
@@ -238,7 +346,8 @@ fn plant_level(s: &PlanarScenario, f: &mut Findings) {
             "a firm grasp, or two point grasps at distinct points",
         );
     }
-    let mounts: Vec<Vec<ThrusterMount>> = setup.thrusters.iter().map(|t| t.mounts.clone()).collect();
+    let mounts: Vec<Vec<ThrusterMount>> =
+        setup.thrusters.iter().map(|t| t.mounts.clone()).collect();
     let disabled = plume_check(&setup.plant, &mounts, &setup.plume);
     for (j, m) in mounts.iter().enumerate() {
         let on = m.len() - disabled.iter().filter(|d| d.robot == j).count();
@@ -257,11 +366,24 @@ fn plant_level(s: &PlanarScenario, f: &mut Findings) {
 fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
     let b = &s.plant.body;
     let shape = match b.shape.as_str() {
-        "circle" => Shape::Circle { radius: b.radius.ok_or("radius")? },
-        _ => Shape::Rectangle { width: b.width.ok_or("width")?, height: b.height.ok_or("height")? },
+        "circle" => Shape::Circle {
+            radius: b.radius.ok_or("radius")?,
+        },
+        _ => Shape::Rectangle {
+            width: b.width.ok_or("width")?,
+            height: b.height.ok_or("height")?,
+        },
     };
     let robots: Vec<PlanarRobot> = s.plant.robots.iter().map(robot_of).collect();
-    let plant = PlanarPlant::new(PlanarBody { mass: b.mass, inertia: b.inertia, shape }, robots).map_err(|e| e.to_string())?;
+    let plant = PlanarPlant::new(
+        PlanarBody {
+            mass: b.mass,
+            inertia: b.inertia,
+            shape,
+        },
+        robots,
+    )
+    .map_err(|e| e.to_string())?;
     let th = &s.thrusters;
     let valve = |force: f64| ThrusterConfig {
         force,
@@ -292,8 +414,14 @@ fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
     Ok(PlanarSetup {
         plant,
         thrusters,
-        plume: PlumeCone { half_angle: th.plume_half_angle.to_radians(), length: th.plume_length },
-        allocation: AllocationConfig { torque_length: s.allocation.torque_length, propellant_weight: s.allocation.propellant_weight },
+        plume: PlumeCone {
+            half_angle: th.plume_half_angle.to_radians(),
+            length: th.plume_length,
+        },
+        allocation: AllocationConfig {
+            torque_length: s.allocation.torque_length,
+            propellant_weight: s.allocation.propellant_weight,
+        },
         controller: PlanarBackstepping {
             body_gain: s.controller.body_gain,
             robot_gains: s.controller.robot_gains.clone(),

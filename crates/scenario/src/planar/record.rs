@@ -1,0 +1,145 @@
+//! Recording a planar run: trajectory rows on the output grid (from each step's interpolant),
+//! one event row per thruster switching and per reach crossing.
+
+use std::fmt::Write as _;
+
+use oosim_hybrid::{EventKind, EventRecord, HybridModel, Observer, StepView};
+use oosim_plants::planar::{BODY_DIM, THETA, X, Y};
+
+use super::build::PlanarLoop;
+use super::model::{PlanarGuard, PlanarMode};
+use crate::run::csv_number as num;
+
+/// The rows of a planar run, as CSV text, and what the summary needs from the events.
+pub(super) struct PlanarRecorder {
+    pub(super) trajectory: String,
+    pub(super) events: String,
+    pub(super) firings: Vec<Vec<u64>>,
+    pub(super) reach_events: u64,
+    step: f64,
+    next_k: u64,
+    duration: f64,
+    buf: Vec<f64>,
+}
+
+/// `robot<j>.thruster<k>` with 1-based indices of the robot and of the thruster in its list.
+pub(super) fn actuator(j: usize, k: usize) -> String {
+    format!("robot{}.thruster{}", j + 1, k + 1)
+}
+
+impl PlanarRecorder {
+    /// Writes both headers: the trajectory has every body's pose and rate (`body_*`,
+    /// `robot<j>_*`) and the state (1 firing, 0 not) of every enabled thruster.
+    pub(super) fn new(model: &PlanarLoop, step: f64, duration: f64) -> Self {
+        let mut trajectory = String::from("t");
+        let names = ["x", "y", "theta", "vx", "vy", "omega"];
+        for b in 0..=model.plant().robot_count() {
+            let prefix = if b == 0 {
+                "body".to_owned()
+            } else {
+                format!("robot{b}")
+            };
+            for n in names {
+                let _ = write!(trajectory, ",{prefix}_{n}");
+            }
+        }
+        for (j, on) in model.enabled().iter().enumerate() {
+            for &k in on {
+                let _ = write!(trajectory, ",{}", actuator(j, k));
+            }
+        }
+        trajectory.push('\n');
+        Self {
+            trajectory,
+            events: "t,kind,actuator,value,body_x,body_y,body_theta\n".to_owned(),
+            firings: model.enabled().iter().map(|on| vec![0; on.len()]).collect(),
+            reach_events: 0,
+            step,
+            next_k: 0,
+            duration,
+            buf: vec![0.0; model.dim()],
+        }
+    }
+
+    fn row(&mut self, t: f64, x: &[f64], mode: &PlanarMode, plant_dim: usize) {
+        let _ = write!(self.trajectory, "{}", num(t));
+        for v in &x[..plant_dim] {
+            let _ = write!(self.trajectory, ",{}", num(*v));
+        }
+        for valve in mode.valves.iter().flatten() {
+            let _ = write!(self.trajectory, ",{}", u8::from(valve.is_firing()));
+        }
+        self.trajectory.push('\n');
+    }
+
+    fn event(&mut self, t: f64, kind: &str, actuator: &str, value: f64, x: &[f64]) {
+        let _ = writeln!(
+            self.events,
+            "{},{kind},{actuator},{},{},{},{}",
+            num(t),
+            num(value),
+            num(x[X]),
+            num(x[Y]),
+            num(x[THETA])
+        );
+    }
+
+    /// The grid time of sample `k` (s).
+    fn grid(&self, k: u64) -> f64 {
+        (k as f64 * self.step).min(self.duration)
+    }
+}
+
+impl Observer<PlanarLoop> for PlanarRecorder {
+    fn on_step(&mut self, s: &StepView<'_, PlanarLoop>) {
+        let dim = BODY_DIM * (1 + s.model().plant().robot_count());
+        let mut buf = std::mem::take(&mut self.buf);
+        while self.grid(self.next_k) <= s.t1() && self.grid(self.next_k) >= s.t0() {
+            let t = self.grid(self.next_k);
+            s.state_at(t, &mut buf);
+            self.row(t, &buf, s.mode(), dim);
+            self.next_k += 1;
+            if t >= self.duration {
+                self.next_k = u64::MAX / 2;
+                break;
+            }
+        }
+        self.buf = buf;
+    }
+
+    fn on_event(&mut self, e: &EventRecord<'_, PlanarLoop>) {
+        let model = e.model;
+        if e.kind == EventKind::Initial && self.next_k == 0 {
+            self.row(e.t, e.x_after, e.mode_after, model.plant().dim());
+            self.next_k = 1;
+        }
+        for (j, (before, after)) in e
+            .mode_before
+            .valves
+            .iter()
+            .zip(&e.mode_after.valves)
+            .enumerate()
+        {
+            for (k, (b, a)) in before.iter().zip(after).enumerate() {
+                if b.is_firing() != a.is_firing() {
+                    let name = actuator(j, model.enabled()[j][k]);
+                    let (kind, value) = if a.is_firing() {
+                        self.firings[j][k] += 1;
+                        ("thruster_on", a.config().force)
+                    } else {
+                        ("thruster_off", 0.0)
+                    };
+                    self.event(e.t, kind, &name, value, e.x_after);
+                }
+            }
+        }
+        if let EventKind::Guard { guard, .. } = e.kind {
+            if let PlanarGuard::Reach(j) = model.guard_ids()[guard] {
+                self.reach_events += 1;
+                let lever = model.plant().grasp_lever(e.x_after, j);
+                let d = lever[0].hypot(lever[1]);
+                self.event(e.t, "reach", &format!("robot{}", j + 1), d, e.x_after);
+            }
+        }
+    }
+}
