@@ -61,25 +61,38 @@ pub struct RobotCommand {
     pub thrust: [f64; 3],
 }
 
-/// `Gi Gi^T` of one grasp with arm `a` (m), torque column if `firm`.
+/// The length `w` (m) that weighs a firm grasp's moment against its force in the
+/// distribution: the minimum-norm split is over `(f, m / w)`, so at `w = 0.1 m` a body torque
+/// goes almost entirely into forces at the robots' lever arms (which the robots' thrusters
+/// deliver as forces) rather than into moments the robots' thrusters would have to cancel.
+pub const MOMENT_LENGTH: f64 = 0.1;
+
+/// `Gi Gi^T` of one grasp with arm `a` (m), moment column if `firm`.
 fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
-    let t = a[0] * a[0] + a[1] * a[1] + if firm { 1.0 } else { 0.0 };
+    let w2 = if firm {
+        MOMENT_LENGTH * MOMENT_LENGTH
+    } else {
+        0.0
+    };
+    let t = a[0] * a[0] + a[1] * a[1] + w2;
     [[1.0, 0.0, -a[1]], [0.0, 1.0, a[0]], [-a[1], a[0], t]]
 }
 
-/// `Gi^T lambda`: the wrench `(fx, fy, tau)` of one grasp (tau = 0 for a point grasp).
+/// `Gi^T lambda` (with the moment column's weight): the wrench `(fx, fy, m)` of one grasp
+/// (`m = 0` for a point grasp).
 fn grasp_transpose(a: [f64; 2], firm: bool, l: [f64; 3]) -> [f64; 3] {
-    [
-        l[0] - a[1] * l[2],
-        l[1] + a[0] * l[2],
-        if firm { l[2] } else { 0.0 },
-    ]
+    let w2 = if firm {
+        MOMENT_LENGTH * MOMENT_LENGTH
+    } else {
+        0.0
+    };
+    [l[0] - a[1] * l[2], l[1] + a[0] * l[2], w2 * l[2]]
 }
 
-/// `Gi w` for a grasp wrench `w = (fx, fy, tau)`: the wrench on the body's centre (less sign).
+/// `Gi w` for a grasp wrench `w = (fx, fy, m)`: the wrench about the body's centre (less sign).
 fn grasp_apply(a: [f64; 2], firm: bool, w: [f64; 3]) -> [f64; 3] {
-    let tau = if firm { w[2] } else { 0.0 };
-    [w[0], w[1], cross(a, [w[0], w[1]]) + tau]
+    let m = if firm { w[2] } else { 0.0 };
+    [w[0], w[1], cross(a, [w[0], w[1]]) + m]
 }
 
 /// Solves the symmetric 3x3 system `m z = b` by Cramer's rule, `None` if `|det|` is below
@@ -146,7 +159,7 @@ impl PlanarBackstepping {
             if Some(i) == without {
                 continue;
             }
-            let g = grasp_gram(rotate(x[THETA], r.grasp), r.torque_limit.is_some());
+            let g = grasp_gram(Self::arm(plant, x, i), r.torque_limit.is_some());
             for a in 0..3 {
                 for b in 0..3 {
                     m[a][b] += g[a][b];
@@ -154,6 +167,18 @@ impl PlanarBackstepping {
             }
         }
         m
+    }
+
+    /// The arm of robot `i`'s grasp in the distribution (m): for a firm grasp the robot's
+    /// centre of mass from the body's, `rj - r0` (its wrench is a force at the robot's centre
+    /// of mass and a moment `m`); for a point grasp the grasp point, `R(theta0) gj`.
+    fn arm(plant: &PlanarPlant, x: &[f64], i: usize) -> [f64; 2] {
+        if plant.robots[i].torque_limit.is_some() {
+            let k = block(i + 1);
+            sub([x[k + X], x[k + Y]], [x[X], x[Y]])
+        } else {
+            rotate(x[THETA], plant.robots[i].grasp)
+        }
     }
 
     /// The controller's outputs for every robot into `out` (length `N`), from the plant
@@ -186,11 +211,7 @@ impl PlanarBackstepping {
             a_cmd[j] = ff * d.acceleration - k0 * s0[j];
         }
         let n = plant.robot_count();
-        let arms: Vec<[f64; 2]> = plant
-            .robots
-            .iter()
-            .map(|r| rotate(theta0, r.grasp))
-            .collect();
+        let arms: Vec<[f64; 2]> = (0..n).map(|i| Self::arm(plant, x, i)).collect();
         let firm: Vec<bool> = plant
             .robots
             .iter()
@@ -251,7 +272,14 @@ impl PlanarBackstepping {
             ];
             let f = [u[j][0], u[j][1]];
             let lever = plant.grasp_lever(x, j);
-            let manip = [f[0], f[1], u[j][2] + cross(lever, f)];
+            // The arm's moment on the robot about its centre of mass: `m` for a firm grasp
+            // (the grasp torque is `tau = m - (pj - rj) x f`), `(pj - rj) x f` for a point one.
+            let (moment, grasp_torque) = if firm[j] {
+                (u[j][2], u[j][2] - cross(lever, f))
+            } else {
+                (cross(lever, f), 0.0)
+            };
+            let manip = [f[0], f[1], moment];
             let c = [
                 r.mass * a_des[0] + corr[j][0] - manip[0],
                 r.mass * a_des[1] + corr[j][1] - manip[1],
@@ -260,7 +288,7 @@ impl PlanarBackstepping {
             let local = rotate(-x[k + THETA], [c[0], c[1]]);
             out[j] = RobotCommand {
                 grasp_force: f,
-                grasp_torque: u[j][2],
+                grasp_torque,
                 thrust: [local[0], local[1], c[2]],
             };
         }
