@@ -64,6 +64,18 @@ fn every_scenario_file_runs_to_its_end() {
             }
             continue;
         }
+        if oosim_scenario::planar::is_planar(&text) {
+            // The planar family has its own loader and run (crates/scenario/src/planar).
+            let (s, bytes) = oosim_scenario::planar::PlanarScenario::from_path(path)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("planar-{}", s.name));
+            let provenance = oosim_scenario::run::Provenance::of_file(&bytes, &[]);
+            let (m, _) = oosim_scenario::planar::run_planar_to_dir(&s, &dir, &provenance)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert_eq!(m.status, "ok", "{}: {:?}", path.display(), m.error);
+            assert_eq!(m.t_end, s.duration, "{}", path.display());
+            continue;
+        }
         let loaded =
             Scenario::from_path(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let mut s = loaded.scenario;

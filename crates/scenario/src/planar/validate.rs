@@ -348,6 +348,29 @@ fn plant_level(s: &PlanarScenario, f: &mut Findings) {
     }
     let mounts: Vec<Vec<ThrusterMount>> =
         setup.thrusters.iter().map(|t| t.mounts.clone()).collect();
+    // The deadband |w~| (2 ft - |w~|) of each thruster must not be negative, or thrusters
+    // whose wrenches cancel would fire together at zero command (docs/model.md).
+    let l = s.allocation.torque_length;
+    let widest = mounts
+        .iter()
+        .flatten()
+        .map(|m| {
+            let w = m.wrench();
+            (w[0] * w[0] + w[1] * w[1] + (w[2] / l).powi(2)).sqrt()
+        })
+        .fold(0.0, f64::max);
+    if s.thrusters.trigger < 0.5 * widest {
+        f.push(
+            ErrorClass::Conflict,
+            "thrusters.trigger".into(),
+            format!(
+                "`thrusters.trigger` = {} N is below half the largest thruster wrench |(F, T / torque_length)| = {widest} N: thrusters whose wrenches cancel would fire together at zero command",
+                s.thrusters.trigger
+            ),
+            format!("{}", s.thrusters.trigger),
+            "at least half of every thruster's scaled wrench (N); raise the trigger or allocation.torque_length",
+        );
+    }
     let disabled = plume_check(&setup.plant, &mounts, &setup.plume);
     for (j, m) in mounts.iter().enumerate() {
         let on = m.len() - disabled.iter().filter(|d| d.robot == j).count();

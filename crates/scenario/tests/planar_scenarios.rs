@@ -1,0 +1,136 @@
+//! The planar scenario files and the planar loader's errors: the plume rule's verdicts on
+//! the shipped layouts, the slew's end state, and located errors for bad input.
+
+use oosim_hybrid::Simulator;
+use oosim_plants::planar::PlumeHit;
+use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
+use oosim_scenario::ErrorClass;
+
+fn load(name: &str) -> (PlanarScenario, String) {
+    let path = format!("../../scenarios/planar/{name}.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let s = PlanarScenario::from_toml_str(&text, &path).unwrap_or_else(|e| panic!("{e}"));
+    (s, text)
+}
+
+#[test]
+fn plume_rule_disables_half_of_robot_one_in_the_plume_case() {
+    let (s, _) = load("plume_half_disabled");
+    let (model, _) = PlanarLoop::new(s.to_setup()).unwrap();
+    let robot1: Vec<_> = model.disabled().iter().filter(|d| d.robot == 0).collect();
+    assert_eq!(robot1.len(), 4, "{robot1:?}");
+    assert_eq!(model.enabled()[0], vec![2, 3, 6, 7]);
+    let by_body = robot1.iter().filter(|d| d.hits == PlumeHit::Body).count();
+    let by_robot2 = robot1
+        .iter()
+        .filter(|d| d.hits == PlumeHit::Robot(1))
+        .count();
+    assert_eq!((by_body, by_robot2), (2, 2));
+}
+
+#[test]
+fn slew_ends_at_ninety_degrees_with_the_robots_on_their_nominal_poses() {
+    let (s, _) = load("slew90_three_robots");
+    let (mut model, mut mode) = PlanarLoop::new(s.to_setup()).unwrap();
+    // Each robot loses exactly the two thrusters of its inner face.
+    assert_eq!(model.disabled().len(), 6);
+    assert!(model
+        .enabled()
+        .iter()
+        .all(|on| on == &vec![0, 1, 4, 5, 6, 7]));
+    let mut z = model.initial_state(0.0);
+    let mut sim = Simulator::new(s.solver_config());
+    sim.run(&mut model, 0.0, &mut z, &mut mode, s.duration, &mut ())
+        .unwrap();
+    assert!(
+        (z[2] - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+        "theta {}",
+        z[2]
+    );
+    let plant = model.plant();
+    let body = [z[0], z[1], z[2]];
+    for j in 0..3 {
+        let nominal = plant.nominal_robot_pose(body, j);
+        let k = 6 * (j + 1);
+        let dist = (z[k] - nominal[0]).hypot(z[k + 1] - nominal[1]);
+        assert!(dist < 0.1, "robot {j} {dist} m from nominal");
+        assert!((z[k + 2] - nominal[2]).abs() < 0.05, "robot {j} attitude");
+    }
+}
+
+fn error_of(text: &str) -> oosim_scenario::InvalidScenario {
+    let e = PlanarScenario::from_toml_str(text, "bad.toml").expect_err("must be refused");
+    e.invalid().expect("a located error").clone()
+}
+
+#[test]
+fn exact_method_is_refused_at_the_key() {
+    let (_, text) = load("collinear_fig05_06");
+    let bad = text.replace("[solver]\n", "[solver]\nmethod = \"exact\"\n");
+    let e = error_of(&bad);
+    assert_eq!(e.class, ErrorClass::Conflict);
+    assert_eq!(e.location.path, "solver.method");
+    let line = bad
+        .lines()
+        .position(|l| l.starts_with("method = \"exact\""))
+        .unwrap()
+        + 1;
+    assert_eq!((e.location.line, e.location.column), (line, 10));
+    // "auto" and "dp5" both run.
+    for m in ["auto", "dp5"] {
+        let ok = text.replace("[solver]\n", &format!("[solver]\nmethod = \"{m}\"\n"));
+        assert!(PlanarScenario::from_toml_str(&ok, "ok.toml").is_ok());
+    }
+}
+
+#[test]
+fn bad_planar_values_are_located_with_what_is_allowed() {
+    let (_, text) = load("collinear_fig05_06");
+    let cases = [
+        (
+            text.replace("grasp = [-0.5, 0.0]", "grasp = [-0.4, 0.0]"),
+            ErrorClass::OutOfRange,
+            "plant.robots[0].grasp",
+        ),
+        (
+            text.replace("robot_gains = [0.8, 0.8]", "robot_gains = [0.8]"),
+            ErrorClass::WrongLength,
+            "controller.robot_gains",
+        ),
+        (
+            text.replace("radius = 0.5", "radius = -0.5"),
+            ErrorClass::OutOfRange,
+            "plant.body.radius",
+        ),
+        (
+            text.replace("shape = \"circle\"", "shape = \"ellipse\""),
+            ErrorClass::UnknownVariant,
+            "plant.body.shape",
+        ),
+        (
+            text.replace("trigger = 40.0", "trigger = 40.0\nplume_half_angle = 95.0"),
+            ErrorClass::OutOfRange,
+            "thrusters.plume_half_angle",
+        ),
+        (
+            text.replace("trigger = 40.0", "trigger = 20.0"),
+            ErrorClass::Conflict,
+            "thrusters.trigger",
+        ),
+        (
+            text.replace("base_offset = [-1.0, 0.0]", "base_offset = [-3.5, 0.0]"),
+            ErrorClass::OutOfRange,
+            "plant.robots[0].base_offset",
+        ),
+        (
+            text.replace("inertia = 50.0", "inertia = 50.0\ncolour = 1"),
+            ErrorClass::UnknownKey,
+            "plant.body.colour",
+        ),
+    ];
+    for (bad, class, path) in cases {
+        let e = error_of(&bad);
+        assert_eq!((e.class, e.location.path.as_str()), (class, path), "{e}");
+        assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
+    }
+}

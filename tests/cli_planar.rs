@@ -1,0 +1,81 @@
+//! `oosim run` / `oosim validate` on planar scenarios through the real binary: a run writes
+//! the same four files as a 1-D run, with per-thruster columns and events; `method =
+//! "exact"` exits with status 2, names the key and writes nothing.
+
+mod common;
+
+use common::{fresh_dir, oosim};
+
+#[test]
+fn planar_run_writes_outputs_and_exact_method_exits_2_naming_the_key() {
+    let out = fresh_dir("cli_planar", "collinear");
+    let o = oosim(&[
+        "run",
+        "scenarios/planar/collinear_fig05_06.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "events.csv",
+        "trajectory.csv",
+        "summary.json",
+        "scenario.toml",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let header = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let header = header.lines().next().unwrap();
+    assert!(header.starts_with("t,body_x,body_y,body_theta,body_vx,body_vy,body_omega,robot1_x"));
+    assert!(
+        header.ends_with("robot1.thruster1,robot2.thruster2"),
+        "{header}"
+    );
+    let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
+    assert!(events
+        .lines()
+        .nth(1)
+        .unwrap()
+        .contains(",thruster_on,robot1.thruster1,50,"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(
+        summary["disabled_thrusters"][0]["actuator"],
+        "robot1.thruster2"
+    );
+    assert_eq!(
+        summary["disabled_thrusters"][0]["reason"],
+        "plume meets the body"
+    );
+
+    let text =
+        std::fs::read_to_string(common::root().join("scenarios/planar/collinear_fig05_06.toml"))
+            .unwrap();
+    let bad_dir = fresh_dir("cli_planar", "exact");
+    std::fs::create_dir_all(&bad_dir).unwrap();
+    let bad = bad_dir.join("exact.toml");
+    std::fs::write(
+        &bad,
+        text.replace("[solver]\n", "[solver]\nmethod = \"exact\"\n"),
+    )
+    .unwrap();
+    let out2 = bad_dir.join("out");
+    for args in [
+        vec![
+            "run",
+            bad.to_str().unwrap(),
+            "--out",
+            out2.to_str().unwrap(),
+        ],
+        vec!["validate", bad.to_str().unwrap()],
+    ] {
+        let o = oosim(&args);
+        assert_eq!(o.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("solver.method") && err.contains("exact.toml:"),
+            "{err}"
+        );
+    }
+    assert!(!out2.exists());
+}
