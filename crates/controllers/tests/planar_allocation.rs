@@ -93,9 +93,9 @@ proptest! {
         if margin < -scale { prop_assert_ne!(chosen, from); }
         // The summed wrench is the sum of the chosen thrusters' wrenches.
         let w = alloc.wrench(chosen as u16);
-        for j in 0..3 {
+        for (j, wj) in w.iter().enumerate() {
             let s: f64 = ts.iter().enumerate().filter(|(k, _)| chosen >> k & 1 == 1).map(|(_, t)| t.wrench[j]).sum();
-            prop_assert!((w[j] - s).abs() <= 1e-9 * (1.0 + s.abs()));
+            prop_assert!((wj - s).abs() <= 1e-9 * (1.0 + s.abs()));
         }
     }
 

@@ -105,7 +105,7 @@ fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     };
     let d = det(&m);
     let scale = (m[0][0] * m[1][1] * m[2][2]).abs();
-    if !(d.abs() > 1e-12 * scale) {
+    if d.is_nan() || d.abs() <= 1e-12 * scale {
         return None;
     }
     let mut z = [0.0; 3];

@@ -49,10 +49,10 @@ impl PlanarScenario {
         let name = path.display().to_string();
         let src = match crate::read::utf8_text(&bytes) {
             Ok(src) => src,
+            // The shared loader's located UTF-8 error (it fails on the same byte).
             Err(_) => {
                 return Err(crate::Scenario::from_toml_bytes(&bytes, &name)
-                    .err()
-                    .expect("not UTF-8"))
+                    .expect_err("the bytes are not UTF-8"))
             }
         };
         let s = Self::from_toml_str(src, &name)?;
