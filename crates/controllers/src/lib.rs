@@ -10,7 +10,8 @@
 //! - [`pd`]: the on-off PD baseline for the rigid assembly (eq. 3, 4);
 //! - [`thruster`]: the on-off valve (eq. 9) with Schmitt trigger, minimum on-time and lag;
 //! - [`manipulator`]: proportional manipulator force actuators with efficiency and saturation;
-//! - [`sensor`]: mass-estimate errors and seeded velocity noise.
+//! - [`sensor`]: mass-estimate errors and seeded velocity noise;
+//! - [`planar`]: on-off thruster allocation and the backstepping law in the plane.
 //!
 //! Units are SI: m, s, kg, N. Every parameter struct has a validating constructor and a
 //! `validate` method; failures are a [`ControllerError`] carrying the offending value.

@@ -28,12 +28,14 @@ pub fn toml_files(dir: &str) -> Vec<PathBuf> {
     out
 }
 
-/// Every scenario file under `scenarios/`: all `.toml` files except the sweep files of
-/// `scenarios/sweeps/`, which have a schema of their own (`oosim sweep`).
+/// Every one-dimensional scenario file under `scenarios/`: all `.toml` files except the sweep
+/// files of `scenarios/sweeps/` (`oosim sweep`) and the planar files of `scenarios/planar/`
+/// (`tests/planar_*.rs`), which have schemas of their own.
 pub fn scenario_files() -> Vec<PathBuf> {
     let sweeps = workspace_root().join("scenarios/sweeps");
+    let planar = workspace_root().join("scenarios/planar");
     toml_files("scenarios")
         .into_iter()
-        .filter(|p| !p.starts_with(&sweeps))
+        .filter(|p| !p.starts_with(&sweeps) && !p.starts_with(&planar))
         .collect()
 }
