@@ -455,7 +455,7 @@ fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
 }
 
 impl PlanarScenario {
-    /// The closed loop's parts. Only for a scenario [`check`] found nothing wrong with (the
+    /// The closed loop's parts. Only for a scenario the planar checks found nothing wrong with (the
     /// loader's output): panics otherwise.
     pub fn to_setup(&self) -> PlanarSetup {
         to_setup_unchecked(self).unwrap_or_else(|e| panic!("planar scenario not validated: {e}"))
