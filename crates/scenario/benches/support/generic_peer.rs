@@ -61,7 +61,7 @@ pub struct GenericRun {
 /// Runs `model` from `(0, x)` in `mode` to `t_end` with Dopri5 at `rtol`, `atol`.
 pub fn run<M: HybridModel>(
     model: &mut M,
-    x: &mut Vec<f64>,
+    x: &mut [f64],
     mode: &mut M::Mode,
     t_end: f64,
     rtol: f64,
