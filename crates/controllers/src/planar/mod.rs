@@ -1,0 +1,8 @@
+//! The planar family's controllers: on-off thruster allocation and the control laws carried
+//! to the plane (docs/model.md, "Planar family").
+
+pub mod allocation;
+pub mod backstepping;
+
+pub use allocation::{AllocatedThruster, Allocation, AllocationConfig, Competitor, MAX_ALLOCATED};
+pub use backstepping::{PlanarBackstepping, RobotCommand};
