@@ -2,6 +2,7 @@
 //! that cannot mean what they say. Findings name a key path; the loader turns them into
 //! located errors and warnings.
 
+mod contacts;
 mod sections;
 mod work;
 
@@ -167,6 +168,7 @@ pub(crate) fn check(s: &Scenario) -> Report {
     sections::check_reference(&mut c, s);
     sections::check_initial(&mut c, s);
     sections::check_solver(&mut c, s);
+    contacts::check_contacts(&mut c, s);
     if c.report.errors.is_empty() {
         work::check_work(&mut c, s);
         work::check_contradictions(&mut c, s);

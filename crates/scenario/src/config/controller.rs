@@ -68,6 +68,10 @@ pub struct BacksteppingConfig {
     /// Saturation of each manipulator force, in N (default: none, unlimited; > 0).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub manipulator_force_limit: Option<f64>,
+    /// Internal squeeze added to both arm commands in compression, in N: `u10 -= preload`,
+    /// `u02 += preload`, net zero on the body, carried by the robots (default: `0.0`; >= 0 with
+    /// push contacts; below the force limit). docs/model.md, "Preload".
+    pub preload: f64,
 }
 
 impl BacksteppingConfig {
@@ -113,6 +117,7 @@ impl Default for BacksteppingConfig {
             mass_estimates: None,
             manipulator_efficiency: [1.0, 1.0],
             manipulator_force_limit: None,
+            preload: 0.0,
         }
     }
 }

@@ -6,6 +6,7 @@
 
 mod controller;
 mod initial;
+mod manipulators;
 mod output;
 mod plant;
 mod reference;
@@ -15,6 +16,7 @@ mod thrusters;
 
 pub use controller::{BacksteppingConfig, ControllerConfig, PdOnOffConfig, ThrustLaw};
 pub use initial::{InitialConfig, InitialState};
+pub use manipulators::{Contact, ManipulatorsConfig};
 pub use output::OutputConfig;
 pub use plant::{FreeFlyersConfig, PlantConfig, RigidBodyConfig};
 pub use reference::{HoldConfig, ReferenceConfig, SineConfig, TrapezoidConfig};
@@ -50,6 +52,9 @@ pub struct Scenario {
     /// The velocity measurement (default: noise-free).
     #[serde(default)]
     pub sensor: SensorConfig,
+    /// The arms' contact model: grasp or push, restitution, stops (default: grasp, 0, stops).
+    #[serde(default)]
+    pub manipulators: ManipulatorsConfig,
     /// The desired body trajectory x_d(t) (required).
     pub reference: ReferenceConfig,
     /// The initial state (default: at rest, body at 0, robots at -reach/2 and +reach/2).

@@ -27,6 +27,7 @@ pub(crate) fn schema_sections() -> Vec<String> {
         thrusters: Default::default(),
         controller: Default::default(),
         sensor: Default::default(),
+        manipulators: Default::default(),
         reference: ReferenceConfig::Hold(HoldConfig { position: 0.0 }),
         initial: Default::default(),
         solver: Default::default(),
@@ -190,6 +191,7 @@ mod tests {
             [
                 "controller",
                 "initial",
+                "manipulators",
                 "output",
                 "plant",
                 "reference",
