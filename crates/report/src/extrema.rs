@@ -88,6 +88,7 @@ mod tests {
                 thrust: [0.0; 2],
                 manipulators: [0.0; 2],
                 commands: [0.0; 2],
+                ..Signals::default()
             },
         }
     }

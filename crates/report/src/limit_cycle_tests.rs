@@ -7,6 +7,7 @@ fn on(t: f64, k: usize, x: f64, v: f64) -> EventRow {
         kind: EventRowKind::ThrusterOn,
         actuator: ["thruster1", "thruster2"][k],
         value: [50.0, -50.0][k],
+        detail: f64::NAN,
         state: vec![x, v],
     }
 }
@@ -46,6 +47,7 @@ fn alternating(
                 thrust: [0.0; 2],
                 manipulators: [0.0; 2],
                 commands: [0.0; 2],
+                ..Signals::default()
             },
         });
         t += half + jitter(i);

@@ -46,8 +46,8 @@ impl ClosedLoop {
 
     /// Sets the branch of every kink guard from the sign of its value, or of its rate along
     /// the flow where the value is exactly zero (so a kink guard that starts on its surface
-    /// still integrates the right branch while it leaves it). Saturation first: the power
-    /// depends on the delivered force.
+    /// still integrates the right branch while it leaves it). Saturation and push first: the
+    /// power depends on the delivered force.
     pub(super) fn set_branches(&self, t: f64, x: &[f64], mode: &mut LoopMode) {
         for which in [&self.kinks.saturation, &self.kinks.others] {
             if which.is_empty() {
@@ -107,6 +107,7 @@ impl ClosedLoop {
                     mode.velocity_positive = [positive; 2];
                 }
             }
+            GuardId::Push(k) => mode.pressing[k] = positive,
             GuardId::Saturation(k) => {
                 // The guard is the margin to the limit: positive inside.
                 mode.saturation[k] = if positive {

@@ -7,7 +7,8 @@ use oosim_controllers::{
 use oosim_plants::{FreeFlyers, PlantError, RigidBody};
 
 use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
-use crate::config::{ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
+use super::contact::ContactModel;
+use crate::config::{Contact, ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
 
 /// Why a scenario could not be assembled. The loader's validation catches these first with a
 /// file position; this is the backstop for scenarios built in code.
@@ -42,9 +43,11 @@ pub(super) fn build(
         ReferenceConfig::Sine(r) => Reference::sine(r.amplitude, r.omega, r.phase, r.offset)?,
         ReferenceConfig::Hold(r) => Reference::hold(r.position)?,
     };
+    let mut preload = 0.0;
     let (law, sample_period, limit) = match (&s.controller, &plant) {
         (ControllerConfig::Backstepping(c), Plant::FreeFlyers(p)) => {
             let estimates = c.estimates(p.masses())?;
+            preload = c.preload;
             let manipulators = [
                 Manipulator::new(c.manipulator_efficiency[0], c.manipulator_force_limit)?,
                 Manipulator::new(c.manipulator_efficiency[1], c.manipulator_force_limit)?,
@@ -98,6 +101,30 @@ pub(super) fn build(
         None
     };
 
+    let m = &s.manipulators;
+    let contacts = match plant {
+        Plant::FreeFlyers(_) if m.stops => {
+            if !(0.0..=1.0).contains(&m.restitution) {
+                return Err(AssembleError::Combination(
+                    "manipulators.restitution must be in [0, 1]",
+                ));
+            }
+            Some(ContactModel {
+                push: m.contact == Contact::Push,
+                restitution: m.restitution,
+            })
+        }
+        Plant::FreeFlyers(_) if m.contact == Contact::Push => {
+            return Err(AssembleError::Combination(
+                "manipulators.contact = \"push\" needs manipulators.stops = true",
+            ))
+        }
+        _ => None,
+    };
+    if !preload.is_finite() {
+        return Err(AssembleError::Combination("controller.preload must be finite"));
+    }
+    let push = contacts.is_some_and(|c| c.push);
     let continuous = sample_period == 0.0;
     let mut guards = Vec::new();
     if continuous {
@@ -117,11 +144,15 @@ pub(super) fn build(
             if limit.is_some() {
                 guards.extend([GuardId::Saturation(0), GuardId::Saturation(1)]);
             }
-            guards.extend([
-                GuardId::BodyErrorExtremum,
-                GuardId::Reach(0),
-                GuardId::Reach(1),
-            ]);
+            if push {
+                guards.extend([GuardId::Push(0), GuardId::Push(1)]);
+            }
+            guards.push(GuardId::BodyErrorExtremum);
+            if contacts.is_some() {
+                guards.extend([GuardId::Stop(0), GuardId::Stop(1)]);
+            } else {
+                guards.extend([GuardId::Reach(0), GuardId::Reach(1)]);
+            }
             vec![init.x0, init.v0, init.x1, init.v1, init.x2, init.v2]
         }
         Plant::Rigid(_) => {
@@ -131,7 +162,7 @@ pub(super) fn build(
     };
     let kinks = super::Kinks {
         saturation: (0..guards.len())
-            .filter(|&i| matches!(guards[i], GuardId::Saturation(_)))
+            .filter(|&i| matches!(guards[i], GuardId::Saturation(_) | GuardId::Push(_)))
             .collect(),
         others: (0..guards.len())
             .filter(|&i| {
@@ -144,7 +175,10 @@ pub(super) fn build(
             })
             .collect(),
     };
-    let rows = super::describe::ControlRows::new(&plant, &law);
+    let mut rows = super::describe::ControlRows::new(&plant, &law);
+    if preload != 0.0 {
+        rows.add_preload(preload, &law);
+    }
     let model = ClosedLoop {
         rows,
         plant,
@@ -157,6 +191,7 @@ pub(super) fn build(
         proportional_thrusters: false,
         cut_kinks: false,
         kinks,
+        contacts,
     };
     let mode = LoopMode {
         thrusters,
@@ -167,6 +202,10 @@ pub(super) fn build(
         relative_velocity_positive: [true; 2],
         velocity_positive: [true; 2],
         saturation: [0; 2],
+        contact: [super::ContactState::Stroke; 2],
+        pressing: [true; 2],
+        series: [0; 2],
+        accumulation: [None; 2],
     };
     // The integrator carries the state relative to the reference (see `plant_state`).
     x.resize(model.plant_dim() + model.quadratures().len(), 0.0);

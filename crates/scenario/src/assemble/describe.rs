@@ -101,6 +101,24 @@ impl ControlRows {
     }
 }
 
+impl ControlRows {
+    /// Adds the internal squeeze `preload` (N) to both arm commands in compression,
+    /// `u10 -= P`, `u02 += P` (net zero on the body), and, for the consistent thrust law, its
+    /// feed-forward `c1 += P`, `c2 -= P`: the robots carry the squeeze's reaction
+    /// (docs/model.md, "Preload").
+    pub(super) fn add_preload(&mut self, preload: f64, law: &Law) {
+        let one = INPUTS - 1;
+        self.commands[0][one] -= preload;
+        self.commands[1][one] += preload;
+        if let Law::Backstepping { controller, .. } = law {
+            if controller.law == oosim_controllers::ThrustLaw::Consistent {
+                self.commands[2][one] += preload;
+                self.commands[3][one] -= preload;
+            }
+        }
+    }
+}
+
 /// The outputs `[u10, u02, c1, c2]` of eq. 7 and 8 for a unit value of error input `k`
 /// (`e0, e1, e2, e0', e1', e2', ad`): the coefficients of that input.
 fn unit_output(c: &Backstepping, masses: &[f64; 3], k: usize) -> [f64; 4] {
@@ -126,12 +144,14 @@ pub(super) struct Inputs<T> {
 }
 
 /// The affine quantities of one mode: commands `[u10, u02, c1, c2]` (N), delivered forces
-/// `[u1, u2, u10, u02]` (N) and the plant's accelerations in the reference's frame,
+/// `[u1, u2, u10, u02]` (N), the constraint forces `[lambda_1, lambda_2]` of locked arms (N,
+/// zero otherwise; [`super::contact`]) and the plant's accelerations in the reference's frame,
 /// `a_i - ad` (m/s^2; rigid body: the first).
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Affine<T> {
     pub commands: [T; 4],
     pub forces: [T; 4],
+    pub constraints: [T; 2],
     pub accelerations: [T; 3],
 }
 
@@ -174,6 +194,7 @@ impl ClosedLoop {
                         _ => commands[k].scale(m.efficiency),
                     }
                 };
+                let delivered = |k: usize| self.contact_force(k, mode, delivered(k));
                 (delivered(0), delivered(1))
             }
             Law::Pd(_) => {
@@ -184,16 +205,30 @@ impl ClosedLoop {
             }
         };
         let forces = [u1, u2, u10, u02];
-        let accelerations = self.rows.accelerations.map(|r| {
-            let mut a = forces[0].scale(r[0]);
+        let mut constraints = [zero; 2];
+        let mut total = forces;
+        if self.contacts.is_some() {
+            constraints = self.constraint_forces(mode, &forces);
+            total[2] = u10.add(constraints[0]);
+            total[3] = u02.add(constraints[1]);
+        }
+        let mut accelerations = self.rows.accelerations.map(|r| {
+            let mut a = total[0].scale(r[0]);
             for f in 1..4 {
-                a = a.add(forces[f].scale(r[f]));
+                a = a.add(total[f].scale(r[f]));
             }
             a.sub(inputs.ad)
         });
+        // A locked robot moves with the body: the same acceleration, exactly.
+        for k in 0..2 {
+            if mode.contact[k].is_locked() {
+                accelerations[k + 1] = accelerations[0];
+            }
+        }
         Affine {
             commands,
             forces,
+            constraints,
             accelerations,
         }
     }
@@ -242,6 +277,8 @@ impl ClosedLoop {
             },
             // e0' = v0 - vd, the relative velocity (slot 1 for both plants).
             GuardId::BodyErrorExtremum => (x[V0], None),
+            GuardId::Stop(k) => self.stop_factors(k, mode, inputs, a),
+            GuardId::Push(k) => (self.push_factor(k, a), None),
             GuardId::Reach(k) => {
                 let dist = if k == 0 {
                     x[X0].sub(x[X1])

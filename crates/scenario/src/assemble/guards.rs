@@ -20,8 +20,16 @@ pub enum GuardId {
     Saturation(usize),
     /// `e0' = 0`: an extremum of the body error (observe only).
     BodyErrorExtremum,
-    /// `d_k (xm - d_k)` crossing zero: distance `k` leaving or re-entering `(0, xm)`.
+    /// `d_k (xm - d_k)` crossing zero: distance `k` leaving or re-entering `(0, xm)`
+    /// (flag-only reach, `manipulators.stops = false`).
     Reach(usize),
+    /// Arm `k`'s contact guard (`manipulators.stops = true`), by contact state: in stroke
+    /// `d_k (xm - d_k)` (a stop reached, or a push contact at full extension opening); locked,
+    /// the constraint force on its admissible side (release); open, `xm - d_k` (contact made).
+    /// A jump: impacts change the velocities.
+    Stop(usize),
+    /// Push contacts: arm `k`'s commanded force in compression, the kink of `max(., 0)`.
+    Push(usize),
 }
 
 impl GuardId {
@@ -41,6 +49,10 @@ impl GuardId {
             GuardId::BodyErrorExtremum => "body_error_extremum",
             GuardId::Reach(0) => "reach1",
             GuardId::Reach(_) => "reach2",
+            GuardId::Stop(0) => "arm1_contact",
+            GuardId::Stop(_) => "arm2_contact",
+            GuardId::Push(0) => "arm1_push",
+            GuardId::Push(_) => "arm2_push",
         }
     }
 
@@ -54,6 +66,8 @@ impl GuardId {
             GuardId::RelativeVelocitySign(0) | GuardId::Reach(0) => "distance1",
             GuardId::RelativeVelocitySign(_) | GuardId::Reach(_) => "distance2",
             GuardId::BodyErrorExtremum => "body",
+            GuardId::Stop(0) | GuardId::Push(0) => "arm1",
+            GuardId::Stop(_) | GuardId::Push(_) => "arm2",
         }
     }
 }

@@ -10,6 +10,7 @@
 mod affine;
 mod branches;
 mod build;
+mod contact;
 mod describe;
 mod guards;
 mod lin;
@@ -19,6 +20,7 @@ mod state;
 
 pub use affine::NotAffine;
 pub use build::AssembleError;
+pub use contact::{Accumulation, ContactModel, ContactState, ACCUMULATION_WINDOW, COMPRESSION};
 pub use guards::GuardId;
 pub use mode::{Held, LoopMode};
 pub use state::Signals;
@@ -116,13 +118,17 @@ pub struct ClosedLoop {
     proportional_thrusters: bool,
     /// Verification only: the integrand kinks cut the step ([`ClosedLoop::with_cut_kinks`]).
     cut_kinks: bool,
-    /// Indices of the kink guards, saturation first (the power depends on the delivered force).
+    /// Indices of the kink guards, saturation and push first (the power depends on the
+    /// delivered force).
     kinks: Kinks,
+    /// The contact model with stops (`manipulators.stops = true`, free flyers), else `None`:
+    /// the flag-only reach.
+    contacts: Option<ContactModel>,
     /// The controller's and the plant's coefficients, read off once (see [`describe`]).
     rows: describe::ControlRows,
 }
 
-/// Indices of the kink guards of a closed loop (at most 6).
+/// Indices of the kink guards of a closed loop (at most 8).
 #[derive(Debug, Clone, Default)]
 struct Kinks {
     saturation: Vec<usize>,
@@ -219,6 +225,11 @@ impl ClosedLoop {
             Plant::FreeFlyers(_) => [x[V0] - x[V1], x[V2] - x[V0]],
             Plant::Rigid(_) => [0.0; 2],
         }
+    }
+
+    /// The contact model, if the stroke ends are stops.
+    pub fn contacts(&self) -> Option<ContactModel> {
+        self.contacts
     }
 
     /// The reach `xm` (m) of the manipulators, if the plant has them.

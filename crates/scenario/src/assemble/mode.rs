@@ -2,6 +2,8 @@
 
 use oosim_controllers::Thruster;
 
+pub use super::contact::{Accumulation, ContactState};
+
 /// Commands held by a sampled controller between samples (zero-order hold).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Held {
@@ -33,6 +35,16 @@ pub struct LoopMode {
     pub velocity_positive: [bool; 2],
     /// Saturation branch of each manipulator: -1, 0 (linear) or +1.
     pub saturation: [i8; 2],
+    /// Contact state of each arm (always [`ContactState::Stroke`] without stops).
+    pub contact: [ContactState; 2],
+    /// Push contacts: whether each arm's command is compressive (`max(., 0)` on its pressing
+    /// branch); always `true` for a grasp.
+    pub pressing: [bool; 2],
+    /// Impacts of each arm at its stop since it last locked, released, opened or closed: the
+    /// count an accumulation reports.
+    pub series: [u64; 2],
+    /// The accumulation that locked each arm, while it stays locked by it.
+    pub accumulation: [Option<Accumulation>; 2],
 }
 
 impl LoopMode {

@@ -143,6 +143,18 @@ impl HybridModel for ClosedLoop {
             GuardId::BodyErrorExtremum | GuardId::Reach(_) => {
                 GuardSpec::new(name, Direction::Either, GuardKind::Observe)
             }
+            // In stroke `d (xm - d)` falls leaving the stroke; locked, the admissible constraint
+            // force falls through zero; open, `xm - d` rises back to zero. The reset map moves
+            // the flow away from the surface (a bounce, a lock, a release), so it never slides.
+            GuardId::Stop(k) => {
+                let dir = if mode.contact[k] == super::ContactState::Open {
+                    Direction::Rising
+                } else {
+                    Direction::Falling
+                };
+                GuardSpec::new(name, dir, GuardKind::Jump).with_sliding(SlidingPolicy::Never)
+            }
+            GuardId::Push(_) => GuardSpec::new(name, Direction::Either, GuardKind::Kink),
         })
     }
 
@@ -196,9 +208,14 @@ impl HybridModel for ClosedLoop {
                     self.reevaluate_valves(t, c, mode);
                 }
                 self.set_branches(t, x, mode);
+                self.initial_contacts(t, x, mode);
                 JumpAction::Continue
             }
             Jump::Guard(i) => match self.guards[i] {
+                GuardId::Stop(k) => {
+                    self.contact_jump(k, t, x, mode);
+                    JumpAction::Continue
+                }
                 GuardId::Thruster(k) => {
                     mode.thrusters[k].on_crossing(t);
                     // A thrust that starts from rest (v = 0 up to rounding: the velocity
@@ -211,7 +228,8 @@ impl HybridModel for ClosedLoop {
                 GuardId::ForceSign(_)
                 | GuardId::RelativeVelocitySign(_)
                 | GuardId::VelocityKink(_)
-                | GuardId::Saturation(_) => {
+                | GuardId::Saturation(_)
+                | GuardId::Push(_) => {
                     self.branch_after_crossing(i, t, x, mode);
                     JumpAction::Continue
                 }

@@ -23,6 +23,11 @@ pub struct Signals {
     /// (backstepping) or the PD's `s` for both (held between samples by a sampled
     /// controller).
     pub commands: [f64; 2],
+    /// Contact state of each arm (in stroke without stops).
+    pub contact: [super::ContactState; 2],
+    /// Constraint forces `[lambda_1, lambda_2]` (N) of locked arms, in the arms' sign
+    /// convention (`+lambda` on the robot, `-lambda` on the body); zero otherwise.
+    pub constraints: [f64; 2],
 }
 
 impl ClosedLoop {
@@ -85,6 +90,12 @@ impl ClosedLoop {
         z
     }
 
+    /// The constraint forces `[lambda_1, lambda_2]` (N) at `(t, z)` in `mode`.
+    pub fn constraint_signals(&self, t: f64, z: &[f64], mode: &LoopMode) -> [f64; 2] {
+        let d = self.desired(t, mode);
+        self.describe(mode, &self.inputs(z, mode, &d)).constraints
+    }
+
     /// The signals at `(t, x)`: reference, body error, distances, delivered forces. `sliding`
     /// gives the Filippov fraction and the two side modes while the run slides.
     pub fn signals(
@@ -115,6 +126,8 @@ impl ClosedLoop {
                 thrust,
                 manipulators: [u10, u02],
                 commands,
+                contact: mode.contact,
+                constraints: affine.constraints,
             },
             Plant::Rigid(_) => Signals {
                 x_des: d[0],
@@ -123,6 +136,8 @@ impl ClosedLoop {
                 thrust,
                 manipulators: [0.0; 2],
                 commands,
+                contact: mode.contact,
+                constraints: [0.0; 2],
             },
         }
     }

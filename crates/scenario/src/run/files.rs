@@ -59,6 +59,8 @@ pub struct CsvSink {
     events: BufWriter<StorageFile>,
     trajectory: BufWriter<StorageFile>,
     free_flyers: bool,
+    /// Runs with stops: the contact columns (`detail`; `contact1, contact2, lambda1, lambda2`).
+    contacts: bool,
 }
 
 impl CsvSink {
@@ -74,9 +76,28 @@ impl CsvSink {
         trajectory: &Path,
         free_flyers: bool,
     ) -> io::Result<Self> {
+        Self::create_with_contacts(storage, events, trajectory, free_flyers, false)
+    }
+
+    /// [`CsvSink::create_on`], with the contact columns if `contacts` (a free-flyer run with
+    /// stops, docs/outputs.md).
+    pub fn create_with_contacts(
+        storage: &Storage,
+        events: &Path,
+        trajectory: &Path,
+        free_flyers: bool,
+        contacts: bool,
+    ) -> io::Result<Self> {
         let mut ev = BufWriter::new(storage.create(events)?);
         let mut tr = BufWriter::new(storage.create(trajectory)?);
-        if free_flyers {
+        let contacts = contacts && free_flyers;
+        if contacts {
+            writeln!(ev, "t,kind,actuator,value,detail,x0,v0,x1,v1,x2,v2")?;
+            writeln!(
+                tr,
+                "t,x0,v0,x1,v1,x2,v2,x_des,e0,d1,d2,c1,c2,u1,u2,u10,u02,contact1,contact2,lambda1,lambda2"
+            )?;
+        } else if free_flyers {
             writeln!(ev, "t,kind,actuator,value,x0,v0,x1,v1,x2,v2")?;
             writeln!(tr, "t,x0,v0,x1,v1,x2,v2,x_des,e0,d1,d2,c1,c2,u1,u2,u10,u02")?;
         } else {
@@ -87,6 +108,7 @@ impl CsvSink {
             events: ev,
             trajectory: tr,
             free_flyers,
+            contacts,
         })
     }
 
@@ -140,6 +162,16 @@ impl Sink for CsvSink {
             line.push(',');
             line.push_str(&num(*v));
         }
+        if self.contacts {
+            for c in s.contact {
+                line.push(',');
+                line.push_str(c.name());
+            }
+            for v in s.constraints {
+                line.push(',');
+                line.push_str(&num(v));
+            }
+        }
         writeln!(self.trajectory, "{line}")
     }
 
@@ -151,6 +183,10 @@ impl Sink for CsvSink {
             r.actuator,
             num(r.value)
         );
+        if self.contacts {
+            line.push(',');
+            line.push_str(&num(r.detail));
+        }
         for v in &r.state {
             line.push(',');
             line.push_str(&num(*v));
@@ -280,7 +316,15 @@ pub fn run_in_with(
             let _ = fs::remove_file(t);
         }
     };
-    let prepared = CsvSink::create_on(storage, &tmp_events, &tmp_traj, free_flyers).and_then(|s| {
+    let contacts = free_flyers && scenario.manipulators.stops;
+    let prepared = CsvSink::create_with_contacts(
+        storage,
+        &tmp_events,
+        &tmp_traj,
+        free_flyers,
+        contacts,
+    )
+    .and_then(|s| {
         let mut reserve = storage.create(&tmp_summary)?;
         reserve.write_all(&[b' '; SUMMARY_RESERVE])?;
         // The resolved scenario is known before the run: written now, renamed into place

@@ -26,7 +26,7 @@ pub use provenance::{resolved_toml, sha256_hex, Provenance, WarningRecord, OOSIM
 pub use recorder::{MemorySink, NullSink, Sink};
 pub use rows::{classify, classify_rows, EventRow, EventRowKind, TrajectoryRow};
 pub use storage::{tmp_name, Storage, StorageFile};
-pub use summary::{ReachViolation, Summary};
+pub use summary::{ContactSummary, ReachViolation, Summary};
 
 use crate::assemble::{AssembleError, ClosedLoop, Quadrature};
 use crate::config::{Engine, Scenario};
@@ -171,6 +171,7 @@ pub fn simulate<S: Sink>(
             .map(|(t, distance, value)| ReachViolation { t, distance, value }),
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r)),
+        contacts: model.contacts().map(|_| ex.contacts.clone()),
         engine: engine.name(),
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,

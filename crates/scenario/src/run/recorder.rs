@@ -80,6 +80,65 @@ pub(crate) struct Extrema {
     /// The first reach violation: time (s), which distance, its value (m).
     pub first_violation: Option<(f64, &'static str, f64)>,
     pub last_e0: f64,
+    /// The contacts' figures (runs with stops).
+    pub contacts: super::summary::ContactSummary,
+    /// Since when each arm is locked, or out of contact (s).
+    pub locked_since: [Option<f64>; 2],
+    pub open_since: [Option<f64>; 2],
+}
+
+impl Extrema {
+    /// Folds one contact row in (`k`: the arm).
+    fn contact_row(&mut self, r: &EventRow) {
+        let k = usize::from(r.actuator == "arm2");
+        let c = &mut self.contacts;
+        match r.kind {
+            EventRowKind::Impact => {
+                c.impacts[k] += 1;
+                c.largest_impact_impulse = c.largest_impact_impulse.max(r.value);
+            }
+            EventRowKind::Accumulation => c.accumulations[k] += 1,
+            EventRowKind::StopLocked => self.locked_since[k] = Some(r.t),
+            EventRowKind::StopReleased => {
+                if let Some(t0) = self.locked_since[k].take() {
+                    c.time_locked[k] += r.t - t0;
+                }
+            }
+            EventRowKind::ContactLost => {
+                c.contact_losses[k] += 1;
+                self.open_since[k] = Some(r.t);
+            }
+            EventRowKind::ContactMade => {
+                if let Some(t0) = self.open_since[k].take() {
+                    c.time_out_of_contact[k] += r.t - t0;
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Closes the open lock and out-of-contact intervals at the end `t` (s).
+    fn close_contacts(&mut self, t: f64) {
+        for k in 0..2 {
+            if let Some(t0) = self.locked_since[k].take() {
+                self.contacts.time_locked[k] += t - t0;
+            }
+            if let Some(t0) = self.open_since[k].take() {
+                self.contacts.time_out_of_contact[k] += t - t0;
+            }
+        }
+    }
+}
+
+/// The kinetic energy (J) of the plant state `x` (absolute, m/s).
+fn kinetic_energy(model: &ClosedLoop, x: &[f64]) -> f64 {
+    match model.plant() {
+        crate::assemble::Plant::FreeFlyers(p) => {
+            let m = p.masses();
+            0.5 * (m[0] * x[1] * x[1] + m[1] * x[3] * x[3] + m[2] * x[5] * x[5])
+        }
+        crate::assemble::Plant::Rigid(_) => 0.0,
+    }
 }
 
 /// The run's observer.
@@ -242,7 +301,14 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
         let keeps = self.sink.keeps_rows();
         classify_rows(e, &mut rows, keeps);
         if !rows.is_empty() {
+            if rows.iter().any(|r| r.kind == EventRowKind::Impact) {
+                let before = model.plant_state(e.t, e.x_before, e.mode_before);
+                let after = model.plant_state(e.t, e.x_after, e.mode_after);
+                self.extrema.contacts.impact_energy_dissipated +=
+                    kinetic_energy(model, &before) - kinetic_energy(model, &after);
+            }
             for r in &rows {
+                self.extrema.contact_row(r);
                 match r.kind {
                     EventRowKind::ThrusterOn => {
                         let k = usize::from(r.actuator == "thruster2");
@@ -284,6 +350,7 @@ impl<S: Sink> Observer<ClosedLoop> for Recorder<'_, S> {
         if let Some(t0) = self.extrema.sliding_since.take() {
             self.extrema.sliding_time += outcome.t - t0;
         }
+        self.extrema.close_contacts(outcome.t);
     }
 
     fn should_stop(&self) -> bool {

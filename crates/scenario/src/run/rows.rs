@@ -34,6 +34,21 @@ pub enum EventRowKind {
     ManipulatorSaturated,
     /// A manipulator leaves its force limit.
     ManipulatorUnsaturated,
+    /// A robot hits its stop (`value`: the impulse on the robot, N s; `detail`: the closing
+    /// speed, m/s).
+    Impact,
+    /// A chattering series summed in closed form (`value`: its accumulation time, s;
+    /// `detail`: the impacts simulated one by one).
+    Accumulation,
+    /// Robot and body lock at a stop (`value`: the constraint force, N).
+    StopLocked,
+    /// The lock releases: its constraint force would change sign (`value`: the distance, m).
+    StopReleased,
+    /// A push contact opens at full extension (`value`: the distance, m).
+    ContactLost,
+    /// A push contact closes again at full extension (`value`: the distance, m; `detail`:
+    /// the closing speed, m/s).
+    ContactMade,
 }
 
 impl EventRowKind {
@@ -53,6 +68,12 @@ impl EventRowKind {
             EventRowKind::ReachRestored => "reach_restored",
             EventRowKind::ManipulatorSaturated => "manipulator_saturated",
             EventRowKind::ManipulatorUnsaturated => "manipulator_unsaturated",
+            EventRowKind::Impact => "impact",
+            EventRowKind::Accumulation => "accumulation",
+            EventRowKind::StopLocked => "stop_locked",
+            EventRowKind::StopReleased => "stop_released",
+            EventRowKind::ContactLost => "contact_lost",
+            EventRowKind::ContactMade => "contact_made",
         }
     }
 }
@@ -70,6 +91,9 @@ pub struct EventRow {
     /// Kind-specific value: the duty fraction for sliding, the distance (m) for reach events,
     /// the delivered force (N) for thruster events; NaN where none.
     pub value: f64,
+    /// A second kind-specific value (the contact events' closing speed, m/s, or impact
+    /// count); NaN where none. Written only for runs with stops.
+    pub detail: f64,
     /// The state just after the event (plant components only, m and m/s).
     pub state: Vec<f64>,
 }
@@ -101,6 +125,7 @@ pub fn classify_rows(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>, w
         kind,
         actuator,
         value,
+        detail: f64::NAN,
         state: if with_state {
             model.plant_state(e.t, e.x_after, e.mode_after)
         } else {
@@ -110,6 +135,11 @@ pub fn classify_rows(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>, w
     match e.kind {
         EventKind::Initial => {
             valve_rows(e.mode_before, e.mode_after, &row, out, true);
+            if model.contacts().is_some() {
+                for k in 0..2 {
+                    contact_rows(e, k, &row, out);
+                }
+            }
         }
         EventKind::SlidingStart {
             guard, fraction, ..
@@ -149,6 +179,7 @@ pub fn classify_rows(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>, w
                 };
                 out.push(row(kind, model.guard_id(guard).actuator(), dist));
             }
+            GuardId::Stop(k) => contact_rows(e, k, &row, out),
             GuardId::Saturation(k) => {
                 let kind = if e.mode_after.saturation[k] == 0 {
                     EventRowKind::ManipulatorUnsaturated
@@ -169,6 +200,63 @@ pub fn classify_rows(e: &EventRecord<'_, ClosedLoop>, out: &mut Vec<EventRow>, w
             valve_rows(e.mode_before, e.mode_after, &row, out, false);
         }
         EventKind::Terminal { .. } => {}
+    }
+}
+
+const ARMS: [&str; 2] = ["arm1", "arm2"];
+
+/// Rows for what changed in arm `k`'s contact across the event: an impact (a jump of the
+/// robot's velocity), an accumulation, a lock, a release, a contact lost or made.
+fn contact_rows(
+    e: &EventRecord<'_, ClosedLoop>,
+    k: usize,
+    row: &impl Fn(EventRowKind, &'static str, f64) -> EventRow,
+    out: &mut Vec<EventRow>,
+) {
+    use crate::assemble::{ContactState, Plant};
+    let model = e.model;
+    let (before, after) = (e.mode_before.contact[k], e.mode_after.contact[k]);
+    let name = ARMS[k];
+    let v = if k == 0 {
+        oosim_plants::free_flyers::V1
+    } else {
+        oosim_plants::free_flyers::V2
+    };
+    let distance = || model.signals(e.t, e.x_after, e.mode_after, None).distances[k];
+    let closing = model.distance_rates(e.x_before)[k].abs();
+    let jump = e.x_after[v] - e.x_before[v];
+    if before == ContactState::Stroke && jump != 0.0 {
+        let mass = match model.plant() {
+            Plant::FreeFlyers(p) => p.robot_masses[k],
+            Plant::Rigid(_) => f64::NAN,
+        };
+        out.push(EventRow {
+            detail: closing,
+            ..row(EventRowKind::Impact, name, mass * jump.abs())
+        });
+    }
+    if let (None, Some(a)) = (e.mode_before.accumulation[k], e.mode_after.accumulation[k]) {
+        out.push(EventRow {
+            detail: a.impacts as f64,
+            ..row(EventRowKind::Accumulation, name, a.t)
+        });
+    }
+    match (before, after) {
+        (b, a) if a.is_locked() && !b.is_locked() => {
+            let lambda = model.constraint_signals(e.t, e.x_after, e.mode_after)[k];
+            out.push(row(EventRowKind::StopLocked, name, lambda));
+        }
+        (b, ContactState::Stroke) if b.is_locked() => {
+            out.push(row(EventRowKind::StopReleased, name, distance()));
+        }
+        (ContactState::Stroke, ContactState::Open) => {
+            out.push(row(EventRowKind::ContactLost, name, distance()));
+        }
+        (ContactState::Open, ContactState::Stroke) => out.push(EventRow {
+            detail: closing,
+            ..row(EventRowKind::ContactMade, name, distance())
+        }),
+        _ => {}
     }
 }
 

@@ -67,6 +67,9 @@ pub struct Summary {
     pub first_reach_violation: Option<ReachViolation>,
     /// Whether both distances stayed inside `(0, reach)` throughout.
     pub within_reach: bool,
+    /// The contacts of a run with stops (`manipulators.stops = true`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contacts: Option<ContactSummary>,
     /// The engine that propagated the loop: `"exact"` or `"dp5"` (`solver.method`).
     pub engine: &'static str,
     /// Accepted integrator steps.
@@ -91,4 +94,24 @@ pub struct ReachViolation {
     pub distance: &'static str,
     /// The distance at the crossing (m): 0 or the reach, to the event tolerance.
     pub value: f64,
+}
+
+/// What the contacts did (docs/outputs.md, "summary.json"), per arm `[arm1, arm2]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Default)]
+pub struct ContactSummary {
+    /// Impacts at the stops, simulated one by one (an accumulation's closed-form rest not
+    /// counted).
+    pub impacts: [u64; 2],
+    /// The largest impact impulse on a robot (N s); 0 without impacts.
+    pub largest_impact_impulse: f64,
+    /// Kinetic energy the impacts (and accumulations) dissipated (J).
+    pub impact_energy_dissipated: f64,
+    /// Chattering series summed in closed form.
+    pub accumulations: [u64; 2],
+    /// Time locked at a stop (s).
+    pub time_locked: [f64; 2],
+    /// Time out of contact, a push arm beyond full extension (s).
+    pub time_out_of_contact: [f64; 2],
+    /// Push contacts lost at full extension.
+    pub contact_losses: [u64; 2],
 }
