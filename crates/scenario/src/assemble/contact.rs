@@ -14,7 +14,8 @@
 //! Arrival at a stop with closing speed is an impact: Newton's law on the relative velocity,
 //! `d' after = -e d' before`, with the momentum of the pair conserved. Under a pressing relative
 //! acceleration `0 < e < 1` gives a geometric series of impacts; once the rest of the series
-//! (in closed form) is shorter than [`ACCUMULATION_WINDOW`] the arm locks at its accumulation.
+//! (in closed form) is shorter than [`ACCUMULATION_WINDOW`], or its bounces lower than the
+//! positions can resolve ([`ACCUMULATION_HEIGHT_ULPS`]), the arm locks at its accumulation.
 //! Every mode is affine: the constraint forces enter [`super::describe`] and the guards on
 //! rows as well as numbers, so the exact engine propagates them too.
 
@@ -28,6 +29,12 @@ use super::{ClosedLoop, Law, LoopMode, Plant};
 /// in closed form and the arm locks. Shorter than the default Zeno window (1e-6 s of 200 jumps):
 /// a series with `e <= 0.99` then never reaches the Zeno guard first.
 pub const ACCUMULATION_WINDOW: f64 = 1e-7;
+
+/// A chattering series whose next bounce rises less than this many double roundings of the
+/// position (`f64::EPSILON (1 + |x0 - xd|)`, m) is summed in closed form as well: its flights
+/// can no longer be resolved in the integrated positions, and the impacts located on them
+/// would be rounding noise.
+pub const ACCUMULATION_HEIGHT_ULPS: f64 = 256.0;
 
 /// Sign of arm `k`'s force in compression (N): arm 1 presses the body towards `+x` with
 /// `u10 < 0`, arm 2 towards `-x` with `u02 > 0`.
@@ -277,7 +284,9 @@ impl ClosedLoop {
                 // Flights of 2 e^n r / alpha after the n-th bounce: the rest of the series
                 // lasts 2 e r / (alpha (1 - e)).
                 let remaining = 2.0 * e * closing / (alpha * (1.0 - e));
-                if alpha > 0.0 && remaining < ACCUMULATION_WINDOW {
+                let height = (e * closing).powi(2) / (2.0 * alpha);
+                let resolvable = ACCUMULATION_HEIGHT_ULPS * f64::EPSILON * (1.0 + z[X0].abs());
+                if alpha > 0.0 && (remaining < ACCUMULATION_WINDOW || height < resolvable) {
                     z[..6].copy_from_slice(&before);
                     self.bounce(k, 0.0, z, mode);
                     mode.accumulation[k] = Some(Accumulation {

@@ -20,7 +20,9 @@ mod state;
 
 pub use affine::NotAffine;
 pub use build::AssembleError;
-pub use contact::{Accumulation, ContactModel, ContactState, ACCUMULATION_WINDOW, COMPRESSION};
+pub use contact::{
+    Accumulation, ContactModel, ContactState, ACCUMULATION_HEIGHT_ULPS, ACCUMULATION_WINDOW, COMPRESSION,
+};
 pub use guards::GuardId;
 pub use mode::{Held, LoopMode};
 pub use state::Signals;
