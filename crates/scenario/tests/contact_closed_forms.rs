@@ -107,8 +107,9 @@ fn a_two_body_impact_conserves_momentum_and_loses_one_minus_e_squared() {
             assert!((impact.detail - closing).abs() < 1e-9, "{method}: {}", impact.detail);
             let impulse = mu * (1.0 + e) * w_before.abs();
             assert!((impact.value - impulse).abs() <= 1e-12 * impulse, "{method}");
-            // The robot is exactly at the stop afterwards.
-            assert_eq!(a.signals.distances[0], 0.0, "{method}");
+            // The robot is at the stop afterwards, on its side by a rounding unit.
+            let d = a.signals.distances[0];
+            assert!((0.0..1e-15).contains(&d), "{method}: d1 = {d}");
         }
     }
 }
@@ -156,7 +157,7 @@ fn a_chattering_stop_accumulates_at_the_geometric_series_time_then_locks() {
             .iter()
             .find(|r| r.kind == EventRowKind::StopLocked)
             .expect("locks");
-        assert!(locked.t == acc[0].t && acc[0].value >= locked.t && acc[0].value - locked.t < 1e-5);
+        assert!(locked.t == acc[0].t && acc[0].value >= locked.t && acc[0].value - locked.t < 1e-4);
         assert!(!sink
             .events
             .iter()

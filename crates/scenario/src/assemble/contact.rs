@@ -31,10 +31,10 @@ use super::{ClosedLoop, Law, LoopMode, Plant};
 pub const ACCUMULATION_WINDOW: f64 = 1e-7;
 
 /// A chattering series whose next bounce rises less than this many double roundings of the
-/// position (`f64::EPSILON (1 + |x0 - xd|)`, m) is summed in closed form as well: its flights
-/// can no longer be resolved in the integrated positions, and the impacts located on them
-/// would be rounding noise.
-pub const ACCUMULATION_HEIGHT_ULPS: f64 = 256.0;
+/// position (`f64::EPSILON (1 + |x0 - xd|)`, m; 1.5e-11 m near the reference) is summed in
+/// closed form as well: below it the integrated positions resolve a flight to worse than
+/// 1.5e-5 of its height, and the impacts located on ever lower flights become rounding noise.
+pub const ACCUMULATION_HEIGHT_ULPS: f64 = 65536.0;
 
 /// Sign of arm `k`'s force in compression (N): arm 1 presses the body towards `+x` with
 /// `u10 < 0`, arm 2 towards `-x` with `u02 > 0`.
@@ -119,13 +119,26 @@ fn rate(z: &[f64], k: usize) -> f64 {
     }
 }
 
-/// Puts robot `k` at distance `stop` (m) from the body: the event location leaves `d` within
-/// its tolerance of the stop; the contact holds it there exactly. Momentum does not change.
-fn project(z: &mut [f64], k: usize, stop: f64) {
-    if k == 0 {
-        z[X1] = z[X0] - stop;
-    } else {
-        z[X2] = z[X0] + stop;
+/// Puts robot `k` at distance `stop` (m) from the body, the smallest representable step to
+/// the side `inward` (+1: larger distances, -1: smaller) of it: the event location leaves `d`
+/// within its tolerance of the stop, and a guard that started a step at exactly zero would not
+/// be armed (a robot co-moving with the body at exactly `d = 0` could then pass through it).
+/// The step is a few rounding units of the positions (1e-16 m at 1 m). Momentum does not
+/// change.
+fn project(z: &mut [f64], k: usize, stop: f64, inward: f64) {
+    let mut margin = (f64::EPSILON * (z[X0].abs() + stop)).max(f64::MIN_POSITIVE);
+    loop {
+        let d = stop + inward * margin;
+        if k == 0 {
+            z[X1] = z[X0] - d;
+        } else {
+            z[X2] = z[X0] + d;
+        }
+        let got = if k == 0 { z[X0] - z[X1] } else { z[X2] - z[X0] };
+        if (got - stop) * inward > 0.0 || !margin.is_finite() {
+            return;
+        }
+        margin *= 2.0;
     }
 }
 
@@ -235,7 +248,7 @@ impl ClosedLoop {
                     // Full extension, the body moving away: the arm cannot follow.
                     mode.contact[k] = ContactState::Open;
                     mode.series[k] = 0;
-                    project(z, k, xm);
+                    project(z, k, xm, 1.0);
                 } else {
                     self.arrive(k, if at_zero { 0.0 } else { xm }, t, z, mode);
                 }
@@ -249,14 +262,14 @@ impl ClosedLoop {
                 mode.contact[k] = ContactState::Stroke;
                 mode.accumulation[k] = None;
                 mode.series[k] = 0;
-                project(z, k, stop);
+                project(z, k, stop, if stop == 0.0 { 1.0 } else { -1.0 });
             }
             ContactState::Open => {
                 // The body comes back to the extended arm: a massless force-controlled arm
                 // yields to compression, so the contact closes without an impulse.
                 mode.contact[k] = ContactState::Stroke;
                 mode.series[k] = 0;
-                project(z, k, xm);
+                project(z, k, xm, -1.0);
             }
         }
         self.set_branches(t, z, mode);
@@ -266,9 +279,9 @@ impl ClosedLoop {
     /// then, at zero relative velocity, a lock if the constraint force is admissible.
     fn arrive(&self, k: usize, stop: f64, t: f64, z: &mut [f64], mode: &mut LoopMode) {
         let Some(c) = self.contacts else { return };
-        project(z, k, stop);
         // d' closes on the stop at 0 when negative, on the stop at xm when positive.
         let towards = if stop == 0.0 { -1.0 } else { 1.0 };
+        project(z, k, stop, -towards);
         let closing = towards * rate(z, k);
         // Not closing (the stop reached with zero relative velocity, or left at once): no impact.
         let mut rest = closing == 0.0;
