@@ -25,6 +25,38 @@ type Row = (
 );
 
 const EXPECTED: &[Row] = &[
+    (
+        "restitution_above_one",
+        "out_of_range",
+        10,
+        15,
+        "manipulators.restitution",
+        None,
+    ),
+    (
+        "push_negative_preload",
+        "conflict",
+        14,
+        11,
+        "controller.preload",
+        None,
+    ),
+    (
+        "preload_above_force_limit",
+        "conflict",
+        15,
+        11,
+        "controller.preload",
+        None,
+    ),
+    (
+        "push_without_stops",
+        "conflict",
+        10,
+        11,
+        "manipulators.contact",
+        None,
+    ),
     ("syntax_error", "syntax", 10, 13, "thrusters.force", None),
     ("duplicate_key", "syntax", 11, 1, "thrusters.trigger", None),
     (

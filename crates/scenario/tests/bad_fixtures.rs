@@ -19,6 +19,38 @@ type Row = (
 );
 
 const EXPECTED: &[Row] = &[
+    (
+        "restitution_above_one",
+        OutOfRange,
+        10,
+        15,
+        "manipulators.restitution",
+        None,
+    ),
+    (
+        "push_negative_preload",
+        Conflict,
+        14,
+        11,
+        "controller.preload",
+        None,
+    ),
+    (
+        "preload_above_force_limit",
+        Conflict,
+        15,
+        11,
+        "controller.preload",
+        None,
+    ),
+    (
+        "push_without_stops",
+        Conflict,
+        10,
+        11,
+        "manipulators.contact",
+        None,
+    ),
     ("syntax_error", Syntax, 10, 13, "thrusters.force", None),
     ("duplicate_key", Syntax, 11, 1, "thrusters.trigger", None),
     (

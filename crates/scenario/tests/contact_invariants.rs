@@ -90,7 +90,7 @@ fn momentum(state: &[f64]) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
     #[test]
     fn stops_keep_the_distances_in_the_stroke_and_conserve_momentum(c in case()) {
