@@ -54,6 +54,8 @@ fn scenario(c: &Case, reference: &str, duration: f64, initial: &str) -> Scenario
     let mut s = Scenario::from_toml_str(&base(reference, duration, initial), "case.toml")
         .unwrap_or_else(|e| panic!("{e}"))
         .scenario;
+    // The paper's claim is about the flag-only reach: the distances free to leave it.
+    s.manipulators.stops = false;
     if let PlantConfig::FreeFlyers(p) = &mut s.plant {
         p.body_mass = c.masses[0];
         p.robot_masses = [c.masses[1], c.masses[2]];
@@ -216,6 +218,7 @@ fn load(path: &str) -> Scenario {
         .unwrap_or_else(|e| panic!("{path}: {e}"))
         .scenario;
     s.output.step = 0.0;
+    s.manipulators.stops = false;
     s
 }
 

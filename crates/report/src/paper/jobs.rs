@@ -158,5 +158,6 @@ pub fn jobs(scenarios: &[Scenario]) -> Vec<(String, Scenario)> {
             out.push((hold_label(name), v));
         }
     }
+    out.extend(super::contacts::jobs(scenarios));
     out
 }

@@ -2,6 +2,7 @@
 //! variants, and one report with the paper's figures, the PD-against-manipulators table, the
 //! claims checked, the thrust-law comparison and the valve study. See docs/reports.md.
 
+mod contacts;
 pub mod jobs;
 mod sections;
 mod studies;
@@ -140,6 +141,7 @@ pub fn build(dir: &Path, scenarios: &[Scenario], runs: &[Run], elapsed: Duration
         "fig08",
     );
     sections::robust(&mut d, &set, src);
+    contacts::section(&mut d, &set);
     sections::fig11(&mut d, &set, src);
     tables::comparison(&mut d, &set, src);
     studies::thrust_laws(&mut d, &set, src);

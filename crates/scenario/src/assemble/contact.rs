@@ -26,8 +26,9 @@ use super::lin::Lin;
 use super::{ClosedLoop, Law, LoopMode, Plant};
 
 /// A chattering series whose remaining impacts would all fall within this time (s) is summed
-/// in closed form and the arm locks. Shorter than the default Zeno window (1e-6 s of 200 jumps):
-/// a series with `e <= 0.99` then never reaches the Zeno guard first.
+/// in closed form and the arm locks. Against the default Zeno guard (200 jumps within 1e-6 s):
+/// the impacts of the last microsecond before the lock number `ln(11) / -ln(e)`, so a series
+/// with `e <= 0.98` locks before the Zeno guard stops the run.
 pub const ACCUMULATION_WINDOW: f64 = 1e-7;
 
 /// A chattering series whose next bounce rises less than this many double roundings of the
