@@ -104,9 +104,16 @@ fn a_two_body_impact_conserves_momentum_and_loses_one_minus_e_squared() {
             );
             // The closing speed from rest over 0.02 m at FM / M1, and the impulse mu (1 + e) w.
             let closing = (2.0 * 0.02 * FM / M1).sqrt();
-            assert!((impact.detail - closing).abs() < 1e-9, "{method}: {}", impact.detail);
+            assert!(
+                (impact.detail - closing).abs() < 1e-9,
+                "{method}: {}",
+                impact.detail
+            );
             let impulse = mu * (1.0 + e) * w_before.abs();
-            assert!((impact.value - impulse).abs() <= 1e-12 * impulse, "{method}");
+            assert!(
+                (impact.value - impulse).abs() <= 1e-12 * impulse,
+                "{method}"
+            );
             // The robot is at the stop afterwards, on its side by a rounding unit.
             let d = a.signals.distances[0];
             assert!((0.0..1e-15).contains(&d), "{method}: d1 = {d}");
@@ -146,7 +153,11 @@ fn a_chattering_stop_accumulates_at_the_geometric_series_time_then_locks() {
         assert!(impacts.len() >= 10, "{method}: {} impacts", impacts.len());
         for (k, i) in impacts.iter().enumerate() {
             let want = r1 * e.powi(k as i32);
-            assert!((i.detail - want).abs() < 1e-9, "{method}: impact {k} at {}", i.detail);
+            assert!(
+                (i.detail - want).abs() < 1e-9,
+                "{method}: impact {k} at {}",
+                i.detail
+            );
         }
         let contacts = summary.contacts.expect("stops");
         assert_eq!(contacts.impacts[0], impacts.len() as u64, "{method}");
@@ -231,9 +242,18 @@ fn a_push_contact_opens_at_full_extension_at_the_exact_time() {
             assert_eq!(r.signals.manipulators, [0.0, 0.0], "{method} t={}", r.t);
             assert_eq!(r.signals.thrust, [0.0, 0.0]);
             let d1 = 2.9 + 0.08 * r.t;
-            assert!((r.signals.distances[0] - d1).abs() < 1e-12, "{method} t={}", r.t);
+            assert!(
+                (r.signals.distances[0] - d1).abs() < 1e-12,
+                "{method} t={}",
+                r.t
+            );
             if r.t > lost[0].t {
-                assert_eq!(r.signals.contact[0], ContactState::Open, "{method} t={}", r.t);
+                assert_eq!(
+                    r.signals.contact[0],
+                    ContactState::Open,
+                    "{method} t={}",
+                    r.t
+                );
             }
         }
         let c = summary.contacts.expect("stops");

@@ -13,17 +13,61 @@ mod common;
 
 /// (file under scenarios/, SHA-256 of trajectory.csv, SHA-256 of events.csv).
 const BEFORE_CONTACTS: &[(&str, &str, &str)] = &[
-    ("paper/fig03_pd_limit_cycle.toml", "b424c20d7507fb327344b17520b14eb0ae710a963c47c227901abc0cef5e3912", "a35a49e1e41cba8237a779aea1693f37cd5d29e56710d8c342e9a841f8c82b80"),
-    ("paper/fig05_06_trapezoid.toml", "16a74c67ea400d35358d84927781ce3109d9a7257c2ccdd4359cc6fac2a94dbd", "00e6c2a92bffa45b3d2a555e126054a7ddbd0e0f12b4f2589147073a9ef5be1f"),
-    ("paper/fig07_08_sine.toml", "d603526fbd8fce10c1b6b655e0df842dd835b1c3b9f7d08440fbf331374fe0c3", "bfe713c2f37daa755eabbd156496c613a1294f46f2816fd50e8c5a9c843f442f"),
-    ("paper/fig09_10_robust.toml", "2076703df7a8118fb8e11fe4b7288d56dcf03ba336ccbc6fad997e06a68cd278", "12324cf64a906f77b8647023762d3c3f32e8c0c140aa2af3b61bdb6bceeaaeda"),
-    ("paper/fig11ac_pd_trapezoid.toml", "1546edd1ee2537b1dabb786a77c210a85733b2765069d1f68b31a6b212a803df", "f865f19becfbd81ddfab39c39b80665c3d33432d0450d4e6833751d6e2fc3d41"),
-    ("paper/fig11bd_manipulators_trapezoid.toml", "16a74c67ea400d35358d84927781ce3109d9a7257c2ccdd4359cc6fac2a94dbd", "00e6c2a92bffa45b3d2a555e126054a7ddbd0e0f12b4f2589147073a9ef5be1f"),
-    ("examples/ideal_relay_pd.toml", "e8e1444e335651349ecc420ece6dda0fce672c3c9523ae67a4772e3d009bf98a", "44690e8238f1c9a927de214d91982309b827e6db97bcde6c1377ab84c9c919fc"),
-    ("examples/minimal.toml", "9a5e7fec46426a50a610161a502bf3c4d4c7520b8e2885f08f11b34eec606271", "9dc2ebd7f2caba489235b23662bd1f56017c825c1e0356a092320c620803cc58"),
-    ("examples/sampled_backstepping.toml", "c68b1f8c5de1cd54e888b45b9769cd042e45e103b218df6ec9dc5ff8423db87a", "7252948bf8e2a2094dcb97b4676ff4c55d50369efa3ff65e6cec775ce092f6c4"),
-    ("examples/schmitt_trigger.toml", "27c7e4d51219fc46c4021a4582bc874f56fc8c4d8235b3c1236bea17b656d0bf", "916bd4b60231653f2db92734f24c944f531a8b2e46749defc6143330ac69ae4b"),
-    ("examples/sine_from_rest.toml", "5645cc7fae9664a78c91d8d5f575c7a5942bb2803667bc3bce1ea5eba4d47376", "fb9a711d29518a1fcad8b980e359a157d3ab529fc70c9f49a35877394d723567"),
+    (
+        "paper/fig03_pd_limit_cycle.toml",
+        "b424c20d7507fb327344b17520b14eb0ae710a963c47c227901abc0cef5e3912",
+        "a35a49e1e41cba8237a779aea1693f37cd5d29e56710d8c342e9a841f8c82b80",
+    ),
+    (
+        "paper/fig05_06_trapezoid.toml",
+        "16a74c67ea400d35358d84927781ce3109d9a7257c2ccdd4359cc6fac2a94dbd",
+        "00e6c2a92bffa45b3d2a555e126054a7ddbd0e0f12b4f2589147073a9ef5be1f",
+    ),
+    (
+        "paper/fig07_08_sine.toml",
+        "d603526fbd8fce10c1b6b655e0df842dd835b1c3b9f7d08440fbf331374fe0c3",
+        "bfe713c2f37daa755eabbd156496c613a1294f46f2816fd50e8c5a9c843f442f",
+    ),
+    (
+        "paper/fig09_10_robust.toml",
+        "2076703df7a8118fb8e11fe4b7288d56dcf03ba336ccbc6fad997e06a68cd278",
+        "12324cf64a906f77b8647023762d3c3f32e8c0c140aa2af3b61bdb6bceeaaeda",
+    ),
+    (
+        "paper/fig11ac_pd_trapezoid.toml",
+        "1546edd1ee2537b1dabb786a77c210a85733b2765069d1f68b31a6b212a803df",
+        "f865f19becfbd81ddfab39c39b80665c3d33432d0450d4e6833751d6e2fc3d41",
+    ),
+    (
+        "paper/fig11bd_manipulators_trapezoid.toml",
+        "16a74c67ea400d35358d84927781ce3109d9a7257c2ccdd4359cc6fac2a94dbd",
+        "00e6c2a92bffa45b3d2a555e126054a7ddbd0e0f12b4f2589147073a9ef5be1f",
+    ),
+    (
+        "examples/ideal_relay_pd.toml",
+        "e8e1444e335651349ecc420ece6dda0fce672c3c9523ae67a4772e3d009bf98a",
+        "44690e8238f1c9a927de214d91982309b827e6db97bcde6c1377ab84c9c919fc",
+    ),
+    (
+        "examples/minimal.toml",
+        "9a5e7fec46426a50a610161a502bf3c4d4c7520b8e2885f08f11b34eec606271",
+        "9dc2ebd7f2caba489235b23662bd1f56017c825c1e0356a092320c620803cc58",
+    ),
+    (
+        "examples/sampled_backstepping.toml",
+        "c68b1f8c5de1cd54e888b45b9769cd042e45e103b218df6ec9dc5ff8423db87a",
+        "7252948bf8e2a2094dcb97b4676ff4c55d50369efa3ff65e6cec775ce092f6c4",
+    ),
+    (
+        "examples/schmitt_trigger.toml",
+        "27c7e4d51219fc46c4021a4582bc874f56fc8c4d8235b3c1236bea17b656d0bf",
+        "916bd4b60231653f2db92734f24c944f531a8b2e46749defc6143330ac69ae4b",
+    ),
+    (
+        "examples/sine_from_rest.toml",
+        "5645cc7fae9664a78c91d8d5f575c7a5942bb2803667bc3bce1ea5eba4d47376",
+        "fb9a711d29518a1fcad8b980e359a157d3ab529fc70c9f49a35877394d723567",
+    ),
 ];
 
 #[test]
@@ -33,7 +77,11 @@ fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
         .into_iter()
         .filter(|p| p.starts_with(root.join("examples")) || p.starts_with(root.join("paper")))
         .collect();
-    assert_eq!(files.len(), BEFORE_CONTACTS.len(), "a scenario file without a recorded hash");
+    assert_eq!(
+        files.len(),
+        BEFORE_CONTACTS.len(),
+        "a scenario file without a recorded hash"
+    );
     for (file, trajectory, events) in BEFORE_CONTACTS {
         let mut s = Scenario::from_path(&root.join(file))
             .unwrap_or_else(|e| panic!("{e}"))
@@ -52,7 +100,11 @@ fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
         };
         run_to_dir(&s, &out, options).unwrap_or_else(|e| panic!("{file}: {e}"));
         let hash = |f: &str| sha256_hex(&std::fs::read(out.join(f)).unwrap());
-        assert_eq!(hash("trajectory.csv"), *trajectory, "{file}: trajectory.csv changed");
+        assert_eq!(
+            hash("trajectory.csv"),
+            *trajectory,
+            "{file}: trajectory.csv changed"
+        );
         assert_eq!(hash("events.csv"), *events, "{file}: events.csv changed");
         std::fs::remove_dir_all(&out).unwrap();
     }

@@ -78,7 +78,9 @@ pub fn section(d: &mut Document, set: &RunSet<'_>) {
             pair(s.distance_min),
             pair(s.distance_max),
             s.reach_violations.to_string(),
-            c.map_or("n/a".into(), |c| format!("{}, {}", c.impacts[0], c.impacts[1])),
+            c.map_or("n/a".into(), |c| {
+                format!("{}, {}", c.impacts[0], c.impacts[1])
+            }),
             c.map_or("n/a".into(), |c| num(c.largest_impact_impulse)),
             c.map_or("n/a".into(), |c| num(c.impact_energy_dissipated)),
             c.map_or("n/a".into(), |c| pair(Some(c.time_locked))),

@@ -6,8 +6,8 @@ use oosim_controllers::{
 };
 use oosim_plants::{FreeFlyers, PlantError, RigidBody};
 
-use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
 use super::contact::ContactModel;
+use super::{ClosedLoop, GuardId, Law, LoopMode, Plant};
 use crate::config::{Contact, ControllerConfig, PlantConfig, ReferenceConfig, Scenario};
 
 /// Why a scenario could not be assembled. The loader's validation catches these first with a
@@ -122,7 +122,9 @@ pub(super) fn build(
         _ => None,
     };
     if !preload.is_finite() {
-        return Err(AssembleError::Combination("controller.preload must be finite"));
+        return Err(AssembleError::Combination(
+            "controller.preload must be finite",
+        ));
     }
     let push = contacts.is_some_and(|c| c.push);
     let continuous = sample_period == 0.0;

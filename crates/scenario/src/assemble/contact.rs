@@ -169,10 +169,7 @@ impl ClosedLoop {
             }
             [true, true] => {
                 let a = u1.add(u2).scale(1.0 / (m0 + m1 + m2));
-                [
-                    a.scale(m1).sub(u1).sub(u10),
-                    a.scale(m2).sub(u2).sub(u02),
-                ]
+                [a.scale(m1).sub(u1).sub(u10), a.scale(m2).sub(u2).sub(u02)]
             }
         }
     }
@@ -211,8 +208,9 @@ impl ClosedLoop {
     /// efficiency, in compression (N).
     pub(super) fn push_factor<T: Lin>(&self, k: usize, a: &Affine<T>) -> T {
         match &self.law {
-            Law::Backstepping { manipulators, .. } => a.commands[k]
-                .scale(manipulators[k].efficiency * COMPRESSION[k]),
+            Law::Backstepping { manipulators, .. } => {
+                a.commands[k].scale(manipulators[k].efficiency * COMPRESSION[k])
+            }
             Law::Pd(_) => T::constant(1.0),
         }
     }
@@ -363,7 +361,12 @@ impl ClosedLoop {
         let (_, vo) = robot(1 - k);
         let other_locked = mode.contact[1 - k].is_locked();
         let mk = p.robot_masses[k];
-        let mb = p.body_mass + if other_locked { p.robot_masses[1 - k] } else { 0.0 };
+        let mb = p.body_mass
+            + if other_locked {
+                p.robot_masses[1 - k]
+            } else {
+                0.0
+            };
         let momentum = mk * z[vk] + mb * z[V0];
         let w = -e * (z[V0] - z[vk]);
         let robot_v = (momentum - mb * w) / (mk + mb);

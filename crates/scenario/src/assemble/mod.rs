@@ -21,7 +21,8 @@ mod state;
 pub use affine::NotAffine;
 pub use build::AssembleError;
 pub use contact::{
-    Accumulation, ContactModel, ContactState, ACCUMULATION_HEIGHT_ULPS, ACCUMULATION_WINDOW, COMPRESSION,
+    Accumulation, ContactModel, ContactState, ACCUMULATION_HEIGHT_ULPS, ACCUMULATION_WINDOW,
+    COMPRESSION,
 };
 pub use guards::GuardId;
 pub use mode::{Held, LoopMode};

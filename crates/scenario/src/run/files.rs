@@ -317,23 +317,20 @@ pub fn run_in_with(
         }
     };
     let contacts = free_flyers && scenario.manipulators.stops;
-    let prepared = CsvSink::create_with_contacts(
-        storage,
-        &tmp_events,
-        &tmp_traj,
-        free_flyers,
-        contacts,
-    )
-    .and_then(|s| {
-        let mut reserve = storage.create(&tmp_summary)?;
-        reserve.write_all(&[b' '; SUMMARY_RESERVE])?;
-        // The resolved scenario is known before the run: written now, renamed into place
-        // with the outputs, so that a disk filled by the run cannot keep it from the disk.
-        let mut f = storage.create(&tmp_resolved)?;
-        f.write_all(format!("{}{}", provenance.header, resolved_toml(scenario)).as_bytes())?;
-        f.sync_all()?;
-        Ok((s, reserve))
-    });
+    let prepared =
+        CsvSink::create_with_contacts(storage, &tmp_events, &tmp_traj, free_flyers, contacts)
+            .and_then(|s| {
+                let mut reserve = storage.create(&tmp_summary)?;
+                reserve.write_all(&[b' '; SUMMARY_RESERVE])?;
+                // The resolved scenario is known before the run: written now, renamed into place
+                // with the outputs, so that a disk filled by the run cannot keep it from the disk.
+                let mut f = storage.create(&tmp_resolved)?;
+                f.write_all(
+                    format!("{}{}", provenance.header, resolved_toml(scenario)).as_bytes(),
+                )?;
+                f.sync_all()?;
+                Ok((s, reserve))
+            });
     let (mut sink, mut reserve) = match prepared {
         Ok(p) => p,
         Err(source) => {

@@ -36,7 +36,12 @@ pub(super) fn check_contacts(c: &mut Checker, s: &Scenario) {
             "`controller.preload` = {} N is a pull, but push contacts (`manipulators.contact` = \"push\") can only press",
             num(p)
         );
-        c.conflict("controller.preload", message, num(p), ">= 0 N with push contacts");
+        c.conflict(
+            "controller.preload",
+            message,
+            num(p),
+            ">= 0 N with push contacts",
+        );
     }
     if let (Some(limit), PlantConfig::FreeFlyers(_)) = (b.manipulator_force_limit, &s.plant) {
         // Each arm delivers efficiency x command, clamped to the limit: a squeeze that alone
