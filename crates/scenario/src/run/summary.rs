@@ -115,3 +115,13 @@ pub struct ContactSummary {
     /// Push contacts lost at full extension.
     pub contact_losses: [u64; 2],
 }
+
+impl ContactSummary {
+    /// Whether neither arm ever reached a stroke end: no impact, no lock, no contact lost.
+    pub fn stayed_in_stroke(&self) -> bool {
+        self.impacts == [0, 0]
+            && self.time_locked == [0.0, 0.0]
+            && self.contact_losses == [0, 0]
+            && self.accumulations == [0, 0]
+    }
+}
