@@ -100,7 +100,7 @@ proptest! {
         prop_assert!(r.failure.is_none(), "{:?}: {:?}", c, r.failure);
         for row in &sink.trajectory {
             let sig = &row.signals;
-            for k in 0..2 {
+            for (k, &compression) in COMPRESSION.iter().enumerate() {
                 let d = sig.distances[k];
                 let open = sig.contact[k] == ContactState::Open;
                 prop_assert!(d >= -1e-9, "{c:?} t={}: d{} = {d}", row.t, k + 1);
@@ -111,7 +111,7 @@ proptest! {
                 }
                 if c.push {
                     prop_assert!(
-                        COMPRESSION[k] * sig.manipulators[k] >= 0.0,
+                        compression * sig.manipulators[k] >= 0.0,
                         "{c:?} t={}: arm {} pulls with {} N", row.t, k + 1, sig.manipulators[k]
                     );
                 }
