@@ -171,7 +171,9 @@ pub fn simulate<S: Sink>(
             .map(|(t, distance, value)| ReachViolation { t, distance, value }),
         within_reach: reach
             .is_none_or(|r| ex.d_min.iter().all(|&d| d > 0.0) && ex.d_max.iter().all(|&d| d < r))
-            && model.contacts().is_none_or(|_| ex.contacts.stayed_in_stroke()),
+            && model
+                .contacts()
+                .is_none_or(|_| ex.contacts.stayed_in_stroke()),
         contacts: model.contacts().map(|_| ex.contacts.clone()),
         engine: engine.name(),
         steps: stats.steps,
