@@ -129,3 +129,37 @@ proptest! {
         );
     }
 }
+
+/// Regression: a push arm's robot that met the body plastically without locking (the
+/// constraint would have pulled) co-moved with it at exactly `d2 = 0`, its stop guard starting
+/// every step at zero and so never armed; when arm 1's contact closed again and pushed the body
+/// into it, d2 went to -0.17 m unseen. Found by the property test above.
+#[test]
+fn regression_a_robot_resting_on_the_body_is_not_pushed_through_it() {
+    let c = Case {
+        push: true,
+        restitution: 0.0,
+        preload: 0.0,
+        amplitude: 4.0930891456614305,
+        omega: 0.14850677145090505,
+        consistent: false,
+        sampled: false,
+        exact: false,
+    };
+    let mut s = scenario(&c);
+    s.duration = 12.0;
+    let mut sink = MemorySink::default();
+    let r = simulate(&s, RunOptions::default(), &mut sink).expect("assembles");
+    assert!(r.failure.is_none());
+    let worst = sink
+        .trajectory
+        .iter()
+        .map(|row| row.signals.distances[1])
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst >= -1e-9, "d2 reached {worst} m");
+    // The case does what the regression needs: arm 2 meets the body, arm 1 closes again.
+    let kinds: Vec<_> = sink.events.iter().map(|e| (e.kind, e.actuator)).collect();
+    use oosim_scenario::run::EventRowKind::{ContactMade, Impact};
+    assert!(kinds.contains(&(Impact, "arm2")), "{kinds:?}");
+    assert!(kinds.contains(&(ContactMade, "arm1")), "{kinds:?}");
+}
