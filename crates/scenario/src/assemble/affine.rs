@@ -25,6 +25,7 @@
 use oosim_hybrid::{AffineModel, GuardRows, QuadratureTerm};
 use oosim_plants::free_flyers::{V0, V1, V2, X0};
 
+use super::contact::ContactState;
 use super::describe::Inputs;
 use super::lin::{slot, Lin, Row};
 use super::model::VELOCITY_NOISE;
@@ -214,8 +215,9 @@ impl AffineModel for ClosedLoop {
         }
     }
 
-    /// The valves (firing, commanded: the threshold), the saturation branches, the
-    /// integrands' branches, whether commands are held, and the reference piece (by its end
+    /// The valves (firing, commanded: the threshold), the saturation branches, the arms'
+    /// contact states and push branches, the integrands' branches, whether commands are held,
+    /// and the reference piece (by its end
     /// corner): everything `M`, the guard rows and the integrand terms read from the mode
     /// (the held values themselves are states of `z`).
     fn phase_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
@@ -238,6 +240,16 @@ impl AffineModel for ClosedLoop {
             .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
         for (k, &s) in mode.saturation.iter().enumerate() {
             bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
+        }
+        // Contacts change the arms' forces and the locked robots' accelerations, so `M`.
+        for (k, (&c, &pressing)) in mode.contact.iter().zip(&mode.pressing).enumerate() {
+            let state: u64 = match c {
+                ContactState::Stroke => 0,
+                ContactState::LockedZero => 1,
+                ContactState::LockedReach => 2,
+                ContactState::Open => 3,
+            };
+            bits |= (state | u64::from(pressing) << 2) << (20 + 3 * k);
         }
         Some((u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits))
     }

@@ -23,6 +23,11 @@ pub struct Signals {
     /// (backstepping) or the PD's `s` for both (held between samples by a sampled
     /// controller).
     pub commands: [f64; 2],
+    /// Contact state of each arm (in stroke without stops).
+    pub contact: [super::ContactState; 2],
+    /// Constraint forces `[lambda_1, lambda_2]` (N) of locked arms, in the arms' sign
+    /// convention (`+lambda` on the robot, `-lambda` on the body); zero otherwise.
+    pub constraints: [f64; 2],
 }
 
 impl ClosedLoop {
@@ -100,7 +105,8 @@ impl ClosedLoop {
     /// The rates `[u10', u02']` (N/s) of the delivered manipulator forces at time `t`, given
     /// the integrated state's rate `dz` (the flow; while sliding, its Filippov combination):
     /// eq. 7's rows applied to `(dz, xd''', 0)`, times the efficiency. Zero on a saturated
-    /// branch, under a sampled controller (the forces are held) and for the rigid body.
+    /// branch, on an open or non-pressing push contact, under a sampled controller (the
+    /// forces are held) and for the rigid body.
     pub fn manipulator_force_rates(&self, t: f64, dz: &[f64], mode: &LoopMode) -> [f64; 2] {
         let super::Law::Backstepping { manipulators, .. } = &self.law else {
             return [0.0; 2];
@@ -113,13 +119,20 @@ impl ClosedLoop {
         let n = self.plant_dim();
         rates[..n].copy_from_slice(&dz[..n]);
         let c = self.law_commands(&rates, d[3], 0.0);
+        // An open or non-pressing push arm delivers zero: its rate is zero too.
         std::array::from_fn(|k| {
             if mode.saturation[k] == 0 {
-                c[k] * manipulators[k].efficiency
+                self.contact_force(k, mode, c[k] * manipulators[k].efficiency)
             } else {
                 0.0
             }
         })
+    }
+
+    /// The constraint forces `[lambda_1, lambda_2]` (N) at `(t, z)` in `mode`.
+    pub fn constraint_signals(&self, t: f64, z: &[f64], mode: &LoopMode) -> [f64; 2] {
+        let d = self.desired(t, mode);
+        self.describe(mode, &self.inputs(z, mode, &d)).constraints
     }
 
     /// The signals at `(t, x)`: reference, body error, distances, delivered forces. `sliding`
@@ -152,6 +165,8 @@ impl ClosedLoop {
                 thrust,
                 manipulators: [u10, u02],
                 commands,
+                contact: mode.contact,
+                constraints: affine.constraints,
             },
             Plant::Rigid(_) => Signals {
                 x_des: d[0],
@@ -160,6 +175,8 @@ impl ClosedLoop {
                 thrust,
                 manipulators: [0.0; 2],
                 commands,
+                contact: mode.contact,
+                constraints: [0.0; 2],
             },
         }
     }
