@@ -153,6 +153,22 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "controller.manipulator_force_limit",
         "manipulator force limit, N; > 0; absent = unlimited",
     ),
+    key(
+        "controller.preload",
+        "internal squeeze on both arms in compression, N; finite; >= 0 with push contacts; efficiency x |preload| below the force limit",
+    ),
+    key(
+        "manipulators.contact",
+        "\"grasp\" (pulls and pushes; holds at full extension) or \"push\" (presses only; needs stops = true)",
+    ),
+    key(
+        "manipulators.restitution",
+        "Newton's coefficient at the stops, d' after = -e d' before, 1; in [0, 1]",
+    ),
+    key(
+        "manipulators.stops",
+        "true: d = 0 and (grasp) d = reach are physical stops (impacts, locks); false: the paper's flag-only reach",
+    ),
     key("controller.kp", "on-off PD stiffness kp, N/m; > 0"),
     key("controller.kd", "on-off PD damping kd, N s/m; >= 0"),
     key(

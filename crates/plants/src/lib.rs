@@ -9,7 +9,7 @@
 //!   thrusters (paper Section III, eq. 5 and 6, as corrected in `docs/model.md`);
 //! - [`RigidBody`]: the rigid assembly driven by thrusters only (paper eq. 2);
 //! - [`planar`]: the planar family, a rigid body moved in the plane by 1 to 6 robots with
-//!   thruster mounts, the plume rule and grasps (docs/model.md, "Planar family").
+//!   thruster mounts, the plume rule and grasps (docs/planar.md).
 //!
 //! Units are SI throughout: metres, seconds, kilograms, newtons. The plants know nothing of the
 //! controller, the integrator or the file formats.

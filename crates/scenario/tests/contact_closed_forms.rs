@@ -1,4 +1,4 @@
-//! Contacts and end stops against closed forms (docs/model.md, "Contacts and end stops"):
+//! Contacts and end stops against closed forms (docs/contacts.md):
 //! a two-body impact (momentum, Newton's restitution, the energy lost), the free separation of
 //! a push contact at full extension, and the accumulation of a chattering stop against its
 //! geometric series; each under both engines.

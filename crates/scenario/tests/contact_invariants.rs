@@ -1,5 +1,5 @@
-//! Invariants of contacts and end stops over random scenarios (docs/model.md, "Contacts and
-//! end stops"): the distances stay in `[0, reach]` (a push arm beyond it only while open), the
+//! Invariants of contacts and end stops over random scenarios (docs/contacts.md):
+//! the distances stay in `[0, reach]` (a push arm beyond it only while open), the
 //! total momentum changes only by the signed thruster impulse, an open arm delivers nothing,
 //! and a push arm never pulls. The scenarios are the paper's plant under a sine started from
 //! rest, fast enough that the robots are overrun and reach their stops, with random contact

@@ -70,6 +70,9 @@ const BEFORE_CONTACTS: &[(&str, &str, &str)] = &[
     ),
 ];
 
+/// Files written when contacts already existed: there are no earlier outputs to compare.
+const NEWER: &[&str] = &["examples/waypoints_sine.toml"];
+
 #[test]
 fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
     let root = common::workspace_root().join("scenarios");
@@ -77,11 +80,13 @@ fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
         .into_iter()
         .filter(|p| p.starts_with(root.join("examples")) || p.starts_with(root.join("paper")))
         .collect();
-    assert_eq!(
-        files.len(),
-        BEFORE_CONTACTS.len(),
-        "a scenario file without a recorded hash"
-    );
+    for f in &files {
+        let rel = f.strip_prefix(&root).unwrap().to_string_lossy().into_owned();
+        assert!(
+            BEFORE_CONTACTS.iter().any(|(b, _, _)| *b == rel) || NEWER.contains(&rel.as_str()),
+            "{rel}: a scenario file without a recorded hash (or not listed as newer)"
+        );
+    }
     for (file, trajectory, events) in BEFORE_CONTACTS {
         let mut s = Scenario::from_path(&root.join(file))
             .unwrap_or_else(|e| panic!("{e}"))

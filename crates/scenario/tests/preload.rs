@@ -1,4 +1,4 @@
-//! `controller.preload` (docs/model.md, "Preload"): the squeeze is net zero on the body, each
+//! `controller.preload` (docs/contacts.md, "Preload"): the squeeze is net zero on the body, each
 //! robot carries its reaction (`-P` on the left robot, `+P` on the right), and the consistent
 //! law's feed-forward `c1 += P`, `c2 -= P` gives it back to the thrusters, so with proportional
 //! thrusters the flow is the same as without preload; the paper's law leaves it to the robots.

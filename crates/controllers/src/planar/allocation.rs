@@ -1,5 +1,5 @@
 //! On-off thruster allocation: which subset of a robot's enabled thrusters to fire for a
-//! desired force and torque (docs/model.md, "Planar family: allocation").
+//! desired force and torque (docs/planar.md, "On-off allocation").
 //!
 //! Wrenches are compared in a scaled space `w~ = (Fx, Fy, T / l)` (N) with a torque length
 //! `l` (m), so that a newton of force and a newton-metre of torque weigh alike at `l = 1 m`.

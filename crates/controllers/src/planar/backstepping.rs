@@ -1,4 +1,4 @@
-//! The backstepping structure carried to the plane (docs/model.md, "Planar family: control").
+//! The backstepping structure carried to the plane (docs/planar.md, "Control").
 //!
 //! Body: pose error `e0 = (x0 - xd, y0 - yd, theta0 - thetad)`, `S0 = e0' + K0 e0`, desired
 //! body wrench (inertial force, torque about the centre of mass)

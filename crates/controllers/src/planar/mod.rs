@@ -1,5 +1,5 @@
 //! The planar family's controllers: on-off thruster allocation and the control laws carried
-//! to the plane (docs/model.md, "Planar family").
+//! to the plane (docs/planar.md).
 
 pub mod allocation;
 pub mod backstepping;

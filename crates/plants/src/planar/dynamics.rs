@@ -1,4 +1,4 @@
-//! The planar equations of motion (docs/model.md, "Planar family").
+//! The planar equations of motion (docs/planar.md).
 //!
 //! Robot `i` (mass `mi`, inertia `Ii`, centre of mass `ri`, attitude `theta_i`) feels its
 //! thrusters' force `R(theta_i) Fi` (robot-frame `Fi`, N) and torque `Ti` (N m, thrusters and

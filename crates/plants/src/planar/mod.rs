@@ -1,6 +1,6 @@
 //! The planar family: a passive rigid body moved in the plane by `N` free-flying robots
 //! (1 to 6), each holding it at a grasp point through a manipulator and carrying its own
-//! on-off thrusters (docs/model.md, "Planar family").
+//! on-off thrusters (docs/planar.md).
 //!
 //! Every body (the passive body, index 0, and robot `i`, index `i + 1`) is a rigid body in
 //! the plane with pose `(x, y, theta)` (m, m, rad) and rates `(vx, vy, omega)` (m/s, m/s,

@@ -1,6 +1,6 @@
 //! What the reach claim means physically: the paper's sine from rest and the robustness case
-//! with the stroke ends as physical stops (impacts, locks; docs/model.md, "Contacts and end
-//! stops") beside the paper's flag-only reach.
+//! with the stroke ends as physical stops (impacts, locks; docs/contacts.md)
+//! beside the paper's flag-only reach.
 
 use oosim_scenario::Scenario;
 

@@ -1,4 +1,4 @@
-//! Contacts and end stops of the two arms (docs/model.md, "Contacts and end stops").
+//! Contacts and end stops of the two arms (docs/contacts.md).
 //!
 //! Each arm is a massless prismatic actuator between robot `k` and the body, of length
 //! `d1 = x0 - x1` or `d2 = x2 - x0` (m) and stroke `[0, xm]`. With stops (`manipulators.stops`)

@@ -114,7 +114,7 @@ impl ControlRows {
     /// Adds the internal squeeze `preload` (N) to both arm commands in compression,
     /// `u10 -= P`, `u02 += P` (net zero on the body), and, for the consistent thrust law, its
     /// feed-forward `c1 += P`, `c2 -= P`: the robots carry the squeeze's reaction
-    /// (docs/model.md, "Preload").
+    /// (docs/contacts.md, "Preload").
     pub(super) fn add_preload(&mut self, preload: f64, law: &Law) {
         let one = INPUTS - 1;
         self.commands[0][one] -= preload;

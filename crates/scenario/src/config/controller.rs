@@ -70,7 +70,7 @@ pub struct BacksteppingConfig {
     pub manipulator_force_limit: Option<f64>,
     /// Internal squeeze added to both arm commands in compression, in N: `u10 -= preload`,
     /// `u02 += preload`, net zero on the body, carried by the robots (default: `0.0`; >= 0 with
-    /// push contacts; below the force limit). docs/model.md, "Preload".
+    /// push contacts; below the force limit). docs/contacts.md, "Preload".
     pub preload: f64,
 }
 

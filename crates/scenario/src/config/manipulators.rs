@@ -24,8 +24,7 @@ impl Contact {
     }
 }
 
-/// `[manipulators]` (free flyers only): the contact model of both arms (docs/model.md,
-/// "Contacts and end stops").
+/// `[manipulators]` (free flyers only): the contact model of both arms (docs/contacts.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ManipulatorsConfig {

@@ -1,6 +1,6 @@
 //! The planar family's closed loop: a passive body moved in the plane by `N` robots with
 //! on-off thrusters (allocated per robot) and manipulators at the grasps, assembled into one
-//! [`oosim_hybrid::HybridModel`] for the DP5 engine (docs/model.md, "Planar family").
+//! [`oosim_hybrid::HybridModel`] for the DP5 engine (docs/planar.md).
 //!
 //! It shares the valve model (`oosim_controllers::Thruster`), the references and the
 //! integrator with the one-dimensional loop of [`crate::assemble`]; what is planar (the plant,

@@ -15,7 +15,7 @@ pub const OOSIM_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// One loader warning as recorded in `summary.json`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct WarningRecord {
-    /// The warning class, e.g. `trigger_above_force` (docs/errors.md, "Warnings").
+    /// The warning class, e.g. `trigger_above_force` (docs/faults.md, "Warnings").
     pub code: String,
     /// The key it is about, e.g. `thrusters.trigger`.
     pub key: String,
