@@ -486,3 +486,64 @@ fn regression_merge_refuses_an_existing_sweep_without_force_and_never_writes_ove
     }
     assert_eq!(read(&shards[0].join("runs.csv")), shard1);
 }
+
+/// The `contacts` block of a run with stops reaches runs.csv (`impacts_1`, `time_locked_1`,
+/// ...), equal to the run's own summary; a run without stops leaves those columns empty.
+#[test]
+fn contact_figures_are_columns_of_runs_csv() {
+    // The left robot 0.01 m from the body, its thruster on throughout: it hits the body and,
+    // with restitution 0, locks at the first impact; the arms' forces are negligible.
+    let base = r#"name = "pressing"
+duration = 1.0
+[plant]
+kind = "free_flyers"
+body_mass = 400.0
+robot_masses = [90.0, 90.0]
+reach = 3.0
+[thrusters]
+force = 50.0
+trigger = 40.0
+[controller]
+kind = "backstepping"
+manipulator_efficiency = [1e-12, 1e-12]
+[reference]
+kind = "hold"
+position = 1.0
+[initial]
+x1 = -0.01
+[output]
+step = 0.0
+"#;
+    let sweep = "base = \"pressing.toml\"\n\n[[param]]\nkey = \"manipulators.stops\"\nvalues = [true, false]\n";
+    let dir = dir_with(&[("pressing.toml", base), ("grid.toml", sweep)]);
+    let s = Sweep::from_path(&dir.join("grid.toml")).unwrap();
+    run(&s, &dir.join("out"), 1, None);
+    let t = RunsTable::read(&dir.join("out/runs.csv")).unwrap();
+    let col = |name: &str| t.column(name).unwrap_or_else(|| panic!("no column {name}"));
+    let scenario = s.scenario(&s.spec(0), false).unwrap();
+    let summary = oosim_scenario::run::simulate(
+        &scenario,
+        oosim_scenario::run::RunOptions::default(),
+        &mut oosim_scenario::run::MemorySink::default(),
+    )
+    .unwrap()
+    .summary;
+    let c = summary
+        .contacts
+        .expect("a run with stops has a contacts block");
+    assert_eq!(c.impacts, [1, 0], "the robot hits the body once and locks");
+    assert!(c.time_locked[0] > 0.5, "{:?}", c.time_locked);
+    assert_eq!(t.rows[0][col("impacts_1")], "1");
+    assert_eq!(t.rows[0][col("impacts_2")], "0");
+    assert_eq!(
+        t.rows[0][col("time_locked_1")],
+        oosim_scenario::run::csv_number(c.time_locked[0])
+    );
+    assert_eq!(
+        t.rows[0][col("largest_impact_impulse")],
+        oosim_scenario::run::csv_number(c.largest_impact_impulse)
+    );
+    for name in ["impacts_1", "time_locked_1", "contact_losses_2"] {
+        assert_eq!(t.rows[1][col(name)], "", "{name} without stops");
+    }
+}

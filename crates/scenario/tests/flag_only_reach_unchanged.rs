@@ -81,7 +81,11 @@ fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
         .filter(|p| p.starts_with(root.join("examples")) || p.starts_with(root.join("paper")))
         .collect();
     for f in &files {
-        let rel = f.strip_prefix(&root).unwrap().to_string_lossy().into_owned();
+        let rel = f
+            .strip_prefix(&root)
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
         assert!(
             BEFORE_CONTACTS.iter().any(|(b, _, _)| *b == rel) || NEWER.contains(&rel.as_str()),
             "{rel}: a scenario file without a recorded hash (or not listed as newer)"

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use oosim_scenario::run::{csv_number, Storage, Summary};
+use oosim_scenario::run::{csv_number, ContactSummary, Storage, Summary};
 
 use super::plan::{format_value, RunSpec};
 use super::spec::Sweep;
@@ -30,6 +30,11 @@ fn num(v: f64) -> String {
 /// An optional figure as a field: empty when absent (`null` in summary.json).
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), num)
+}
+
+/// A contact figure as a field: empty for a run without stops (no `contacts` block).
+fn contact(s: &Summary, f: impl Fn(&ContactSummary) -> String) -> String {
+    s.contacts.as_ref().map_or(String::new(), f)
 }
 
 macro_rules! metric {
@@ -119,6 +124,41 @@ pub const METRICS: &[Metric] = &[
         .metrics
         .impulse_manoeuvre)),
     metric!("impulse_hold", "N s", |s| num(s.metrics.impulse_hold)),
+    // Contacts (runs with `manipulators.stops = true`; empty otherwise).
+    metric!("impacts_1", "", |s| contact(s, |c| c.impacts[0]
+        .to_string())),
+    metric!("impacts_2", "", |s| contact(s, |c| c.impacts[1]
+        .to_string())),
+    metric!("largest_impact_impulse", "N s", |s| contact(s, |c| num(
+        c.largest_impact_impulse
+    ))),
+    metric!("impact_energy_dissipated", "J", |s| contact(s, |c| num(
+        c.impact_energy_dissipated
+    ))),
+    metric!("accumulations_1", "", |s| contact(s, |c| c.accumulations
+        [0]
+    .to_string())),
+    metric!("accumulations_2", "", |s| contact(s, |c| c.accumulations
+        [1]
+    .to_string())),
+    metric!("time_locked_1", "s", |s| contact(s, |c| num(
+        c.time_locked[0]
+    ))),
+    metric!("time_locked_2", "s", |s| contact(s, |c| num(
+        c.time_locked[1]
+    ))),
+    metric!("time_out_of_contact_1", "s", |s| contact(s, |c| num(
+        c.time_out_of_contact[0]
+    ))),
+    metric!("time_out_of_contact_2", "s", |s| contact(s, |c| num(
+        c.time_out_of_contact[1]
+    ))),
+    metric!("contact_losses_1", "", |s| contact(s, |c| c.contact_losses
+        [0]
+    .to_string())),
+    metric!("contact_losses_2", "", |s| contact(s, |c| c.contact_losses
+        [1]
+    .to_string())),
     metric!("steps", "", |s| s.steps.to_string()),
     metric!("rejected_steps", "", |s| s.rejected_steps.to_string()),
     metric!("rhs_evals", "", |s| s.rhs_evals.to_string()),
