@@ -257,13 +257,20 @@ fn next_float(x: f64, up: bool) -> f64 {
 /// Every crossing of `poly` in `direction` on `[t0, t1]` (absolute seconds; the chunk
 /// starts at `t_a`), from the value `g0` at `t0`: the first only unless `all`. Each is
 /// `(right end of the final bracket, value just before)`.
+///
+/// The boundaries are read as the loop reads them, so that a root on one is reported exactly
+/// once: `g0` is the value the loop carries into `t0` (the model's guard at the previous
+/// chunk's end, or at the segment's start after arming), and where the polynomial starts on
+/// or past the surface from it the crossing is at `t0` itself; `g1`, if given, is the value
+/// at `t1` the loop will carry into the next chunk (the model's guard on the propagated
+/// state there), and it decides the last piece instead of the polynomial's value.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn scan(
     poly: &SlotPoly,
     t_a: f64,
     t0: f64,
     t1: f64,
-    g0: f64,
+    (g0, g1): (f64, Option<f64>),
     direction: Direction,
     all: bool,
     cfg: &SolverConfig,
@@ -275,6 +282,16 @@ pub(crate) fn scan(
     stack.clear();
     stack.push((t0, t1));
     let mut g_pos = g0;
+    let g_start = poly.value(t0 - t_a);
+    if direction.crossed(g0, g_start) {
+        // On the boundary: before the surface as the loop read it, on or past it as the
+        // polynomial starts (the two readings differ by rounding).
+        out.push((t0, g0));
+        if !all {
+            return Ok(());
+        }
+        g_pos = g_start;
+    }
     let mut examined = 0u64;
     while let Some((a, z)) = stack.pop() {
         examined += 1;
@@ -298,8 +315,19 @@ pub(crate) fn scan(
         if matches!(class, Class::Unknown | Class::Flat | Class::Blurred) {
             count.touches += 1;
         }
-        let g_z = poly.value(z - t_a);
-        if class != Class::Excluded && direction.crossed(g_pos, g_z) {
+        let g_z = match g1 {
+            Some(g) if z == t1 => g,
+            _ => poly.value(z - t_a),
+        };
+        if class == Class::Excluded && z == t1 && direction.crossed(g_pos, g_z) {
+            // The polynomial excludes a root up to `t1`, but the loop's reading there is past
+            // the surface (a rounding of the propagated state): the crossing is at `t1`.
+            out.push((t1, g_pos));
+            if !all {
+                count.intervals += examined;
+                return Ok(());
+            }
+        } else if class != Class::Excluded && direction.crossed(g_pos, g_z) {
             let tol = cfg.event_tolerance(z);
             let (lo, g_lo, hi, g_hi, newton) = narrow_bracket(poly, t_a, (a, g_pos), (z, g_z), tol);
             let found = illinois(
@@ -351,7 +379,7 @@ mod tests {
             0.0,
             0.0,
             1.0,
-            p.value(0.0),
+            (p.value(0.0), None),
             Direction::Either,
             true,
             &cfg,
@@ -380,7 +408,7 @@ mod tests {
             0.0,
             0.0,
             1.0,
-            p.value(0.0),
+            (p.value(0.0), None),
             Direction::Either,
             true,
             &cfg,
@@ -404,7 +432,7 @@ mod tests {
             0.0,
             0.0,
             1.0,
-            p.value(0.0),
+            (p.value(0.0), None),
             Direction::Rising,
             false,
             &cfg,

@@ -24,6 +24,7 @@
 //! column (by `b`) is affine too: `M_s = M- - b (c M-) / (c b)`; other sliding phases fail with
 //! [`crate::SimError::SlidingNotAffine`].
 
+mod boundary;
 mod isolate;
 mod phase;
 mod propagator;
@@ -41,7 +42,7 @@ use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
-use phase::{dot, Phase, PhaseCache, SlotRows};
+use phase::{Phase, PhaseCache, SlotRows};
 use propagator::{row_mat, ExpmCache, Served, Taylor};
 use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTION};
 
@@ -100,6 +101,10 @@ pub(crate) struct Exact {
     /// Scratch for the model's guard on the exact state (`dim` and `N` long).
     xg: Vec<f64>,
     zg: Vec<f64>,
+    /// The active slots' values at the chunk's end `t1` as the loop reads them
+    /// (`boundary.rs`), valid if `g_end_ready`.
+    g_end: Vec<f64>,
+    g_end_ready: bool,
 }
 
 impl Exact {
@@ -141,6 +146,8 @@ impl Exact {
             scan_scratch: Scratch::default(),
             xg: vec![0.0; model.dim()],
             zg: vec![0.0; nz],
+            g_end: Vec::new(),
+            g_end_ready: false,
         }
     }
 
@@ -266,17 +273,6 @@ impl Exact {
         }
         self.z1_ready = true;
         Ok(())
-    }
-
-    /// The value of slot `j` at the augmented state `z` (zero inside its band).
-    fn slot_value(&self, j: usize, z: &[f64]) -> f64 {
-        let r = &self.rows[j];
-        let v: f64 = r.factors.iter().map(|c| dot(c, z)).product();
-        if v.abs() <= r.band {
-            0.0
-        } else {
-            v
-        }
     }
 
     /// The state at `t` in the current chunk into `out`: `z(t)[..q]`, then the quadratures
@@ -415,6 +411,7 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.t_a = t;
         self.t1 = self.t1.max(t);
         self.z1_ready = false;
+        self.g_end_ready = false;
         self.t_piece = t;
         self.q_piece.copy_from_slice(&x[self.q..]);
         self.running.reset(t, &self.q_piece);
@@ -472,6 +469,7 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.t1 = t1;
         self.taylor_ready = false;
         self.z1_ready = false;
+        self.g_end_ready = false;
         self.ensure_z1(core)?;
         core.stats.steps += 1;
         Ok(Segment { t1, landing })
@@ -484,6 +482,10 @@ impl<M: AffineModel> Engine<M> for Exact {
         t1: f64,
     ) -> Result<(), SimError> {
         self.ensure_taylor();
+        let at_end = t1 == self.t1;
+        if at_end {
+            self.end_values(core)?;
+        }
         core.crossings.clear();
         let mut count = ScanCount::default();
         for j in 0..core.active.len() {
@@ -494,7 +496,7 @@ impl<M: AffineModel> Engine<M> for Exact {
                 self.t_a,
                 t0,
                 t1,
-                core.g_now[j],
+                (core.g_now[j], at_end.then(|| self.g_end[j])),
                 a.direction,
                 a.kind == GuardKind::Observe,
                 core.cfg,
@@ -543,8 +545,9 @@ impl<M: AffineModel> Engine<M> for Exact {
         // chunk, from a state that was finite.
         let _ = self.ensure_z1(core);
         x[..q].copy_from_slice(&self.z1[..q]);
-        for j in 0..core.active.len() {
-            core.g_now[j] = self.slot_value(j, &self.z1);
+        // The values the chunk's scan decided its end on (`boundary.rs`).
+        if !core.active.is_empty() && self.end_values(core).is_ok() {
+            core.g_now.copy_from_slice(&self.g_end);
         }
         // The chunk stays open for the observer (`on_step`, observe events) until the next
         // `advance` rolls it over to `t1`.

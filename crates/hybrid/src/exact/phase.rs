@@ -40,12 +40,6 @@ impl SlotRows {
     }
 }
 
-/// `c . z` for a sparse row.
-#[inline]
-pub(crate) fn dot(c: &SparseRow, z: &[f64]) -> f64 {
-    c.iter().map(|&(i, v)| v * z[i]).sum()
-}
-
 /// A row as its nonzero entries `(index, coefficient)`.
 pub(crate) type SparseRow = Vec<(usize, f64)>;
 
