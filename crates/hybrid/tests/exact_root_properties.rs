@@ -3,7 +3,8 @@
 //! every crossing that dense brute-force sampling with exact evaluation (nalgebra's matrix
 //! exponential at each sample point) finds is reported, every reported crossing is a real
 //! one (the guard changes sign across it within a hair of the reported time), and DP5 at a
-//! tight tolerance reports the same events.
+//! tight tolerance reports the same events. Roots placed on purpose on the engine's own
+//! chunk ends are reported exactly once.
 
 use nalgebra::{Matrix4, Vector4};
 use oosim_hybrid::{
@@ -252,8 +253,80 @@ fn grazing(sys: &System, z0: &Vector4<f64>, t_star: f64, depth: f64, c: [f64; 4]
     [g[0], g[1], g[2], g[3]]
 }
 
+/// The exact engine's chunk ends (s) up to `t_end` for the constant matrix `m`: chained
+/// chunks of `min(1 s, 2 / |M|_inf)` from 0, summed as the engine sums them.
+fn chunk_ends(m: &Matrix4<f64>, t_end: f64) -> Vec<f64> {
+    let rho = (0..4)
+        .map(|i| (0..4).map(|j| m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let h = if rho > 0.0 {
+        1.0f64.min(2.0 / rho)
+    } else {
+        1.0
+    };
+    let mut ends = Vec::new();
+    let mut t = 0.0;
+    while t_end - t > h {
+        t += h;
+        ends.push(t);
+    }
+    ends
+}
+
+/// The row `r` with its constant component set so that `r . z = 0`: a guard whose root is
+/// at the instant of `z` (to the rounding of this dot product).
+fn through(r: [f64; 4], z: &Vector4<f64>) -> [f64; 4] {
+    let mut c = r;
+    c[3] = -(0..3).map(|k| r[k] * z[k]).sum::<f64>();
+    c
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Observe guards whose roots are placed on the engine's chunk ends (the first, second
+    /// and third: `k min(1 s, 2 / |M|_inf)`), crossed transversally: each is reported exactly
+    /// once within 1e-9 s of its chunk end, and brute force finds nothing else missed. A root
+    /// on a chunk end was once missed: the chunk's scan read the guard a rounding before the
+    /// surface there, the next chunk started exactly on it.
+    #[test]
+    fn exact_engine_reports_a_root_on_a_chunk_end_once(
+        a in matrix(),
+        x0 in prop::array::uniform3(-1.0f64..1.0),
+        rows in prop::array::uniform3(row()),
+        scale in prop::sample::select(vec![1.0, 0.1, 3.0, 1e-3]),
+    ) {
+        let mut sys = System { a, b: [0.0; 3], relay: false, rows: vec![[0.0; 4]] };
+        let m = sys.matrix(true);
+        let t_end = 4.0;
+        let ends = chunk_ends(&m, t_end);
+        let z0 = Vector4::new(x0[0] * scale, x0[1] * scale, x0[2] * scale, 1.0);
+        let mut placed = Vec::new();
+        for (k, r) in rows.iter().enumerate() {
+            let t_star = ends[k.min(ends.len() - 1)];
+            let z = (m * t_star).exp() * z0;
+            let c = through(*r, &z);
+            // Transversal: the guard's rate at the root well above the rounding of its value.
+            let rate = Vector4::from(c).dot(&(m * z));
+            prop_assume!(rate.abs() > 1e-6 * z.norm().max(1e-3));
+            sys.rows.push(c);
+            placed.push((k + 1, t_star));
+        }
+        let mut log = Log::default();
+        let mut x = [z0[0], z0[1], z0[2]];
+        Simulator::new(SolverConfig::default())
+            .run_affine(&mut sys.clone(), 0.0, &mut x, &mut true, t_end, &mut log)
+            .unwrap();
+        check_against_brute_force(&sys, &log, t_end, 1500);
+        for &(i, t_star) in &placed {
+            let near: Vec<f64> = log.events.iter().filter_map(|e| match e.1 {
+                EventKind::Guard { guard, .. } if guard == i && (e.0 - t_star).abs() <= 1e-6 => Some(e.0),
+                _ => None,
+            }).collect();
+            prop_assert_eq!(near.len(), 1, "guard {} root at {}: {:?}", i, t_star, near);
+            prop_assert!((near[0] - t_star).abs() <= 1e-9, "guard {} at {:?}, root {}", i, near, t_star);
+        }
+    }
 
     /// One linear segment of 3 s, two random observe guards and a grazing one (a pulse two
     /// crossings apart by about 1e-4 s, or a near miss by 1e-8): brute force with 1500
