@@ -190,9 +190,16 @@ fn a_root_on_a_sample_instant_is_reported_once() {
     for p0 in STARTS {
         for v in SPEEDS {
             for t_root in [0.75, 1.0, 1.25] {
-                let mut m = drift(p0 + v * t_root, Direction::Rising, GuardKind::Jump);
-                m.times = samples.clone();
-                once_at(&m, [p0, v], 3.0, t_root);
+                for (dir, s) in [
+                    (Direction::Rising, 1.0),
+                    (Direction::Falling, -1.0),
+                    (Direction::Either, 1.0),
+                    (Direction::Either, -1.0),
+                ] {
+                    let mut m = drift(p0 + s * v * t_root, dir, GuardKind::Jump);
+                    m.times = samples.clone();
+                    once_at(&m, [p0, s * v], 3.0, t_root);
+                }
             }
         }
     }

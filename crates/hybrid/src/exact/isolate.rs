@@ -260,10 +260,11 @@ fn next_float(x: f64, up: bool) -> f64 {
 ///
 /// The boundaries are read as the loop reads them, so that a root on one is reported exactly
 /// once: `g0` is the value the loop carries into `t0` (the model's guard at the previous
-/// chunk's end, or at the segment's start after arming), and where the polynomial starts on
-/// or past the surface from it the crossing is at `t0` itself; `g1`, if given, is the value
-/// at `t1` the loop will carry into the next chunk (the model's guard on the propagated
-/// state there), and it decides the last piece instead of the polynomial's value.
+/// chunk's end, or at the segment's start after arming) and decides the first piece; `g1`,
+/// if given, is the value at `t1` the loop will carry into the next chunk (the model's guard
+/// on the propagated state there), and it decides the last piece instead of the polynomial's
+/// value. A piece the polynomial excludes but whose readings cross has its crossing on the
+/// boundary whose reading disagrees with the polynomial.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn scan(
     poly: &SlotPoly,
@@ -282,16 +283,6 @@ pub(crate) fn scan(
     stack.clear();
     stack.push((t0, t1));
     let mut g_pos = g0;
-    let g_start = poly.value(t0 - t_a);
-    if direction.crossed(g0, g_start) {
-        // On the boundary: before the surface as the loop read it, on or past it as the
-        // polynomial starts (the two readings differ by rounding).
-        out.push((t0, g0));
-        if !all {
-            return Ok(());
-        }
-        g_pos = g_start;
-    }
     let mut examined = 0u64;
     while let Some((a, z)) = stack.pop() {
         examined += 1;
@@ -319,10 +310,12 @@ pub(crate) fn scan(
             Some(g) if z == t1 => g,
             _ => poly.value(z - t_a),
         };
-        if class == Class::Excluded && z == t1 && direction.crossed(g_pos, g_z) {
-            // The polynomial excludes a root up to `t1`, but the loop's reading there is past
-            // the surface (a rounding of the propagated state): the crossing is at `t1`.
-            out.push((t1, g_pos));
+        if class == Class::Excluded && direction.crossed(g_pos, g_z) {
+            // The polynomial excludes a root on the piece, but the loop's readings at its
+            // ends (`g0` at `t0`, `g1` at `t1`) cross: the crossing is on the boundary whose
+            // reading disagrees with the polynomial (by rounding).
+            let at_start = a == t0 && direction.crossed(g0, poly.value(t0 - t_a));
+            out.push((if at_start { t0 } else { t1 }, g_pos));
             if !all {
                 count.intervals += examined;
                 return Ok(());

@@ -14,7 +14,9 @@
 //!   (`phase.rs`).
 //! - **Crossings** (`isolate.rs`): each chunk carries the Taylor expansion of `z`, and every
 //!   guard factor `c . z` its polynomial with a rigorous remainder bound; intervals are
-//!   certified root-free or monotone before they are skipped, so no crossing is missed.
+//!   certified root-free or monotone before they are skipped, so no crossing is missed. At
+//!   a chunk's end the scan decides on the loop's own reading of the guards (`boundary.rs`),
+//!   so a root exactly on a chunk end is reported once.
 //! - **Quadratures** (`quadrature.rs`): the components from `quadrature_start` on are
 //!   integrated along the exact `z(t)`: in closed form on the chunk's expansion where the model
 //!   gives its integrands as products of affine forms, else by adaptive Gauss–Kronrod 7/15

@@ -39,7 +39,13 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
             let t_stop = t_end.min(self.core.next_time_event);
             let tiny = 4.0 * f64::EPSILON * t.abs().max(1.0);
             if t_stop - t <= tiny {
-                // Nothing left to integrate before the stop: land on it without a step.
+                // Nothing left to integrate before the stop: land on it without a step. The
+                // state does not move, so guards that fired at `t` are still the ones that
+                // just fired there (on their surface, disarmed; without this, a time event an
+                // ulp after a reflection re-armed an `Either` guard, which fired again).
+                if self.core.fired_at == t {
+                    self.core.fired_at = t_stop;
+                }
                 t = t_stop;
                 if t >= t_end {
                     return self.core.finish(t, x, EndReason::ReachedEnd);
