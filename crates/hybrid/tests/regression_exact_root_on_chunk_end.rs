@@ -184,6 +184,9 @@ fn a_two_factor_root_on_a_chunk_end_is_reported_once() {
     }
 }
 
+/// Also the loop's rule that a time event landed on without a step keeps a guard that just
+/// fired disarmed: an `Either` guard located an ulp before the sample and reflected there
+/// fired again at the sample.
 #[test]
 fn a_root_on_a_sample_instant_is_reported_once() {
     let samples: Vec<(f64, Option<[f64; 2]>)> = (1..12).map(|k| (0.25 * k as f64, None)).collect();

@@ -9,10 +9,11 @@
 //! them: the polynomial a rounding before the surface (no crossing in the chunk), the
 //! propagated state exactly on it (a chunk starting at zero does not fire), so the crossing
 //! was never reported. The chunk's scan therefore decides its last piece on the loop's
-//! reading, the loop carries that same value on, and the next scan checks the boundary
-//! itself against its own polynomial's start (`isolate::scan`): a root on a boundary is
-//! reported once, at the boundary, with the direction rules of the DP5 path (whose step end
-//! is both the end of its scan and the start of the next).
+//! reading, and the loop carries that same value on into the next scan's first piece
+//! (`isolate::scan`; a piece the polynomial excludes whose end readings cross has its
+//! crossing on the boundary that disagrees): a root on a boundary is reported once, with the
+//! direction rules of the DP5 path (whose step end is both the end of one scan and the start
+//! of the next).
 
 use crate::affine::AffineModel;
 use crate::error::SimError;
