@@ -105,3 +105,30 @@ fn sweep_only_prints_the_measured_solver_time() {
     let summary = fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(summary.contains("\"solver_seconds\": 0.0"), "{summary}");
 }
+
+/// With stops the distances cannot leave the stroke: the terminal summary says the run reached
+/// a stop (not "OUT OF REACH") and prints a contacts line with the summary's figures.
+#[test]
+fn a_run_with_stops_prints_its_contacts_and_no_out_of_reach_flag() {
+    let dir = fresh_dir("reach", "stops");
+    let out = oosim(&[
+        "run",
+        "tests/fixtures/reach/pressing_stop.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(!text.contains("OUT OF REACH"), "{text}");
+    assert!(text.contains("AT A STOP"), "{text}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let impacts = &summary["contacts"]["impacts"];
+    assert_eq!(impacts, &serde_json::json!([1, 0]), "{summary}");
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("contacts"))
+        .unwrap_or_else(|| panic!("no contacts line: {text}"));
+    assert!(line.contains("impacts [1, 0]"), "{line}");
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("leave the manipulator reach"));
+}

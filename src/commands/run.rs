@@ -126,7 +126,29 @@ pub fn print_summary(s: &Summary, solver_seconds: f64) {
             min[1],
             max[1],
             reach,
-            if s.within_reach { "" } else { "   OUT OF REACH" }
+            match (s.within_reach, &s.contacts) {
+                (true, _) => "",
+                // With stops the distances cannot leave the stroke: an arm reached one of its ends.
+                (false, Some(_)) => "   AT A STOP",
+                (false, None) => "   OUT OF REACH",
+            }
+        );
+    }
+    if let Some(c) = &s.contacts {
+        println!(
+            "  contacts       impacts [{}, {}] (largest {:.6} N s, {:.6} J dissipated), accumulations [{}, {}], locked [{:.6}, {:.6}] s, out of contact [{:.6}, {:.6}] s, contacts lost [{}, {}]",
+            c.impacts[0],
+            c.impacts[1],
+            c.largest_impact_impulse,
+            c.impact_energy_dissipated,
+            c.accumulations[0],
+            c.accumulations[1],
+            c.time_locked[0],
+            c.time_locked[1],
+            c.time_out_of_contact[0],
+            c.time_out_of_contact[1],
+            c.contact_losses[0],
+            c.contact_losses[1],
         );
     }
     println!(
