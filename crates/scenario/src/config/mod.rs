@@ -72,17 +72,7 @@ impl Scenario {
     /// The integrator configuration: [`oosim_hybrid::SolverConfig::default`] with this
     /// scenario's tolerances, limits, guard sampling and, when given, its largest step.
     pub fn to_solver_config(&self) -> oosim_hybrid::SolverConfig {
-        let s = &self.solver;
-        let mut config = oosim_hybrid::SolverConfig::with_tolerances(s.rtol, s.atol);
-        if let Some(h_max) = s.h_max {
-            config.h_max = h_max;
-        }
-        config.max_steps = s.max_steps;
-        config.zeno_max_jumps = s.zeno_max_jumps;
-        config.zeno_window = s.zeno_window;
-        config.guard_samples = s.guard_samples;
-        config.error_norm = s.error_norm;
-        config
+        self.solver.to_solver_config()
     }
 
     /// The initial state, with the defaults of [`InitialConfig`] filled in for this plant.

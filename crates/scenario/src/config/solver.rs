@@ -128,6 +128,24 @@ pub(crate) fn method_conflict(s: &super::Scenario) -> Option<(String, String, &'
 /// guard per step.
 pub const GUARD_SAMPLES_MAX: usize = 64;
 
+impl SolverSection {
+    /// The integrator configuration: [`oosim_hybrid::SolverConfig::default`] with these
+    /// tolerances, limits, guard sampling and, when given, the largest step (s).
+    pub fn to_solver_config(&self) -> oosim_hybrid::SolverConfig {
+        let s = self;
+        let mut config = oosim_hybrid::SolverConfig::with_tolerances(s.rtol, s.atol);
+        if let Some(h_max) = s.h_max {
+            config.h_max = h_max;
+        }
+        config.max_steps = s.max_steps;
+        config.zeno_max_jumps = s.zeno_max_jumps;
+        config.zeno_window = s.zeno_window;
+        config.guard_samples = s.guard_samples;
+        config.error_norm = s.error_norm;
+        config
+    }
+}
+
 impl Default for SolverSection {
     fn default() -> Self {
         let d = oosim_hybrid::SolverConfig::default();

@@ -214,17 +214,7 @@ impl Default for OutputSection {
 impl PlanarScenario {
     /// The integrator's configuration from `[solver]`, as for a 1-D scenario.
     pub fn solver_config(&self) -> oosim_hybrid::SolverConfig {
-        let s = &self.solver;
-        let mut config = oosim_hybrid::SolverConfig::with_tolerances(s.rtol, s.atol);
-        if let Some(h_max) = s.h_max {
-            config.h_max = h_max;
-        }
-        config.max_steps = s.max_steps;
-        config.zeno_max_jumps = s.zeno_max_jumps;
-        config.zeno_window = s.zeno_window;
-        config.guard_samples = s.guard_samples;
-        config.error_norm = s.error_norm;
-        config
+        self.solver.to_solver_config()
     }
 }
 

@@ -86,7 +86,6 @@ pub fn simulate<S: Sink>(
         .method
         .engine(model.affine().is_ok())
         .map_err(AssembleError::Combination)?;
-    let mut sim = Simulator::new(scenario.to_solver_config());
     let solver = scenario.to_solver_config();
     let metrics = Metrics::new(
         &model,
@@ -94,6 +93,7 @@ pub fn simulate<S: Sink>(
         solver.event_rtol,
         solver.max_root_iterations,
     );
+    let mut sim = Simulator::new(solver);
     let mut recorder = Recorder::new(sink, scenario.output.step, scenario.duration, metrics);
     let start = Instant::now();
     let result = match engine {
