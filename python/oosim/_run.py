@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from typing import Any, Dict, List, Optional, Union
+from typing import Any, Dict, List, Optional, Tuple, Union
 
 import numpy as np
 
@@ -26,10 +26,35 @@ def _block(raw: Dict[str, Any]) -> np.ndarray:
     return np.frombuffer(raw["data"], dtype="<f8").reshape(len(names), raw["rows"])
 
 
-def _columns(raw: Dict[str, Any]) -> Dict[str, np.ndarray]:
-    """The numeric columns of a raw table: one read-only float64 view per column."""
+_DTYPES: Dict[Tuple[str, ...], Any] = {}
+
+
+def _categorical(codes: bytes, categories: Tuple[str, ...]):
+    """A text column from its codes (one byte per row) and categories, as a pandas
+    ``Categorical``: no string is looked at. The dtype of each set of categories is made
+    once per process, so that every run's column has the same one."""
+    dtype = _DTYPES.get(categories)
+    if dtype is None:
+        dtype = _DTYPES[categories] = _pd.CategoricalDtype(list(categories))
+    return _pd.Categorical.from_codes(np.frombuffer(codes, dtype=np.int8), dtype=dtype)
+
+
+def _table(raw: Dict[str, Any]):
+    """A raw table as a DataFrame in the CSV file's column order: the numeric columns one
+    float64 block wrapped without a copy, the text columns ``Categorical``s inserted at
+    their places. Without pandas: a dict of numpy arrays (text columns as object arrays)."""
     data = _block(raw)
-    return {name: data[i] for i, name in enumerate(raw["names"])}
+    if _pd is None:
+        cols: Dict[str, Any] = {name: data[i] for i, name in enumerate(raw["names"])}
+        order = list(raw["names"])
+        for at, name, codes, categories in raw["coded"]:
+            order.insert(at, name)
+            cols[name] = np.asarray(categories, dtype=object)[np.frombuffer(codes, dtype=np.int8)]
+        return {name: cols[name] for name in order}
+    frame = _pd.DataFrame(data.T, columns=raw["names"], copy=False)
+    for at, name, codes, categories in raw["coded"]:
+        frame.insert(at, name, _categorical(codes, categories))
+    return frame
 
 
 class Run:
@@ -57,35 +82,29 @@ class Run:
         """trajectory.csv as a DataFrame (dict of numpy arrays without pandas).
 
         Columns (s, m, m/s, N): ``t``, the plant state (``x0, v0, x1, v1, x2, v2`` or
-        ``x, v``), ``x_des``, ``e0``, ``d1, d2`` (free flyers), ``c1, c2`` (thrust commands), ``u1, u2`` (thrust),
-        ``u10, u02`` (manipulator forces, free flyers). Rows on the ``output.step`` grid and
-        on both sides of every event.
+        ``x, v``), ``x_des``, ``e0``, ``d1, d2`` (free flyers), ``c1, c2`` (thrust commands),
+        ``u1, u2`` (thrust), ``u10, u02`` (manipulator forces, free flyers), and for free
+        flyers with stops ``contact1, contact2`` (each arm's contact state, categorical:
+        ``stroke``, ``locked_0``, ``locked_reach``, ``open``) and ``lambda1, lambda2``
+        (constraint forces of locked arms, N). Rows on the ``output.step`` grid and on both
+        sides of every event.
         """
         if self._trajectory is None:
-            raw = self._raw["trajectory"]
-            if _pd is not None:
-                # One float block, as pandas stores it: no copy, no per-column work.
-                self._trajectory = _pd.DataFrame(_block(raw).T, columns=raw["names"], copy=False)
-            else:
-                self._trajectory = _columns(raw)
+            self._trajectory = _table(self._raw["trajectory"])
         return self._trajectory
 
     @property
     def events(self):
         """events.csv as a DataFrame (dict of numpy arrays without pandas).
 
-        Columns: ``t`` (s), ``kind`` (``thruster_on``, ``sliding_start``, ...), ``actuator``,
-        ``value`` (kind-specific: N, a duty fraction or m; NaN where none), then the plant
-        state just after the event (m, m/s).
+        Columns: ``t`` (s), ``kind`` (``thruster_on``, ``sliding_start``, ``impact``, ...),
+        ``actuator``, ``value`` (kind-specific: N, N s, a duty fraction, s or m; NaN where
+        none), with stops ``detail`` (a second kind-specific value: m/s or a count), then
+        the plant state just after the event (m, m/s). ``kind`` and ``actuator`` are
+        categorical (every kind, every actuator and ``""`` for none are the categories).
         """
         if self._events is None:
-            raw = self._raw["events"]
-            num = _columns(raw)
-            cols: Dict[str, Any] = {"t": num.pop("t")}
-            cols["kind"] = np.array(raw["kind"], dtype=object)
-            cols["actuator"] = np.array(raw["actuator"], dtype=object)
-            cols.update(num)
-            self._events = _pd.DataFrame(cols, copy=False) if _pd is not None else cols
+            self._events = _table(self._raw["events"])
         return self._events
 
     def to_dir(self, path: PathLike) -> Dict[str, str]:

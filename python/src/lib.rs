@@ -6,8 +6,10 @@
 //! See docs/python.md.
 #![warn(missing_docs)]
 
+mod columns;
 mod convert;
 mod errors;
+mod interrupt;
 mod paper;
 mod run;
 mod scenario;

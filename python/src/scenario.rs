@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use oosim_report::sweep::KeyPath;
-use oosim_scenario::{help_text, ErrorClass, Scenario};
+use oosim_report::sweep::{key_mistake, KeyPath};
+use oosim_scenario::{help_text, Scenario};
 use pyo3::prelude::*;
 use toml::Table;
 
@@ -31,7 +31,7 @@ pub struct PyScenario {
 
 impl PyScenario {
     fn from_text(text: &str, file: &str) -> PyResult<Self> {
-        let loaded = Scenario::from_toml_str(text, file).map_err(|e| scenario_error(&e))?;
+        let loaded = Scenario::from_toml_str(text, file).map_err(|e| load_error(&e, text, file))?;
         Self::from_loaded(loaded, file, text.as_bytes())
     }
 
@@ -50,6 +50,49 @@ impl PyScenario {
             provenance: oosim_scenario::run::Provenance::of_file(bytes, &loaded.warnings),
         })
     }
+}
+
+/// Where `[plant] kind = "planar"` stands in `text` (1-based line and column of the
+/// value), if it does: a planar scenario.
+fn planar_kind_at(text: &str) -> Option<(usize, usize)> {
+    use toml::de::{DeTable, DeValue};
+    let root = DeTable::parse(text).ok()?;
+    let (_, plant) = root
+        .get_ref()
+        .iter()
+        .find(|(k, _)| k.get_ref() == "plant")?;
+    let DeValue::Table(t) = plant.get_ref() else {
+        return None;
+    };
+    let (_, kind) = t.iter().find(|(k, _)| k.get_ref() == "kind")?;
+    matches!(kind.get_ref(), DeValue::String(s) if s == "planar")
+        .then(|| oosim_scenario::line_column(text, kind.span().start))
+}
+
+/// The loader's error `e` on the scenario text `text` of `file` as `ScenarioError`; for a
+/// planar scenario, which the Python package does not run yet, an error saying so, at its
+/// `kind = "planar"`.
+fn load_error(e: &oosim_scenario::ScenarioError, text: &str, file: &str) -> PyErr {
+    let Some((line, column)) = planar_kind_at(text) else {
+        return scenario_error(e);
+    };
+    let message =
+        "a planar scenario (`[plant] kind = \"planar\"`) runs from the command line only \
+                   for now: `oosim run` it; the Python package runs the one-dimensional scenarios"
+            .to_owned();
+    let headline = format!("{file}:{line}:{column}: {message}");
+    Fields {
+        report: headline.clone(),
+        headline,
+        file: Some(file.to_owned()),
+        line: Some(line),
+        column: Some(column),
+        key: Some("plant.kind".to_owned()),
+        message,
+        allowed: "`free_flyers` or `rigid` from Python".to_owned(),
+        suggestion: None,
+    }
+    .into_err()
 }
 
 /// A `set` that cannot be applied, with the message `oosim sweep` gives the same key.
@@ -80,14 +123,20 @@ impl PyScenario {
         let (loaded, bytes) = py
             .detach(|| {
                 let bytes = oosim_scenario::read_input_file(&path).map_err(|source| {
-                    oosim_scenario::ScenarioError::Read {
-                        path: path.clone(),
-                        source,
-                    }
+                    (
+                        oosim_scenario::ScenarioError::Read {
+                            path: path.clone(),
+                            source,
+                        },
+                        Vec::new(),
+                    )
                 })?;
-                Scenario::from_toml_bytes(&bytes, &file).map(|l| (l, bytes))
+                match Scenario::from_toml_bytes(&bytes, &file) {
+                    Ok(l) => Ok((l, bytes)),
+                    Err(e) => Err((e, bytes)),
+                }
             })
-            .map_err(|e| scenario_error(&e))?;
+            .map_err(|(e, bytes)| load_error(&e, &String::from_utf8_lossy(&bytes), &file))?;
         Self::from_loaded(loaded, &file, &bytes)
     }
 
@@ -116,46 +165,12 @@ impl PyScenario {
         let edited = format!("{} (with `{key}` set)", self.file);
         match Scenario::from_toml_str(&text, &edited) {
             Ok(loaded) => Self::from_loaded(loaded, &self.file, text.as_bytes()),
-            Err(err) => {
-                let Some(inv) = err.invalid() else {
-                    return Err(scenario_error(&err));
-                };
-                // The same classification as a sweep's key check: a structural mistake at
-                // this key is the key's fault; anything else is the loader's own message.
-                let p = path.to_string();
-                let related = inv.location.path == p
-                    || inv.location.path.starts_with(&format!("{p}."))
-                    || inv.location.path.starts_with(&format!("{p}["))
-                    || p.starts_with(&format!("{}.", inv.location.path));
-                let structural = matches!(
-                    inv.class,
-                    ErrorClass::UnknownKey
-                        | ErrorClass::WrongType
-                        | ErrorClass::WrongLength
-                        | ErrorClass::UnknownVariant
-                        | ErrorClass::MissingKey
-                );
-                if !(related && structural) {
-                    return Err(scenario_error(&err));
-                }
-                let (message, suggestion) = if inv.class == ErrorClass::UnknownKey {
-                    let parent = p.rsplit_once('.').map_or("", |(a, _)| a);
-                    let s = inv.suggestion.as_ref().map(|s| {
-                        if parent.is_empty() {
-                            s.clone()
-                        } else {
-                            format!("{parent}.{s}")
-                        }
-                    });
-                    (format!("`{p}` is not a key of the scenario"), s)
-                } else {
-                    (
-                        format!("`{p}` = {value}: {}", inv.message),
-                        inv.suggestion.clone(),
-                    )
-                };
-                Err(set_error(key, message, inv.allowed.clone(), suggestion))
-            }
+            // The same classification as a sweep's key check: a structural mistake at this
+            // key is the key's fault; anything else is the loader's own message.
+            Err(err) => Err(match key_mistake(&err, &path, &value, "") {
+                Some(m) => set_error(key, m.message, m.allowed, m.suggestion),
+                None => scenario_error(&err),
+            }),
         }
     }
 

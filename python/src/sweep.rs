@@ -8,7 +8,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Condvar, Mutex};
-use std::time::Duration;
 
 use oosim_report::sweep::{header, run_one, Sweep, SweepError};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError};
@@ -16,9 +15,7 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use crate::errors::sweep_error;
-
-/// How often the waiting thread looks for a pending Ctrl-C (s).
-const SIGNAL_POLL: Duration = Duration::from_millis(50);
+use crate::interrupt::SIGNAL_POLL;
 
 /// A loaded sweep: its plan, and the texts it was made of.
 #[pyclass(module = "oosim._oosim", frozen)]

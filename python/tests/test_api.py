@@ -3,18 +3,14 @@ the HTML of a run, Ctrl-C during a run."""
 
 from __future__ import annotations
 
-import signal
-import subprocess
-import sys
 import textwrap
-import time
 
 import numpy as np
 
 import oosim
 from oosim import _run
 
-from conftest import PAPER
+from conftest import PAPER, interrupted
 
 TRAPEZOID = PAPER / "fig05_06_trapezoid.toml"
 
@@ -102,13 +98,39 @@ def test_ctrl_c_interrupts_a_long_run():
         print("finished", flush=True)
         """
     )
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(1.0)
-    sent = time.monotonic()
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=120)
-    waited = time.monotonic() - sent
-    assert p.returncode == 3, out
+    status, out, waited = interrupted(script)
+    assert status == 3, out
     assert out.strip() == "interrupted"
     assert waited < 5.0, waited
+
+
+def test_ctrl_c_during_to_dir_leaves_the_directory_as_it_was(tmp_path):
+    """SIGINT while `Run.to_dir` writes a long run (the limit cycle for 1e8 s, its events
+    streaming to disk) raises KeyboardInterrupt within seconds, and the directory holds what
+    it held before, byte for byte: an earlier run's complete outputs, no temporary,
+    partial or lock file."""
+    scenario = PAPER / "fig03_pd_limit_cycle.toml"
+    out = tmp_path / "out"
+    oosim.run(scenario).to_dir(out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert sorted(before) == ["events.csv", "scenario.toml", "summary.json", "trajectory.csv"]
+    script = textwrap.dedent(
+        f"""
+        import sys, oosim
+        s = oosim.Scenario.from_file({str(scenario)!r}).set("duration", 1.0e8)
+        run = oosim.run(s.set("duration", 1.0))
+        run.scenario = s  # to_dir runs the scenario again: now the long one
+        print("start", flush=True)
+        try:
+            run.to_dir({str(out)!r})
+        except KeyboardInterrupt:
+            print("interrupted", flush=True)
+            sys.exit(3)
+        print("finished", flush=True)
+        """
+    )
+    status, text, waited = interrupted(script)
+    assert status == 3, text
+    assert text.strip() == "interrupted"
+    assert waited < 5.0, waited
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

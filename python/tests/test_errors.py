@@ -170,3 +170,27 @@ def test_scenario_error_survives_pickling_as_dask_sends_it():
     assert (str(e), e.file, e.line, e.column, e.key) == (
         str(info.value), "bad.toml", 2, 12, "duration"
     )
+
+
+PLANAR = sorted((ROOT / "scenarios" / "planar").glob("*.toml"))
+
+
+@pytest.mark.parametrize("path", PLANAR, ids=lambda p: p.stem)
+def test_planar_file_is_a_scenario_error_saying_it_runs_from_the_cli(path):
+    """Planar scenarios are run by the CLI only: loading one (or running it) from Python
+    raises ScenarioError at its `[plant] kind = "planar"`, saying so, rather than the
+    one-dimensional loader's complaint about the kind."""
+    text = path.read_text()
+    plant = text.index("[plant]")
+    at = text.index('"planar"', plant)
+    line = text.count("\n", 0, at) + 1
+    for attempt in (lambda: oosim.Scenario.from_file(path), lambda: oosim.run(path),
+                    lambda: oosim.Scenario.from_toml(text, name="p.toml")):
+        with pytest.raises(oosim.ScenarioError) as info:
+            attempt()
+        e = info.value
+        column = at - text.rfind("\n", 0, at)
+        assert (e.key, e.line, e.column) == ("plant.kind", line, column)
+        assert "command line only" in e.message and "`oosim run`" in e.message
+        assert str(e).startswith(f"{e.file}:{line}:")
+    assert len(PLANAR) >= 4

@@ -5,9 +5,6 @@ long sweep; the GIL is released while runs go on."""
 from __future__ import annotations
 
 import os
-import signal
-import subprocess
-import sys
 import textwrap
 import threading
 import time
@@ -19,7 +16,7 @@ import pytest
 import oosim
 from oosim.distributed import run_sweep, run_sweep_csv
 
-from conftest import PAPER, ROOT, cli
+from conftest import PAPER, ROOT, cli, interrupted
 
 MC = ROOT / "scenarios" / "sweeps" / "robustness_mc.toml"
 GRID = ROOT / "scenarios" / "sweeps" / "trigger_gain_grid.toml"
@@ -128,12 +125,8 @@ def test_ctrl_c_interrupts_a_long_sweep(tmp_path):
         print("finished", flush=True)
         """
     )
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
-    assert p.stdout.readline().strip() == "start"
-    time.sleep(1.0)
-    p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=60)
-    assert p.returncode == 3, out
+    status, out, _ = interrupted(script, timeout=60)
+    assert status == 3, out
     assert out.startswith("interrupted after")
 
 

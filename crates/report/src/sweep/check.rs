@@ -277,42 +277,76 @@ pub(super) fn check_target(
             let Err(err) = Scenario::from_toml_str(&text, &base.label) else {
                 continue;
             };
-            let Some(inv) = err.invalid() else { continue };
-            let path = target.path.to_string();
-            let related = inv.location.path == path
-                || inv.location.path.starts_with(&format!("{path}."))
-                || inv.location.path.starts_with(&format!("{path}["))
-                || path.starts_with(&format!("{}.", inv.location.path));
-            let structural = matches!(
-                inv.class,
-                ErrorClass::UnknownKey
-                    | ErrorClass::WrongType
-                    | ErrorClass::WrongLength
-                    | ErrorClass::UnknownVariant
-                    | ErrorClass::MissingKey
-            );
-            if related && structural {
-                let suggestion = inv.suggestion.as_ref().map(|s| {
-                    let segs = path.rsplit_once('.').map_or("", |(p, _)| p);
-                    if inv.class == ErrorClass::UnknownKey && !segs.is_empty() {
-                        format!("{segs}.{s}")
-                    } else {
-                        s.clone()
-                    }
-                });
-                let what = if inv.class == ErrorClass::UnknownKey {
-                    format!("`{path}` is not a key of the scenario{in_base}")
-                } else {
-                    format!("`{path}` = {v}{in_base}: {}", inv.message)
-                };
+            if let Some(m) = key_mistake(&err, &target.path, &v, &in_base) {
                 return Err(cx
-                    .err(span.clone(), key.clone(), what)
-                    .allowed(inv.allowed.clone())
-                    .suggest(suggestion));
+                    .err(span.clone(), key.clone(), m.message)
+                    .allowed(m.allowed)
+                    .suggest(m.suggestion));
             }
         }
     }
     Ok(())
+}
+
+/// A loader error that is the fault of a value set at a key path: the message, what is
+/// allowed and the closest valid key, as `oosim sweep` reports them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyMistake {
+    /// `` `key` is not a key of the scenario`` or `` `key` = value: <the loader's message>``.
+    pub message: String,
+    /// What is allowed at the key.
+    pub allowed: String,
+    /// The closest valid key (as a whole dotted path) or value.
+    pub suggestion: Option<String>,
+}
+
+/// Whether `err`, the loader's verdict on a scenario whose key path `path` was set to
+/// `value`, is a structural mistake at that key (a key the scenario does not have, a wrong
+/// type or length, an unknown variant, a key missing below it): then the key's fault, with
+/// the message a sweep gives it (`in_base`, e.g. `` (base `a`)``, appended to the key).
+/// `None` for anything else (a value out of range, a mistake elsewhere): the loader's own
+/// message stands. Shared by the sweep's target check and the Python `Scenario.set`.
+pub fn key_mistake(
+    err: &oosim_scenario::ScenarioError,
+    path: &super::KeyPath,
+    value: &Value,
+    in_base: &str,
+) -> Option<KeyMistake> {
+    let inv = err.invalid()?;
+    let path = path.to_string();
+    let related = inv.location.path == path
+        || inv.location.path.starts_with(&format!("{path}."))
+        || inv.location.path.starts_with(&format!("{path}["))
+        || path.starts_with(&format!("{}.", inv.location.path));
+    let structural = matches!(
+        inv.class,
+        ErrorClass::UnknownKey
+            | ErrorClass::WrongType
+            | ErrorClass::WrongLength
+            | ErrorClass::UnknownVariant
+            | ErrorClass::MissingKey
+    );
+    if !(related && structural) {
+        return None;
+    }
+    let suggestion = inv.suggestion.as_ref().map(|s| {
+        let parent = path.rsplit_once('.').map_or("", |(p, _)| p);
+        if inv.class == ErrorClass::UnknownKey && !parent.is_empty() {
+            format!("{parent}.{s}")
+        } else {
+            s.clone()
+        }
+    });
+    let message = if inv.class == ErrorClass::UnknownKey {
+        format!("`{path}` is not a key of the scenario{in_base}")
+    } else {
+        format!("`{path}` = {value}{in_base}: {}", inv.message)
+    };
+    Some(KeyMistake {
+        message,
+        allowed: inv.allowed.clone(),
+        suggestion,
+    })
 }
 
 /// A serde error of the sweep file, at its span, with the closest key for an unknown one.

@@ -20,6 +20,7 @@ mod rows;
 mod schema;
 mod spec;
 
+pub use check::{key_mistake, KeyMistake};
 pub use error::{InvalidSweep, SweepError};
 pub use exec::{
     execute, run_one, run_one_within, write_atomic, ExecError, ExecOptions, ExecOutcome, RunDone,

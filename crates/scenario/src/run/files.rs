@@ -33,6 +33,10 @@ pub enum RunError {
         /// What the operating system said.
         source: io::Error,
     },
+    /// The caller stopped the run ([`run_to_dir_until`]): the temporary files were removed
+    /// and the directory's earlier outputs left as they were.
+    #[error("the run was interrupted; nothing was written")]
+    Interrupted,
     /// Writing a file failed after the run.
     #[error("writing `{}`: {source}", path.display())]
     Write {
@@ -227,7 +231,35 @@ pub fn run_to_dir_with(
     options: RunOptions,
     provenance: &Provenance,
 ) -> Result<(RunResult, OutputFiles), RunError> {
-    claim_and_run(scenario, dir, options, &Storage::disk(), provenance)
+    claim_and_run(
+        scenario,
+        dir,
+        options,
+        &Storage::disk(),
+        provenance,
+        &|| false,
+    )
+}
+
+/// [`run_to_dir_with`], stopped as soon as `interrupted()` says so (asked after every
+/// accepted step, e.g. for a pending Ctrl-C): then nothing is renamed into place, the
+/// temporary files are removed, the directory's earlier outputs are left as they were, and
+/// the error is [`RunError::Interrupted`].
+pub fn run_to_dir_until(
+    scenario: &Scenario,
+    dir: &Path,
+    options: RunOptions,
+    provenance: &Provenance,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<(RunResult, OutputFiles), RunError> {
+    claim_and_run(
+        scenario,
+        dir,
+        options,
+        &Storage::disk(),
+        provenance,
+        interrupted,
+    )
 }
 
 /// [`run_to_dir`] with every byte written through `storage` (a [`Storage::full_after`] in
@@ -239,7 +271,14 @@ pub fn run_to_dir_on(
     options: RunOptions,
     storage: &Storage,
 ) -> Result<(RunResult, OutputFiles), RunError> {
-    claim_and_run(scenario, dir, options, storage, &Provenance::default())
+    claim_and_run(
+        scenario,
+        dir,
+        options,
+        storage,
+        &Provenance::default(),
+        &|| false,
+    )
 }
 
 /// Assembles the closed loop (so a scenario that cannot run touches no directory), claims
@@ -251,6 +290,7 @@ fn claim_and_run(
     options: RunOptions,
     storage: &Storage,
     provenance: &Provenance,
+    interrupted: &dyn Fn() -> bool,
 ) -> Result<(RunResult, OutputFiles), RunError> {
     ClosedLoop::from_scenario(scenario, options.stream)?;
     let lock = claim(
@@ -260,7 +300,7 @@ fn claim_and_run(
             dirs: &[],
         },
     )?;
-    run_in_with(scenario, &lock, options, storage, provenance)
+    run_in_until(scenario, &lock, options, storage, provenance, interrupted)
 }
 
 /// Runs `scenario` into the directory claimed by `lock`.
@@ -297,6 +337,42 @@ pub fn run_in_with(
     storage: &Storage,
     provenance: &Provenance,
 ) -> Result<(RunResult, OutputFiles), RunError> {
+    run_in_until(scenario, lock, options, storage, provenance, &|| false)
+}
+
+/// A [`CsvSink`] that also stops the run when `interrupted()` says so, remembering that it did.
+struct Interruptible<'a> {
+    sink: CsvSink,
+    interrupted: &'a dyn Fn() -> bool,
+    fired: std::cell::Cell<bool>,
+}
+
+impl Sink for Interruptible<'_> {
+    fn trajectory(&mut self, r: &TrajectoryRow) -> io::Result<()> {
+        self.sink.trajectory(r)
+    }
+    fn event(&mut self, r: &EventRow) -> io::Result<()> {
+        self.sink.event(r)
+    }
+    fn should_stop(&self) -> bool {
+        let stop = (self.interrupted)();
+        self.fired.set(self.fired.get() || stop);
+        stop
+    }
+    fn stop_reason(&self) -> Option<String> {
+        self.fired.get().then(|| "interrupted".to_owned())
+    }
+}
+
+/// [`run_in_with`], stopped by `interrupted` as [`run_to_dir_until`] describes.
+fn run_in_until(
+    scenario: &Scenario,
+    lock: &DirLock,
+    options: RunOptions,
+    storage: &Storage,
+    provenance: &Provenance,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<(RunResult, OutputFiles), RunError> {
     let dir = lock.dir();
     let free_flyers = matches!(scenario.plant, PlantConfig::FreeFlyers(_));
     let final_events = dir.join("events.csv");
@@ -331,7 +407,7 @@ pub fn run_in_with(
                 f.sync_all()?;
                 Ok((s, reserve))
             });
-    let (mut sink, mut reserve) = match prepared {
+    let (sink, mut reserve) = match prepared {
         Ok(p) => p,
         Err(source) => {
             remove_tmp();
@@ -346,6 +422,11 @@ pub fn run_in_with(
         let path = path.to_path_buf();
         move |source| RunError::Write { path, source }
     };
+    let mut sink = Interruptible {
+        sink,
+        interrupted,
+        fired: std::cell::Cell::new(false),
+    };
     let mut result = match simulate(scenario, options, &mut sink) {
         Ok(r) => r,
         Err(e) => {
@@ -354,7 +435,12 @@ pub fn run_in_with(
             return Err(e.into());
         }
     };
-    if let Err(e) = sink.finish() {
+    if sink.fired.get() {
+        drop((sink, reserve));
+        remove_tmp();
+        return Err(RunError::Interrupted);
+    }
+    if let Err(e) = sink.sink.finish() {
         if result.failure.is_none() {
             let failure = RunFailure::Io(e.to_string());
             result.summary.status = "failed";

@@ -18,8 +18,8 @@ use oosim_hybrid::{HybridModel, SimError, Simulator, Stats};
 
 pub use fault::component_name;
 pub use files::{
-    run_in, run_in_with, run_to_dir, run_to_dir_on, run_to_dir_with, CsvSink, OutputFiles,
-    RunError, SUMMARY_RESERVE,
+    run_in, run_in_with, run_to_dir, run_to_dir_on, run_to_dir_until, run_to_dir_with, CsvSink,
+    OutputFiles, RunError, SUMMARY_RESERVE,
 };
 pub use metrics::{rest_from, MetricFigures, Metrics, BAND_FRACTION, BAND_WITHOUT_STEP};
 pub use number::csv_number;
