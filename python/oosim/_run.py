@@ -26,23 +26,51 @@ def _block(raw: Dict[str, Any]) -> np.ndarray:
     return np.frombuffer(raw["data"], dtype="<f8").reshape(len(names), raw["rows"])
 
 
+try:  # pandas >= 3: frames from ready-made blocks, without the constructor's inference.
+    from pandas.api.internals import create_dataframe_from_blocks as _from_blocks
+except ImportError:  # pragma: no cover - older pandas take the constructor's path
+    _from_blocks = None
+
 _DTYPES: Dict[Tuple[str, ...], Any] = {}
+_LAYOUTS: Dict[Tuple[Any, ...], Tuple[Any, ...]] = {}
 
 
 def _categorical(codes: bytes, categories: Tuple[str, ...]):
-    """A text column from its codes (one byte per row) and categories, as a pandas
-    ``Categorical``: no string is looked at. The dtype of each set of categories is made
-    once per process, so that every run's column has the same one."""
+    """A text column from its codes (one byte per row, each below ``len(categories)``: the
+    extension makes them so) and categories, as a pandas ``Categorical``: no string is
+    looked at. The dtype of each set of categories is made once per process, so that every
+    run's column has the same one."""
     dtype = _DTYPES.get(categories)
     if dtype is None:
         dtype = _DTYPES[categories] = _pd.CategoricalDtype(list(categories))
-    return _pd.Categorical.from_codes(np.frombuffer(codes, dtype=np.int8), dtype=dtype)
+    codes = np.frombuffer(codes, dtype=np.int8)
+    if _from_blocks is not None:  # pandas >= 3 has `validate`
+        return _pd.Categorical.from_codes(codes, dtype=dtype, validate=False)
+    return _pd.Categorical.from_codes(codes, dtype=dtype)
+
+
+def _layout(raw: Dict[str, Any]) -> Tuple[Any, ...]:
+    """The column order of a raw table (numeric names, text columns inserted at their
+    places) as a pandas Index, and where the numeric block and each text column go in it:
+    made once per layout and process (a handful of layouts exist)."""
+    key = (tuple(raw["names"]), tuple((at, name) for at, name, _, _ in raw["coded"]))
+    found = _LAYOUTS.get(key)
+    if found is None:
+        order = list(raw["names"])
+        for at, name, _, _ in raw["coded"]:
+            order.insert(at, name)
+        numeric = np.array([order.index(n) for n in raw["names"]], dtype=np.intp)
+        coded = [np.array([order.index(name)], dtype=np.intp) for _, name, _, _ in raw["coded"]]
+        found = _LAYOUTS[key] = (_pd.Index(order), numeric, coded)
+    return found
 
 
 def _table(raw: Dict[str, Any]):
     """A raw table as a DataFrame in the CSV file's column order: the numeric columns one
-    float64 block wrapped without a copy, the text columns ``Categorical``s inserted at
-    their places. Without pandas: a dict of numpy arrays (text columns as object arrays)."""
+    float64 block wrapped without a copy, the text columns ``Categorical``s at their
+    places; assembled from those blocks directly where pandas allows (no inference, some
+    20 us), else through the constructor. Without pandas: a dict of numpy arrays (text
+    columns as object arrays of str)."""
     data = _block(raw)
     if _pd is None:
         cols: Dict[str, Any] = {name: data[i] for i, name in enumerate(raw["names"])}
@@ -51,6 +79,11 @@ def _table(raw: Dict[str, Any]):
             order.insert(at, name)
             cols[name] = np.asarray(categories, dtype=object)[np.frombuffer(codes, dtype=np.int8)]
         return {name: cols[name] for name in order}
+    if _from_blocks is not None:
+        columns, numeric, coded = _layout(raw)
+        blocks = [(data, numeric)]
+        blocks += [(_categorical(c[2], c[3]), at) for c, at in zip(raw["coded"], coded)]
+        return _from_blocks(blocks, _pd.RangeIndex(raw["rows"]), columns)
     frame = _pd.DataFrame(data.T, columns=raw["names"], copy=False)
     for at, name, codes, categories in raw["coded"]:
         frame.insert(at, name, _categorical(codes, categories))

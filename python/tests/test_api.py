@@ -58,6 +58,12 @@ def test_without_pandas_tables_are_numpy_arrays(monkeypatch):
     assert traj["t"][0] == 0.0 and traj["t"][-1] == run.summary["t_end"]
     assert list(ev)[:4] == ["t", "kind", "actuator", "value"]
     assert len(ev["kind"]) == len(ev["t"]) > 0
+    # The text columns are object arrays of the same str as the categoricals with pandas.
+    monkeypatch.undo()
+    frame = oosim.run(TRAPEZOID).events
+    assert list(ev) == list(frame.columns)
+    for col in ["kind", "actuator"]:
+        assert ev[col].dtype == object and list(ev[col]) == frame[col].astype(str).tolist(), col
 
 
 def test_repr_html_shows_the_summary_and_an_svg_of_the_body_error():

@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 import oosim
+from oosim import _run
 
 from conftest import ROOT, assert_frames_are_csv_files, assert_summary_is_summary_json, cli
 
@@ -150,3 +151,16 @@ def test_rigid_body_files_have_no_contact_columns():
     run = oosim.run(rigid)
     assert not set(CONTACT_COLUMNS) & set(run.trajectory.columns)
     assert "detail" not in run.events.columns
+
+
+def test_frames_from_blocks_equal_the_constructors_frames(monkeypatch):
+    """The two ways a frame is assembled (from blocks where pandas allows, else by the
+    DataFrame constructor and inserts) give equal frames: columns, dtypes, values."""
+    scenario = oosim.Scenario.from_file(PRESSING).set("output.step", 0.05)
+    run = oosim.run(scenario)
+    fast = (run.trajectory, run.events)
+    monkeypatch.setattr(_run, "_from_blocks", None)
+    again = oosim.run(scenario)
+    for a, b in zip(fast, (again.trajectory, again.events)):
+        assert len(a) > 0
+        pd.testing.assert_frame_equal(a, b)
