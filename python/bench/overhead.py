@@ -9,7 +9,7 @@ Prints the median and the minimum of each, by the wall clock and by the calling 
 time (which leaves out the time the thread waits for a core on a loaded machine; the run
 happens on the calling thread in both cases), and the ratios. The calls are interleaved, so
 that load from other processes falls on all alike. Both are timed from Python, the Rust call
-through its one-line binding.
+through its one-line binding. Then the stages of the Python call, one at a time.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 import oosim
-from oosim import _oosim
+from oosim import _oosim, _run
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -61,6 +61,26 @@ def main(repeats: int) -> None:
         ratio_med = statistics.median(data["python"]) / statistics.median(data["rust"]) - 1
         ratio_min = min(data["python"]) / min(data["rust"]) - 1
         print(f"  {clock:4s} overhead of the Python call: {100 * ratio_med:+.1f} % (medians), {100 * ratio_min:+.1f} % (minima)")
+    stages(sc, repeats)
+
+
+def stages(sc, repeats: int) -> None:
+    """Where the Python call's time goes, one stage at a time (CPU time of the thread): the
+    bindings' run into columns, then each DataFrame built from the tables it returned."""
+    raw = _oosim.simulate(sc)
+    parts = {
+        "bindings' simulate (columns, summary dict)": lambda: _oosim.simulate(sc),
+        "trajectory DataFrame from its table      ": lambda: _run._table(raw["trajectory"]),
+        "events DataFrame from its table          ": lambda: _run._table(raw["events"]),
+    }
+    print("  stages (cpu):")
+    for label, f in parts.items():
+        x = []
+        for _ in range(repeats):
+            c = time.thread_time()
+            f()
+            x.append(time.thread_time() - c)
+        print(f"    {label}: median {statistics.median(x) * 1e3:.3f} ms  min {min(x) * 1e3:.3f} ms")
 
 
 if __name__ == "__main__":

@@ -90,10 +90,15 @@ class SweepPlan:
     def csv(self, rows: List[List[str]]) -> str:
         """runs.csv text: the header and ``rows`` sorted by run index."""
 
-def simulate(scenario: Scenario, stream: int = 0, reproducible: bool = False) -> Dict[str, Any]: ...
+def simulate(scenario: Scenario, stream: int = 0, reproducible: bool = False) -> Dict[str, Any]:
+    """One run in memory, GIL released, Ctrl-C honoured: ``summary``, ``failure`` and the
+    raw ``trajectory`` and ``events`` tables (``names``, ``rows``, ``data``: the numeric
+    columns as little-endian float64 bytes, ``coded``: ``(position, name, codes,
+    categories)`` of each text column, one int8 code per row)."""
 def run_to_dir(
     scenario: Scenario, dir: _Path, stream: int = 0, reproducible: bool = False
-) -> Tuple[Dict[str, Any], Optional[str], List[str]]: ...
+) -> Tuple[Dict[str, Any], Optional[str], List[str]]:
+    """``oosim run --out dir``; Ctrl-C raises KeyboardInterrupt and leaves ``dir`` as it was."""
 def paper(out: _Path = "report", scenarios: _Path = "scenarios/paper") -> Dict[str, Any]: ...
 def to_toml(value: Dict[str, Any]) -> str: ...
 def rust_run_seconds(scenario: Scenario, repeats: int, keep_rows: bool = True) -> List[float]:

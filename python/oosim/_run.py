@@ -148,6 +148,9 @@ class Run:
         The rows are produced again by the Rust writer from the same scenario and noise
         stream (the integrator is deterministic); the figures written are checked against
         :attr:`summary`. Returns the paths written, by name.
+
+        Ctrl-C stops the writing run and raises ``KeyboardInterrupt``: nothing is renamed
+        into place, the temporary files are removed, and ``path`` holds what it held before.
         """
         summary, _failure, files = _oosim.run_to_dir(
             self.scenario, os.fspath(path), self._stream, self._reproducible
