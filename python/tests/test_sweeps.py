@@ -4,7 +4,6 @@ long sweep; the GIL is released while runs go on."""
 
 from __future__ import annotations
 
-import os
 import textwrap
 import threading
 import time
