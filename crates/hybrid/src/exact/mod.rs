@@ -27,6 +27,7 @@
 //! [`crate::SimError::SlidingNotAffine`].
 
 mod boundary;
+mod chunk;
 mod isolate;
 mod phase;
 mod propagator;
@@ -48,10 +49,8 @@ use phase::{Phase, PhaseCache, SlotRows};
 use propagator::{row_mat, ExpmCache, Served, Taylor};
 use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTION};
 
-/// Longest chunk (s).
-const CHUNK_MAX: f64 = 1.0;
-/// Largest `|M|_inf h` of a chunk (the Taylor expansion's radius in units of `1 / |M|`).
-const CHUNK_NORM: f64 = 2.0;
+pub use chunk::chunk_length;
+use chunk::CHUNK_MAX;
 
 /// The exact propagator's state (allocated once per run).
 #[derive(Debug, Clone)]
@@ -392,11 +391,7 @@ impl<M: AffineModel> Engine<M> for Exact {
             Some(s) => Some(self.sliding_phase(model, t, s)?),
         };
         let ph = &mut self.phases.list[self.cur];
-        self.h_max = if ph.rho > 0.0 {
-            CHUNK_MAX.min(CHUNK_NORM / ph.rho)
-        } else {
-            CHUNK_MAX
-        };
+        self.h_max = ph.h_max;
         self.rows.clear();
         for a in &core.active {
             self.rows.push(match a.slot {
@@ -579,6 +574,7 @@ impl<M: AffineModel> Engine<M> for Exact {
             t_piece: self.t_piece,
             q_piece: &self.q_piece,
             running: std::cell::RefCell::new(self.running.clone()),
+            buffers: std::cell::RefCell::new(std::mem::take(&mut self.ibuf)),
         };
         let step = StepView {
             model: &*core.model,
@@ -589,5 +585,6 @@ impl<M: AffineModel> Engine<M> for Exact {
             sliding: core.sliding.as_ref(),
         };
         core.obs.on_step(&step);
+        self.ibuf = view.buffers.into_inner();
     }
 }

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
 
+use super::chunk::{longest_chunk, scaled_norm};
 use super::propagator::{matrix_hash, norm_inf, Lengths, Sparse};
 
 /// Largest number of phases kept (the cache is cleared past it).
@@ -68,6 +69,8 @@ pub(crate) struct Phase {
     pub sparse: Sparse,
     pub m_key: u64,
     pub rho: f64,
+    /// The longest chunk of the phase (s, [`longest_chunk`]).
+    pub h_max: f64,
     /// The quadratures' integrand terms, or `None` (adaptive quadrature).
     pub terms: Option<Vec<SparseTerm>>,
     /// Rows of model guard `i` (read on first use), by guard index.
@@ -98,22 +101,20 @@ impl Phase {
                 .collect()
         });
         Self {
-            m_key: matrix_hash(&m),
-            rho: norm_inf(&m, n),
-            sparse: Sparse::from_dense(&m, n),
-            m,
             terms,
-            rows: Vec::new(),
-            lengths: Lengths::default(),
+            ..Self::from_matrix(m, n)
         }
     }
 
     /// A phase of the matrix `m` (`n` x `n`) with no quadrature terms (a sliding phase).
     pub fn from_matrix(m: Vec<f64>, n: usize) -> Self {
+        let sparse = Sparse::from_dense(&m, n);
+        let rho = norm_inf(&m, n);
         Self {
             m_key: matrix_hash(&m),
-            rho: norm_inf(&m, n),
-            sparse: Sparse::from_dense(&m, n),
+            rho,
+            h_max: longest_chunk(rho, scaled_norm(&sparse, n)),
+            sparse,
             m,
             terms: None,
             rows: Vec::new(),

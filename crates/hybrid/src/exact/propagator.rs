@@ -58,6 +58,20 @@ impl Sparse {
     }
 }
 
+impl Sparse {
+    /// `out = |M| v` (entrywise absolute values of `M`).
+    pub fn abs_mat_vec(&self, v: &[f64], out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            let (a, b) = (self.ptr[i], self.ptr[i + 1]);
+            *o = self.idx[a..b]
+                .iter()
+                .zip(&self.val[a..b])
+                .map(|(&j, c)| c.abs() * v[j])
+                .sum();
+        }
+    }
+}
+
 /// `out = c M` (a row times the row-major matrix).
 pub(crate) fn row_mat(c: &[f64], m: &[f64], out: &mut [f64]) {
     let n = c.len();
@@ -330,6 +344,21 @@ impl Taylor {
         out.copy_from_slice(&self.v[self.degree * n..(self.degree + 1) * n]);
         for k in (0..self.degree).rev() {
             let vk = &self.v[k * n..(k + 1) * n];
+            for (o, a) in out.iter_mut().zip(vk) {
+                *o = *o * s + a;
+            }
+        }
+    }
+
+    /// The leading `out.len()` components of `z(t)` into `out` (Horner in `s = t - t_a`, the
+    /// same arithmetic per component as [`Taylor::z_at`]).
+    pub fn z_head_at(&self, t: f64, out: &mut [f64]) {
+        let n = self.nz;
+        let m = out.len();
+        let s = t - self.t_a;
+        out.copy_from_slice(&self.v[self.degree * n..self.degree * n + m]);
+        for k in (0..self.degree).rev() {
+            let vk = &self.v[k * n..k * n + m];
             for (o, a) in out.iter_mut().zip(vk) {
                 *o = *o * s + a;
             }

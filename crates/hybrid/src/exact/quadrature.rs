@@ -169,16 +169,6 @@ pub(crate) struct Integrand<'a, M: HybridModel> {
 }
 
 impl<'a, M: HybridModel> Integrand<'a, M> {
-    pub fn new(
-        model: &'a M,
-        mode: &'a M::Mode,
-        sliding: Option<&'a SlidingState<M::Mode>>,
-        traj: &'a Taylor,
-        floor: &'a [f64],
-    ) -> Self {
-        Self::with_buffers(model, mode, sliding, traj, floor, Buffers::default())
-    }
-
     /// An integrand on the storage `b` (given back by [`Integrand::into_buffers`]).
     pub fn with_buffers(
         model: &'a M,
@@ -365,6 +355,8 @@ pub(crate) struct ExactView<'a, M: HybridModel> {
     pub t_piece: f64,
     pub q_piece: &'a [f64],
     pub running: std::cell::RefCell<Running>,
+    /// The integrand's storage, reused from evaluation to evaluation.
+    pub buffers: std::cell::RefCell<Buffers>,
 }
 
 impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
@@ -372,7 +364,15 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         self.model.dim()
     }
     fn eval(&self, t: f64, out: &mut [f64]) {
-        let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj, self.floor);
+        let b = self.buffers.take();
+        let mut f = Integrand::with_buffers(
+            self.model,
+            self.mode,
+            self.sliding,
+            self.traj,
+            self.floor,
+            b,
+        );
         f.forms = self.forms;
         let q = f.q;
         f.state(t);
@@ -380,14 +380,14 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         self.running
             .borrow_mut()
             .advance(&mut f, (self.t_piece, self.q_piece), t, &mut out[q..]);
+        self.buffers.replace(f.into_buffers());
     }
     fn eval_head(&self, t: f64, out: &mut [f64]) {
-        let mut f = Integrand::new(self.model, self.mode, self.sliding, self.traj, self.floor);
-        if out.len() > f.q {
+        if out.len() > self.model.quadrature_start() {
             return self.eval(t, out);
         }
-        f.state(t);
-        out.copy_from_slice(&f.x[..out.len()]);
+        // The leading components of z(t) are the state's (no quadrature is read).
+        self.traj.z_head_at(t, out);
     }
 }
 
