@@ -9,6 +9,8 @@
 
 #[path = "support/exact.rs"]
 mod exact;
+#[path = "support/generic_peer.rs"]
+mod generic_peer;
 #[path = "support/peer.rs"]
 mod peer;
 

@@ -1,6 +1,6 @@
 //! A peer for any hybrid model: `ode_solvers`' Dopri5 between events, the jump and kink
-//! guards located by the Illinois method on its continuous output (as `peer.rs` does for the
-//! one-dimensional loop), time events as segment ends. Observe guards are ignored (they do not
+//! guards located by the Illinois method on its continuous output to 1e-13 s, time events as
+//! segment ends (`peer.rs` records the one-dimensional loop's thruster switchings on it). Observe guards are ignored (they do not
 //! change the trajectory), which favours the peer.
 #![allow(dead_code)]
 
@@ -67,9 +67,23 @@ pub fn run<M: HybridModel>(
     rtol: f64,
     atol: f64,
 ) -> GenericRun {
+    run_observed(model, x, mode, t_end, (rtol, atol), |_, _| {})
+}
+
+/// [`run`], calling `after(t, mode)` after the initial jump and after every segment's end
+/// (its time event or guard jump), with the mode the run goes on in.
+pub fn run_observed<M: HybridModel>(
+    model: &mut M,
+    x: &mut [f64],
+    mode: &mut M::Mode,
+    t_end: f64,
+    (rtol, atol): (f64, f64),
+    mut after: impl FnMut(f64, &M::Mode),
+) -> GenericRun {
     let mut out = GenericRun::default();
     let mut t = 0.0;
     model.jump(Jump::Initial, t, x, mode);
+    after(t, mode);
     let mut watched: Vec<(usize, Direction)> = Vec::new();
     while t < t_end {
         watched.clear();
@@ -150,6 +164,7 @@ pub fn run<M: HybridModel>(
                 model.jump(Jump::Guard(i), t, x, mode);
             }
         }
+        after(t, mode);
     }
     out
 }
