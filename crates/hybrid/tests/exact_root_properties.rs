@@ -256,7 +256,9 @@ fn grazing(sys: &System, z0: &Vector4<f64>, t_star: f64, depth: f64, c: [f64; 4]
 /// The exact engine's chunk ends (s) up to `t_end` for the constant matrix `m`: chained
 /// chunks of the engine's longest chunk for `m` from 0, summed as the engine sums them.
 fn chunk_ends(m: &Matrix4<f64>, t_end: f64) -> Vec<f64> {
-    let rows: Vec<f64> = (0..4).flat_map(|i| (0..4).map(move |j| m[(i, j)])).collect();
+    let rows: Vec<f64> = (0..4)
+        .flat_map(|i| (0..4).map(move |j| m[(i, j)]))
+        .collect();
     let h = oosim_hybrid::exact::chunk_length(&rows, 4);
     let mut ends = Vec::new();
     let mut t = 0.0;

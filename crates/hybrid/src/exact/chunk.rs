@@ -98,7 +98,10 @@ mod tests {
         let m = [0.0, 10.0, -0.1, 0.0];
         let rho_d = scaled_norm(&Sparse::from_dense(&m, 2), 2);
         assert!((rho_d - 1.0).abs() < 1e-2, "{rho_d}");
-        assert!(rho_d >= 1.0 - 1e-12, "no norm is below the spectral radius: {rho_d}");
+        assert!(
+            rho_d >= 1.0 - 1e-12,
+            "no norm is below the spectral radius: {rho_d}"
+        );
         assert_eq!(chunk_length(&m, 2), CHUNK_MAX.min(CHUNK_NORM / rho_d));
         // A diagonal matrix: the scaling changes nothing.
         let m = [-3.0, 0.0, 0.0, 2.0];
