@@ -1,6 +1,6 @@
 //! The guards' values at a chunk's end, read as the loop reads them.
 //!
-//! The engine chooses its own boundaries (chunk ends every `min(1 s, 2 / |M|_inf)`, cached
+//! The engine chooses its own boundaries (chunk ends every longest chunk of `chunk.rs`, cached
 //! lengths, landings on time events), and a root may fall exactly on one. Two readings of a
 //! guard exist there: the chunk's polynomial at its end, and the model's guard
 //! ([`crate::HybridModel::guard`], the sliding exits' rates) on the propagated state `z(t1)`,

@@ -7,7 +7,8 @@
 //!
 //! - **Propagation** (`propagator.rs`): at every segment start (after the initial jump, a jump
 //!   group, a time event, a quadrature kink) the state is lifted, `z = lift(t, x, mode)`, and
-//!   the segment is chained in chunks of at most `min(1 s, 2 / |M|_inf)`, each
+//!   the segment is chained in chunks of at most `min(1 s, 2 / rho_D, 24 / |M|_inf)`
+//!   (`chunk.rs`: `rho_D` is `M`'s infinity norm in a diagonal scaling), each
 //!   `z(t_a + h) = expm(M h) z(t_a)` with `expm(M h)` from nalgebra, cached per `(M, h)`
 //!   (a length met once is evaluated on the chunk's Taylor expansion instead). What the model
 //!   gives per phase (`M`, guard rows, integrand terms) is read once per phase key
