@@ -11,7 +11,8 @@
 //! - [`geometry`]: the body's shape, the robots, the plant and its nominal configuration;
 //! - [`dynamics`]: the equations of motion, momenta, energy and manipulator power;
 //! - [`thrusters`]: thruster mounts (position, direction, force) and the default layout;
-//! - [`plume`]: exhaust cones and the plume-safety rule that disables thrusters.
+//! - [`plume`]: exhaust cones and the plume-safety rule that disables thrusters;
+//! - [`rigid`]: the body and robots locked into one rigid assembly (the PD baseline's plant).
 //!
 //! Like the one-dimensional plants it knows no controller and no integrator.
 
@@ -19,12 +20,14 @@ pub mod dynamics;
 mod error;
 pub mod geometry;
 pub mod plume;
+pub mod rigid;
 pub mod thrusters;
 
 pub use dynamics::RobotInput;
 pub use error::PlanarError;
 pub use geometry::{PlanarBody, PlanarPlant, PlanarRobot, Shape};
 pub use plume::{plume_check, Disabled, PlumeCone, PlumeHit};
+pub use rigid::RigidAssembly;
 pub use thrusters::{default_layout, ThrusterMount};
 
 /// Number of state components per rigid body: `[x, y, theta, vx, vy, omega]`.
