@@ -68,7 +68,7 @@ pub struct RobotCommand {
 pub const MOMENT_LENGTH: f64 = 0.1;
 
 /// `Gi Gi^T` of one grasp with arm `a` (m), moment column if `firm`.
-fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
+pub(super) fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
     let w2 = if firm {
         MOMENT_LENGTH * MOMENT_LENGTH
     } else {
@@ -80,7 +80,7 @@ fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
 
 /// `Gi^T lambda` (with the moment column's weight): the wrench `(fx, fy, m)` of one grasp
 /// (`m = 0` for a point grasp).
-fn grasp_transpose(a: [f64; 2], firm: bool, l: [f64; 3]) -> [f64; 3] {
+pub(super) fn grasp_transpose(a: [f64; 2], firm: bool, l: [f64; 3]) -> [f64; 3] {
     let w2 = if firm {
         MOMENT_LENGTH * MOMENT_LENGTH
     } else {
@@ -97,7 +97,7 @@ fn grasp_apply(a: [f64; 2], firm: bool, w: [f64; 3]) -> [f64; 3] {
 
 /// Solves the symmetric 3x3 system `m z = b` by Cramer's rule, `None` if `|det|` is below
 /// `1e-12` of the product of the diagonal (numerically singular).
-fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+pub(super) fn solve3(m: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: &[[f64; 3]; 3]| {
         m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
             - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])

@@ -3,6 +3,8 @@
 
 pub mod allocation;
 pub mod backstepping;
+pub mod pd;
 
 pub use allocation::{AllocatedThruster, Allocation, AllocationConfig, Competitor, MAX_ALLOCATED};
-pub use backstepping::{PlanarBackstepping, RobotCommand};
+pub use backstepping::{PlanarBackstepping, RobotCommand, MOMENT_LENGTH};
+pub use pd::{PlanarPd, WrenchShare};
