@@ -17,7 +17,7 @@ use oosim_plants::planar::{rotate, RigidAssembly, OMEGA, THETA, VX, VY, X, Y};
 use oosim_plants::Desired;
 use serde::{Deserialize, Serialize};
 
-use super::backstepping::{grasp_gram, grasp_transpose, solve3, MOMENT_LENGTH};
+use super::backstepping::{grasp_gram, grasp_transpose, solve3};
 use crate::error::{check, ControllerError};
 
 /// Gains of the planar on-off PD, per inertial axis `(x, y, theta)`.
@@ -71,7 +71,7 @@ impl PlanarPd {
 ///
 /// Robot `j`'s wrench `(fj, mj)` (body frame, N, and N m about its centre of mass) adds
 /// `Gj (fj, mj / w) = (fj, sj x fj + mj)` to the assembly's wrench about the combined centre
-/// of mass (`sj` its offset, `w` = [`MOMENT_LENGTH`]). The split minimises
+/// of mass (`sj` its offset, `w` = [`MOMENT_LENGTH`](super::MOMENT_LENGTH)). The split minimises
 /// `sum_j |fj|^2 + (mj / w)^2` subject to `sum_j Gj (fj, mj / w) = W`, i.e.
 /// `(fj, mj / w) = Gj^T (sum_i Gi Gi^T)^-1 W`: a torque goes mostly into forces at the robots'
 /// lever arms. Every `Gj` is invertible (`det = w`), so the sum is always invertible.
@@ -119,6 +119,7 @@ impl WrenchShare {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planar::MOMENT_LENGTH;
     use oosim_plants::planar::{cross, PlanarBody, PlanarPlant, PlanarRobot, Shape};
 
     fn assembly() -> RigidAssembly {

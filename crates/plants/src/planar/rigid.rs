@@ -170,14 +170,18 @@ mod tests {
     }
 
     fn inputs() -> Vec<RobotInput> {
-        [([30.0, -12.0], 4.0), ([-7.0, 25.0], -2.5), ([11.0, 3.0], 1.5)]
-            .iter()
-            .map(|&(thrust, torque)| RobotInput {
-                thrust,
-                torque,
-                ..RobotInput::default()
-            })
-            .collect()
+        [
+            ([30.0, -12.0], 4.0),
+            ([-7.0, 25.0], -2.5),
+            ([11.0, 3.0], 1.5),
+        ]
+        .iter()
+        .map(|&(thrust, torque)| RobotInput {
+            thrust,
+            torque,
+            ..RobotInput::default()
+        })
+        .collect()
     }
 
     /// The locked assembly is the free plant driven by the arm forces that keep every robot

@@ -1,11 +1,12 @@
 //! Building the planar closed loop from its parts: plume rule, allocations, valves, guards.
 
 use oosim_controllers::planar::{
-    AllocatedThruster, Allocation, AllocationConfig, PlanarBackstepping,
+    AllocatedThruster, Allocation, AllocationConfig, PlanarBackstepping, PlanarPd, WrenchShare,
+    MAX_ALLOCATED,
 };
 use oosim_controllers::{ControllerError, Reference, Side, Thruster, ThrusterConfig};
 use oosim_plants::planar::{
-    plume_check, Disabled, PlanarError, PlanarPlant, PlumeCone, ThrusterMount,
+    plume_check, Disabled, PlanarError, PlanarPlant, PlumeCone, RigidAssembly, ThrusterMount,
 };
 
 use super::model::{PlanarGuard, PlanarMode};
@@ -33,9 +34,37 @@ pub struct PlanarSetup {
     /// The allocation's torque length and propellant weight (every robot).
     pub allocation: AllocationConfig,
     /// The control law.
-    pub controller: PlanarBackstepping,
+    pub controller: PlanarControl,
     /// The body's references for `x`, `y` and `theta` (m, m, rad).
     pub references: [Reference; 3],
+}
+
+/// The planar control laws (docs/planar.md).
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlanarControl {
+    /// Backstepping: manipulators at the grasps, one allocation per robot.
+    Backstepping(PlanarBackstepping),
+    /// The on-off PD baseline: the body and robots locked into one rigid assembly, its wrench
+    /// command allocated over every robot's enabled thrusters.
+    Pd(PlanarPd),
+}
+
+/// The law as the loop runs it.
+#[derive(Debug, Clone)]
+pub(super) enum Law {
+    Backstepping(PlanarBackstepping),
+    Pd(PdParts),
+}
+
+/// The PD baseline's parts: the law, the locked assembly, and the split of its wrench per
+/// robot when the robots keep more thrusters than one exhaustive allocation takes.
+#[derive(Debug, Clone)]
+pub(super) struct PdParts {
+    pub(super) law: PlanarPd,
+    pub(super) assembly: RigidAssembly,
+    /// `None`: one allocation over all enabled thrusters (at most [`MAX_ALLOCATED`]);
+    /// `Some`: one per robot, each on its share.
+    pub(super) share: Option<WrenchShare>,
 }
 
 /// Why a planar setup cannot be assembled.
@@ -61,13 +90,17 @@ pub enum SetupError {
 #[derive(Debug, Clone)]
 pub struct PlanarLoop {
     pub(super) plant: PlanarPlant,
-    pub(super) controller: PlanarBackstepping,
+    pub(super) law: Law,
     pub(super) references: [Reference; 3],
     /// Per robot: the enabled thrusters' indices into its mount list.
     pub(super) enabled: Vec<Vec<usize>>,
     /// Per robot: the enabled mounts (same order as `enabled`).
     pub(super) mounts: Vec<Vec<ThrusterMount>>,
-    /// Per robot: the precomputed allocation over its enabled thrusters.
+    /// Per allocation group: its thrusters as `(robot, enabled index)`. Backstepping and the
+    /// PD's per-robot split: group `j` is robot `j`'s enabled thrusters; the PD's single
+    /// allocation: one group of every enabled thruster, robot by robot.
+    pub(super) groups: Vec<Vec<(usize, usize)>>,
+    /// Per group: the precomputed allocation over its thrusters.
     pub(super) allocations: Vec<Allocation>,
     /// The thrusters the plume rule disabled, and why.
     pub(super) disabled: Vec<Disabled>,
@@ -102,18 +135,17 @@ impl PlanarLoop {
                 thrusters.len()
             )));
         }
-        controller
-            .validate(n)
-            .map_err(|source| SetupError::Controller { robot: 0, source })?;
+        let ctl_err = |source| SetupError::Controller { robot: 0, source };
+        match &controller {
+            PlanarControl::Backstepping(c) => c.validate(n).map_err(ctl_err)?,
+            PlanarControl::Pd(c) => c.validate().map_err(ctl_err)?,
+        }
         for r in &references {
-            r.validate()
-                .map_err(|source| SetupError::Controller { robot: 0, source })?;
+            r.validate().map_err(ctl_err)?;
         }
         let mounts: Vec<Vec<ThrusterMount>> = thrusters.iter().map(|t| t.mounts.clone()).collect();
         let disabled = plume_check(&plant, &mounts, &plume);
         let mut enabled = Vec::with_capacity(n);
-        let mut enabled_mounts = Vec::with_capacity(n);
-        let mut allocations = Vec::with_capacity(n);
         let mut valve_configs = Vec::with_capacity(n);
         let mut valves = Vec::with_capacity(n);
         let mut first_thruster = Vec::with_capacity(n);
@@ -130,7 +162,6 @@ impl PlanarLoop {
                 .filter(|&k| !disabled.iter().any(|d| d.robot == j && d.thruster == k))
                 .collect();
             let err = |source| SetupError::Controller { robot: j, source };
-            let mut alloc_in = Vec::with_capacity(on.len());
             let mut robot_valves = Vec::with_capacity(on.len());
             for &k in &on {
                 let (m, v) = (&t.mounts[k], &t.valves[k]);
@@ -141,33 +172,91 @@ impl PlanarLoop {
                         v.force, m.force
                     )));
                 }
-                alloc_in.push(AllocatedThruster {
-                    wrench: m.wrench(),
-                    force: m.force,
-                    trigger: v.trigger,
-                    hysteresis: v.hysteresis,
-                });
                 robot_valves.push(Thruster::new(Self::valve_of(v), Side::Left).map_err(err)?);
             }
-            allocations.push(Allocation::new(&alloc_in, allocation).map_err(err)?);
-            enabled_mounts.push(on.iter().map(|&k| t.mounts[k]).collect());
-            valve_configs.push(on.iter().map(|&k| t.valves[k]).collect());
+            valve_configs.push(on.iter().map(|&k| t.valves[k]).collect::<Vec<_>>());
             first_thruster.push(total);
             total += on.len();
             valves.push(robot_valves);
             enabled.push(on);
         }
+        let enabled_mounts: Vec<Vec<ThrusterMount>> = enabled
+            .iter()
+            .zip(&thrusters)
+            .map(|(on, t)| on.iter().map(|&k| t.mounts[k]).collect())
+            .collect();
+        let per_robot: Vec<Vec<(usize, usize)>> = enabled
+            .iter()
+            .enumerate()
+            .map(|(j, on)| (0..on.len()).map(|k| (j, k)).collect())
+            .collect();
+        let (law, groups) = match controller {
+            PlanarControl::Backstepping(c) => (Law::Backstepping(c), per_robot),
+            PlanarControl::Pd(c) => {
+                let assembly = RigidAssembly::new(&plant);
+                if total <= MAX_ALLOCATED {
+                    let union = per_robot.into_iter().flatten().collect();
+                    let parts = PdParts {
+                        law: c,
+                        assembly,
+                        share: None,
+                    };
+                    (Law::Pd(parts), vec![union])
+                } else {
+                    let share = Some(WrenchShare::new(&assembly));
+                    let parts = PdParts {
+                        law: c,
+                        assembly,
+                        share,
+                    };
+                    (Law::Pd(parts), per_robot)
+                }
+            }
+        };
+        // Each thruster's wrench as its group's allocation sees it: on its robot (robot
+        // frame) per robot, on the assembly (body frame, about the combined centre) for the
+        // PD's single allocation.
+        let mut allocations = Vec::with_capacity(groups.len());
+        for members in &groups {
+            let robot = members.first().map_or(0, |m| m.0);
+            let mut alloc_in = Vec::with_capacity(members.len());
+            for &(j, k) in members {
+                let (m, v) = (&enabled_mounts[j][k], &valve_configs[j][k]);
+                let wrench = match &law {
+                    Law::Pd(PdParts {
+                        assembly,
+                        share: None,
+                        ..
+                    }) => assembly.body_wrench(j, m.wrench()),
+                    _ => m.wrench(),
+                };
+                alloc_in.push(AllocatedThruster {
+                    wrench,
+                    force: m.force,
+                    trigger: v.trigger,
+                    hysteresis: v.hysteresis,
+                });
+            }
+            allocations.push(
+                Allocation::new(&alloc_in, allocation)
+                    .map_err(|source| SetupError::Controller { robot, source })?,
+            );
+        }
+        let pd = matches!(law, Law::Pd(_));
         let mut guards = Vec::new();
-        for (j, on) in enabled.iter().enumerate() {
-            if !on.is_empty() {
-                guards.push(PlanarGuard::Allocation(j));
+        for (g, members) in groups.iter().enumerate() {
+            if !members.is_empty() {
+                guards.push(PlanarGuard::Allocation(g));
             }
         }
-        for j in 0..n {
-            guards.push(PlanarGuard::ManipulatorPower(j));
-            guards.push(PlanarGuard::ForceLimit(j));
-            if plant.robots[j].torque_limit.is_some() {
-                guards.push(PlanarGuard::TorqueLimit(j));
+        // Locked arms (PD) carry no manipulator force and never change their reach.
+        if !pd {
+            for j in 0..n {
+                guards.push(PlanarGuard::ManipulatorPower(j));
+                guards.push(PlanarGuard::ForceLimit(j));
+                if plant.robots[j].torque_limit.is_some() {
+                    guards.push(PlanarGuard::TorqueLimit(j));
+                }
             }
         }
         for (j, on) in enabled.iter().enumerate() {
@@ -175,20 +264,23 @@ impl PlanarLoop {
                 guards.push(PlanarGuard::ThrusterPower(j, k));
             }
         }
-        for j in 0..n {
-            guards.push(PlanarGuard::Reach(j));
+        if !pd {
+            for j in 0..n {
+                guards.push(PlanarGuard::Reach(j));
+            }
         }
         let mode = PlanarMode {
-            subsets: vec![0; n],
+            subsets: vec![0; groups.len()],
             valves,
             segment_end: f64::INFINITY,
         };
         let lp = Self {
             plant,
-            controller,
+            law,
             references,
             enabled,
             mounts: enabled_mounts,
+            groups,
             allocations,
             disabled,
             guards,
@@ -197,6 +289,19 @@ impl PlanarLoop {
             valve_configs,
         };
         Ok((lp, mode))
+    }
+
+    /// The allocation groups: per group, its thrusters as `(robot, enabled index)` (0-based).
+    /// Backstepping, and the PD baseline with more than 12 enabled thrusters in all, have one
+    /// group per robot (group `j` = robot `j`'s enabled thrusters); the PD baseline with at
+    /// most 12 has one group of every enabled thruster.
+    pub fn allocation_groups(&self) -> &[Vec<(usize, usize)>] {
+        &self.groups
+    }
+
+    /// Whether the loop runs the on-off PD baseline (the body and robots locked rigidly).
+    pub fn is_pd(&self) -> bool {
+        matches!(self.law, Law::Pd(_))
     }
 
     /// The valve the closed loop drives for a thruster: the allocation decides its command

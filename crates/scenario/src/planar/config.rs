@@ -169,19 +169,29 @@ impl Default for AllocationSection {
     }
 }
 
-/// `[controller]` of a planar scenario.
+/// `[controller]` of a planar scenario: `kind = "backstepping"` takes `body_gain`,
+/// `robot_gains` and `thrust_law`; `kind = "pd_on_off"` (the on-off PD baseline on the locked
+/// assembly) takes `kp` and `kd`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerSection {
-    /// Must be `"backstepping"`.
+    /// `"backstepping"` or `"pd_on_off"`.
     pub kind: String,
-    /// Body gain `K0` (1/s), > 0.
-    pub body_gain: f64,
-    /// Robot gains `Kj` (1/s), > 0, one per robot.
-    pub robot_gains: Vec<f64>,
-    /// `"paper"` or `"consistent"`. (default `"paper"`)
-    #[serde(default)]
-    pub thrust_law: oosim_controllers::ThrustLaw,
+    /// Body gain `K0` (1/s), > 0 (backstepping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body_gain: Option<f64>,
+    /// Robot gains `Kj` (1/s), > 0, one per robot (backstepping).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub robot_gains: Option<Vec<f64>>,
+    /// `"paper"` or `"consistent"` (backstepping). (default `"paper"`)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_law: Option<oosim_controllers::ThrustLaw>,
+    /// PD proportional gains `[x, y, theta]` (N/m, N/m, N m/rad), >= 0 (pd_on_off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kp: Option<[f64; 3]>,
+    /// PD derivative gains `[x, y, theta]` (N s/m, N s/m, N m s/rad), >= 0 (pd_on_off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kd: Option<[f64; 3]>,
 }
 
 /// `[reference]`: `[reference.x]`, `[reference.y]`, `[reference.theta]`, each a 1-D

@@ -9,13 +9,14 @@
 
 mod build;
 pub mod config;
+mod controller;
 mod load;
 mod model;
 mod record;
 mod run;
 mod validate;
 
-pub use build::{PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
+pub use build::{PlanarControl, PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
 pub use config::PlanarScenario;
 pub use load::is_planar;
 pub use model::{PlanarGuard, PlanarMode};

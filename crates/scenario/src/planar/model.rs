@@ -8,15 +8,17 @@ use oosim_plants::planar::{
 };
 use oosim_plants::Desired;
 
-use super::build::PlanarLoop;
+use super::build::{Law, PdParts, PlanarLoop};
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
 /// What each guard of the planar loop watches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum PlanarGuard {
-    /// Robot `j`'s allocation margin (N^2): falls through zero where the thrust command
-    /// leaves the region of command space in which the current subset is chosen (a jump).
+    /// Allocation group `g`'s margin (N^2; group `j` is robot `j` except under the PD
+    /// baseline's single allocation, [`PlanarLoop::allocation_groups`]): falls through zero
+    /// where the thrust command leaves the region of command space in which the current
+    /// subset is chosen (a jump).
     Allocation(usize),
     /// Robot `j`'s manipulator power `P_j` (W): a kink of `max(P_j, 0)`.
     ManipulatorPower(usize),
@@ -48,8 +50,8 @@ impl PlanarGuard {
 /// The discrete state of the planar loop.
 #[derive(Debug, Clone)]
 pub struct PlanarMode {
-    /// Per robot: the subset of its enabled thrusters the allocation commands (bit `k` =
-    /// enabled thruster `k`).
+    /// Per allocation group: the subset of its thrusters the allocation commands (bit `i` =
+    /// the group's `i`-th thruster; for a robot's group, its enabled thruster `i`).
     pub subsets: Vec<u16>,
     /// Per robot: one valve per enabled thruster, commanded 1 or 0 by the allocation.
     pub valves: Vec<Vec<Thruster>>,
@@ -63,6 +65,9 @@ pub(super) struct Signals {
     pub(super) commands: [RobotCommand; MAX_ROBOTS],
     pub(super) inputs: [RobotInput; MAX_ROBOTS],
     pub(super) desired: [Desired; 3],
+    /// Per allocation group: its command `(Fx, Fy, T)` (N, N, N m) in the frame its
+    /// allocation's wrenches are given in.
+    pub(super) group_commands: [[f64; 3]; MAX_ROBOTS],
 }
 
 impl PlanarLoop {
@@ -93,8 +98,27 @@ impl PlanarLoop {
         let desired = self.desired(t, mode);
         let n = self.plant.robot_count();
         let mut commands = [RobotCommand::default(); MAX_ROBOTS];
-        self.controller
-            .output(&self.plant, z, &desired, &mut commands[..n]);
+        let mut group_commands = [[0.0; 3]; MAX_ROBOTS];
+        match &self.law {
+            Law::Backstepping(c) => {
+                c.output(&self.plant, z, &desired, &mut commands[..n]);
+                for (g, c) in group_commands.iter_mut().zip(&commands[..n]) {
+                    *g = c.thrust;
+                }
+            }
+            Law::Pd(PdParts { law, share, .. }) => {
+                let w = law.command(z, &desired);
+                match share {
+                    None => group_commands[0] = w,
+                    Some(share) => {
+                        for j in 0..n {
+                            group_commands[j] = share.share(j, w);
+                            commands[j].thrust = group_commands[j];
+                        }
+                    }
+                }
+            }
+        }
         let mut inputs = [RobotInput::default(); MAX_ROBOTS];
         for j in 0..n {
             let r = &self.plant.robots[j];
@@ -127,6 +151,7 @@ impl PlanarLoop {
             commands,
             inputs,
             desired,
+            group_commands,
         }
     }
 
@@ -144,8 +169,8 @@ impl PlanarLoop {
 
     fn guard_value(&self, i: usize, z: &[f64], mode: &PlanarMode, s: &Signals) -> f64 {
         match self.guards[i] {
-            PlanarGuard::Allocation(j) => {
-                self.allocations[j].margin(mode.subsets[j], s.commands[j].thrust)
+            PlanarGuard::Allocation(g) => {
+                self.allocations[g].margin(mode.subsets[g], s.group_commands[g])
             }
             PlanarGuard::ManipulatorPower(j) => {
                 let u = &s.inputs[j];
@@ -172,24 +197,39 @@ impl PlanarLoop {
         }
     }
 
-    /// Sets robot `j`'s subset to `mask` and commands its valves accordingly at `t`.
-    fn command(&self, t: f64, j: usize, mask: u16, mode: &mut PlanarMode) {
-        mode.subsets[j] = mask;
-        for (k, valve) in mode.valves[j].iter_mut().enumerate() {
-            let on = mask >> k & 1 == 1;
+    /// Sets group `g`'s subset to `mask` and commands its valves accordingly at `t`.
+    fn command(&self, t: f64, g: usize, mask: u16, mode: &mut PlanarMode) {
+        mode.subsets[g] = mask;
+        for (i, &(j, k)) in self.groups[g].iter().enumerate() {
+            let on = mask >> i & 1 == 1;
+            let valve = &mut mode.valves[j][k];
             if on != valve.is_commanded_on() {
                 valve.reevaluate(t, f64::from(u8::from(on)));
             }
         }
     }
 
-    /// Every robot's allocation decided anew from its command (at `t = 0` and at corners,
+    /// Whether the allocation commands robot `j`'s enabled thruster `k` on in `mode`.
+    fn commanded(&self, mode: &PlanarMode, j: usize, k: usize) -> bool {
+        self.groups
+            .iter()
+            .zip(&mode.subsets)
+            .find_map(|(members, mask)| {
+                members
+                    .iter()
+                    .position(|&m| m == (j, k))
+                    .map(|i| mask >> i & 1 == 1)
+            })
+            .unwrap_or(false)
+    }
+
+    /// Every group's allocation decided anew from its command (at `t = 0` and at corners,
     /// where the commands jump with the reference's acceleration).
     fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
         let s = self.signals(t, z, mode);
-        for j in 0..self.plant.robot_count() {
-            let mask = self.allocations[j].choose(mode.subsets[j], s.commands[j].thrust);
-            self.command(t, j, mask, mode);
+        for g in 0..self.groups.len() {
+            let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
+            self.command(t, g, mask, mode);
         }
     }
 }
@@ -208,7 +248,10 @@ impl HybridModel for PlanarLoop {
     fn flow(&self, t: f64, z: &[f64], mode: &PlanarMode, dx: &mut [f64]) {
         let s = self.signals(t, z, mode);
         let n = self.plant.robot_count();
-        self.plant.flow(z, &s.inputs[..n], dx);
+        match &self.law {
+            Law::Backstepping(_) => self.plant.flow(z, &s.inputs[..n], dx),
+            Law::Pd(p) => p.assembly.flow(z, &s.inputs[..n], dx),
+        }
         let mut work = 0.0;
         let mut energy = 0.0;
         let mut recuperated = 0.0;
@@ -251,10 +294,13 @@ impl HybridModel for PlanarLoop {
         let id = self.guards[i];
         let name = id.name();
         Some(match id {
-            PlanarGuard::Allocation(j) => {
+            PlanarGuard::Allocation(g) => {
                 let spec = GuardSpec::new(name, Direction::Falling, GuardKind::Jump);
                 // A valve with a minimum on-time holds its force whatever the command does.
-                if mode.valves[j].iter().any(|v| v.config().min_on_time > 0.0) {
+                if self.groups[g]
+                    .iter()
+                    .any(|&(j, k)| mode.valves[j][k].config().min_on_time > 0.0)
+                {
                     spec.with_sliding(SlidingPolicy::Never)
                 } else {
                     spec
@@ -289,13 +335,13 @@ impl HybridModel for PlanarLoop {
                 self.reallocate(t, z, mode);
             }
             Jump::Guard(i) => {
-                if let PlanarGuard::Allocation(j) = self.guards[i] {
+                if let PlanarGuard::Allocation(g) = self.guards[i] {
                     // The competitor that reached the current subset takes over.
                     let s = self.signals(t, z, mode);
                     if let Some(c) =
-                        self.allocations[j].competitor(mode.subsets[j], s.commands[j].thrust)
+                        self.allocations[g].competitor(mode.subsets[g], s.group_commands[g])
                     {
-                        self.command(t, j, c.mask, mode);
+                        self.command(t, g, c.mask, mode);
                     }
                 }
             }
@@ -306,9 +352,9 @@ impl HybridModel for PlanarLoop {
                     mode.segment_end = self.next_corner(t);
                 }
                 for j in 0..self.plant.robot_count() {
-                    let mask = mode.subsets[j];
-                    for (k, valve) in mode.valves[j].iter_mut().enumerate() {
-                        valve.on_time(t, f64::from(u8::from(mask >> k & 1 == 1)));
+                    for k in 0..mode.valves[j].len() {
+                        let on = self.commanded(mode, j, k);
+                        mode.valves[j][k].on_time(t, f64::from(u8::from(on)));
                     }
                 }
                 if corner {

@@ -4,20 +4,20 @@
 use oosim_controllers::planar::{AllocationConfig, PlanarBackstepping, MAX_ALLOCATED};
 use oosim_controllers::{Reference, ThrusterConfig};
 use oosim_plants::planar::{
-    default_layout, plume_check, PlanarBody, PlanarPlant, PlanarRobot, PlumeCone, Shape,
-    ThrusterMount, MAX_ROBOTS,
+    default_layout, plume_check, PlanarBody, PlanarPlant, PlanarRobot, PlumeCone, RigidAssembly,
+    Shape, ThrusterMount, MAX_ROBOTS,
 };
 
-use super::build::{PlanarSetup, RobotThrusters};
+use super::build::{PlanarControl, PlanarSetup, RobotThrusters};
 use super::config::{method_allowed, PlanarScenario, RobotSection};
 use crate::config::ReferenceConfig;
 use crate::diagnostic::ErrorClass;
 use crate::validate::Finding;
 
-struct Findings(Vec<Finding>);
+pub(super) struct Findings(pub(super) Vec<Finding>);
 
 impl Findings {
-    fn push(
+    pub(super) fn push(
         &mut self,
         class: ErrorClass,
         path: String,
@@ -35,7 +35,7 @@ impl Findings {
     }
 
     /// `value` at `path` must satisfy `ok` (`allowed` in words, with the unit).
-    fn number(&mut self, path: &str, value: f64, ok: bool, allowed: &str) {
+    pub(super) fn number(&mut self, path: &str, value: f64, ok: bool, allowed: &str) {
         if !value.is_finite() {
             self.push(
                 ErrorClass::NotFinite,
@@ -55,11 +55,11 @@ impl Findings {
         }
     }
 
-    fn positive(&mut self, path: &str, value: f64, unit: &str) {
+    pub(super) fn positive(&mut self, path: &str, value: f64, unit: &str) {
         self.number(path, value, value > 0.0, &format!("> 0 {unit}"));
     }
 
-    fn non_negative(&mut self, path: &str, value: f64, unit: &str) {
+    pub(super) fn non_negative(&mut self, path: &str, value: f64, unit: &str) {
         self.number(path, value, value >= 0.0, &format!(">= 0 {unit}"));
     }
 }
@@ -285,32 +285,7 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
         s.allocation.propellant_weight,
         "N",
     );
-    let c = &s.controller;
-    if c.kind != "backstepping" {
-        f.push(
-            ErrorClass::UnknownVariant,
-            "controller.kind".into(),
-            format!("unknown planar controller kind \"{}\"", c.kind),
-            format!("\"{}\"", c.kind),
-            "backstepping",
-        );
-    }
-    f.positive("controller.body_gain", c.body_gain, "1/s");
-    if c.robot_gains.len() != n {
-        f.push(
-            ErrorClass::WrongLength,
-            "controller.robot_gains".into(),
-            format!(
-                "`controller.robot_gains` has {} gains for {n} robots",
-                c.robot_gains.len()
-            ),
-            format!("{} elements", c.robot_gains.len()),
-            "one gain per robot (1/s)",
-        );
-    }
-    for (j, k) in c.robot_gains.iter().enumerate() {
-        f.positive(&format!("controller.robot_gains[{j}]"), *k, "1/s");
-    }
+    super::controller::check(s, &mut f);
     for (axis, r) in [
         ("x", &s.reference.x),
         ("y", &s.reference.y),
@@ -361,7 +336,8 @@ fn plant_level(s: &PlanarScenario, f: &mut Findings) {
     let Ok(setup) = to_setup_unchecked(s) else {
         return;
     };
-    if !PlanarBackstepping::distributable(&setup.plant) {
+    let pd = matches!(setup.controller, PlanarControl::Pd(_));
+    if !pd && !PlanarBackstepping::distributable(&setup.plant) {
         f.push(
             ErrorClass::Conflict,
             "plant.robots".into(),
@@ -372,30 +348,42 @@ fn plant_level(s: &PlanarScenario, f: &mut Findings) {
     }
     let mounts: Vec<Vec<ThrusterMount>> =
         setup.thrusters.iter().map(|t| t.mounts.clone()).collect();
+    let disabled = plume_check(&setup.plant, &mounts, &setup.plume);
     // The deadband |w~| (2 ft - |w~|) of each thruster must not be negative, or thrusters
-    // whose wrenches cancel would fire together at zero command (docs/model.md).
+    // whose wrenches cancel would fire together at zero command (docs/model.md). The wrench
+    // is the one its allocation compares: on its robot, or (the PD's single allocation) on
+    // the locked assembly about the combined centre of mass.
+    let enabled_total = mounts.iter().map(Vec::len).sum::<usize>() - disabled.len();
+    let assembly = (pd && enabled_total <= MAX_ALLOCATED).then(|| RigidAssembly::new(&setup.plant));
     let l = s.allocation.torque_length;
-    let widest = mounts
-        .iter()
-        .flatten()
-        .map(|m| {
-            let w = m.wrench();
-            (w[0] * w[0] + w[1] * w[1] + (w[2] / l).powi(2)).sqrt()
-        })
-        .fold(0.0, f64::max);
+    let mut widest = 0.0f64;
+    for (j, ms) in mounts.iter().enumerate() {
+        for (k, m) in ms.iter().enumerate() {
+            let w = match &assembly {
+                None => m.wrench(),
+                Some(_) if disabled.iter().any(|d| d.robot == j && d.thruster == k) => continue,
+                Some(a) => a.body_wrench(j, m.wrench()),
+            };
+            widest = widest.max((w[0] * w[0] + w[1] * w[1] + (w[2] / l).powi(2)).sqrt());
+        }
+    }
     if s.thrusters.trigger < 0.5 * widest {
+        let frame = if assembly.is_some() {
+            " on the locked assembly"
+        } else {
+            ""
+        };
         f.push(
             ErrorClass::Conflict,
             "thrusters.trigger".into(),
             format!(
-                "`thrusters.trigger` = {} N is below half the largest thruster wrench |(F, T / torque_length)| = {widest} N: thrusters whose wrenches cancel would fire together at zero command",
+                "`thrusters.trigger` = {} N is below half the largest thruster wrench{frame} |(F, T / torque_length)| = {widest} N: thrusters whose wrenches cancel would fire together at zero command",
                 s.thrusters.trigger
             ),
             format!("{}", s.thrusters.trigger),
             "at least half of every thruster's scaled wrench (N); raise the trigger or allocation.torque_length",
         );
     }
-    let disabled = plume_check(&setup.plant, &mounts, &setup.plume);
     for (j, m) in mounts.iter().enumerate() {
         let on = m.len() - disabled.iter().filter(|d| d.robot == j).count();
         if on > MAX_ALLOCATED {
@@ -469,11 +457,7 @@ fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
             torque_length: s.allocation.torque_length,
             propellant_weight: s.allocation.propellant_weight,
         },
-        controller: PlanarBackstepping {
-            body_gain: s.controller.body_gain,
-            robot_gains: s.controller.robot_gains.clone(),
-            law: s.controller.thrust_law,
-        },
+        controller: super::controller::control_of(&s.controller)?,
         references: [x, y, theta],
     })
 }
