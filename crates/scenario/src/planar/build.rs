@@ -246,7 +246,8 @@ impl PlanarLoop {
         let mut guards = Vec::new();
         for (g, members) in groups.iter().enumerate() {
             if !members.is_empty() {
-                guards.push(PlanarGuard::Allocation(g));
+                guards.push(PlanarGuard::Allocation(g, 0));
+                guards.push(PlanarGuard::Allocation(g, 1));
             }
         }
         // Locked arms (PD) carry no manipulator force and never change their reach.
@@ -271,6 +272,7 @@ impl PlanarLoop {
         }
         let mode = PlanarMode {
             subsets: vec![0; groups.len()],
+            slots: vec![0; groups.len()],
             valves,
             segment_end: f64::INFINITY,
         };

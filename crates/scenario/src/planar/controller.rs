@@ -46,12 +46,7 @@ pub(super) fn check(s: &PlanarScenario, f: &mut Findings) {
                 None => missing(f, "body_gain", "backstepping", "a gain in 1/s, > 0"),
             }
             let Some(gains) = &c.robot_gains else {
-                missing(
-                    f,
-                    "robot_gains",
-                    "backstepping",
-                    "one gain per robot (1/s)",
-                );
+                missing(f, "robot_gains", "backstepping", "one gain per robot (1/s)");
                 return;
             };
             if gains.len() != n {

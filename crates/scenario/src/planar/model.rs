@@ -18,8 +18,13 @@ pub enum PlanarGuard {
     /// Allocation group `g`'s margin (N^2; group `j` is robot `j` except under the PD
     /// baseline's single allocation, [`PlanarLoop::allocation_groups`]): falls through zero
     /// where the thrust command leaves the region of command space in which the current
-    /// subset is chosen (a jump).
-    Allocation(usize),
+    /// subset is chosen (a jump). Each group has two slots (`0`, `1`) watching the same
+    /// margin, of which one is active at a time; they alternate at every change of subset,
+    /// so the guard watching the new subset's margin is not the one that just fired (the
+    /// integrator keeps a guard that just fired falling disarmed on its surface, and the new
+    /// margin may start falling at once, when a valve's minimum on-time made the command
+    /// leave the new subset's region as soon as it was entered).
+    Allocation(usize, u8),
     /// Robot `j`'s manipulator power `P_j` (W): a kink of `max(P_j, 0)`.
     ManipulatorPower(usize),
     /// `force_limit - |fj|` (N) of robot `j`'s commanded manipulator force: a kink.
@@ -37,7 +42,7 @@ impl PlanarGuard {
     /// The guard's short name in events and diagnostics.
     pub fn name(&self) -> &'static str {
         match self {
-            PlanarGuard::Allocation(_) => "allocation",
+            PlanarGuard::Allocation(..) => "allocation",
             PlanarGuard::ManipulatorPower(_) => "manipulator_power",
             PlanarGuard::ForceLimit(_) => "force_limit",
             PlanarGuard::TorqueLimit(_) => "torque_limit",
@@ -53,6 +58,9 @@ pub struct PlanarMode {
     /// Per allocation group: the subset of its thrusters the allocation commands (bit `i` =
     /// the group's `i`-th thruster; for a robot's group, its enabled thruster `i`).
     pub subsets: Vec<u16>,
+    /// Per allocation group: which of its two guard slots watches the margin (0 or 1; see
+    /// [`PlanarGuard::Allocation`]).
+    pub slots: Vec<u8>,
     /// Per robot: one valve per enabled thruster, commanded 1 or 0 by the allocation.
     pub valves: Vec<Vec<Thruster>>,
     /// The next reference corner (s) of any axis; the references are evaluated from the left
@@ -169,7 +177,7 @@ impl PlanarLoop {
 
     fn guard_value(&self, i: usize, z: &[f64], mode: &PlanarMode, s: &Signals) -> f64 {
         match self.guards[i] {
-            PlanarGuard::Allocation(g) => {
+            PlanarGuard::Allocation(g, _) => {
                 self.allocations[g].margin(mode.subsets[g], s.group_commands[g])
             }
             PlanarGuard::ManipulatorPower(j) => {
@@ -199,6 +207,9 @@ impl PlanarLoop {
 
     /// Sets group `g`'s subset to `mask` and commands its valves accordingly at `t`.
     fn command(&self, t: f64, g: usize, mask: u16, mode: &mut PlanarMode) {
+        if mask != mode.subsets[g] {
+            mode.slots[g] ^= 1;
+        }
         mode.subsets[g] = mask;
         for (i, &(j, k)) in self.groups[g].iter().enumerate() {
             let on = mask >> i & 1 == 1;
@@ -294,7 +305,10 @@ impl HybridModel for PlanarLoop {
         let id = self.guards[i];
         let name = id.name();
         Some(match id {
-            PlanarGuard::Allocation(g) => {
+            PlanarGuard::Allocation(g, slot) => {
+                if mode.slots[g] != slot {
+                    return None;
+                }
                 let spec = GuardSpec::new(name, Direction::Falling, GuardKind::Jump);
                 // A valve with a minimum on-time holds its force whatever the command does.
                 if self.groups[g]
@@ -335,7 +349,7 @@ impl HybridModel for PlanarLoop {
                 self.reallocate(t, z, mode);
             }
             Jump::Guard(i) => {
-                if let PlanarGuard::Allocation(g) = self.guards[i] {
+                if let PlanarGuard::Allocation(g, _) = self.guards[i] {
                     // The competitor that reached the current subset takes over.
                     let s = self.signals(t, z, mode);
                     if let Some(c) =
