@@ -170,6 +170,31 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "true: d = 0 and (grasp) d = reach are physical stops (impacts, locks); false: the paper's flag-only reach",
     ),
     key("controller.kp", "on-off PD stiffness kp, N/m; > 0"),
+    of(
+        "planar",
+        "controller.kind",
+        "\"backstepping\" (manipulators at the grasps) or \"pd_on_off\" (body and robots locked rigidly)",
+    ),
+    of(
+        "planar",
+        "controller.body_gain",
+        "backstepping body gain K0 on x, y and theta, 1/s; > 0",
+    ),
+    of(
+        "planar",
+        "controller.robot_gains",
+        "backstepping robot gains Kj, 1/s; one per robot, each > 0",
+    ),
+    of(
+        "planar",
+        "controller.kp",
+        "on-off PD stiffness [x, y, theta], N/m, N/m, N m/rad; each >= 0",
+    ),
+    of(
+        "planar",
+        "controller.kd",
+        "on-off PD damping [x, y, theta], N s/m, N s/m, N m s/rad; each >= 0",
+    ),
     key("controller.kd", "on-off PD damping kd, N s/m; >= 0"),
     key(
         "sensor.velocity_noise_variance",

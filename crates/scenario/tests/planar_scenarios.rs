@@ -134,3 +134,84 @@ fn bad_planar_values_are_located_with_what_is_allowed() {
         assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
     }
 }
+
+#[test]
+fn pd_controller_keys_are_checked_against_the_kind() {
+    let (_, bs) = load("collinear_fig05_06");
+    let (_, pd) = load("collinear_fig11ac_pd");
+    let cases = [
+        (
+            bs.replace(
+                "thrust_law = \"paper\"",
+                "thrust_law = \"paper\"\nkp = [1.0, 1.0, 1.0]",
+            ),
+            ErrorClass::Conflict,
+            "controller.kp",
+        ),
+        (
+            pd.replace(
+                "kp = [1305.0, 1305.0, 1068.75]",
+                "kp = [1305.0, 1305.0, 1068.75]\nbody_gain = 1.5",
+            ),
+            ErrorClass::Conflict,
+            "controller.body_gain",
+        ),
+        (
+            pd.replace("kd = [870.0, 870.0, 712.5]\n", ""),
+            ErrorClass::MissingKey,
+            "controller.kd",
+        ),
+        (
+            pd.replace("kd = [870.0, 870.0, 712.5]", "kd = [870.0, -1.0, 712.5]"),
+            ErrorClass::OutOfRange,
+            "controller.kd[1]",
+        ),
+        (
+            pd.replace("kind = \"pd_on_off\"", "kind = \"lqr\""),
+            ErrorClass::UnknownVariant,
+            "controller.kind",
+        ),
+    ];
+    for (bad, class, path) in cases {
+        let e = error_of(&bad);
+        assert_eq!((e.class, e.location.path.as_str()), (class, path), "{e}");
+        assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
+    }
+}
+
+/// The slew under the on-off PD baseline: 18 enabled thrusters, so one allocation per robot
+/// on its share; the assembly ends on the reference within the deadband's reach and the
+/// robots never leave their locked poses.
+#[test]
+fn pd_slew_ends_near_ninety_degrees_with_the_robots_locked() {
+    let (s, _) = load("pd_slew90_three_robots");
+    let (mut model, mut mode) = PlanarLoop::new(s.to_setup()).unwrap();
+    assert!(model.is_pd());
+    assert_eq!(model.disabled().len(), 6);
+    let groups = model.allocation_groups();
+    assert_eq!(groups.len(), 3);
+    assert!(groups
+        .iter()
+        .enumerate()
+        .all(|(j, g)| g.iter().all(|&(r, _)| r == j) && g.len() == 6));
+    let mut z = model.initial_state(0.0);
+    let mut sim = Simulator::new(s.solver_config());
+    sim.run(&mut model, 0.0, &mut z, &mut mode, s.duration, &mut ())
+        .unwrap();
+    // The deadband in attitude: a torque T splits into tangential forces of about
+    // T / (3 x 2 m) per robot, which fire a thruster from the trigger (15 N) on, so the PD's
+    // torque kp_theta e stays unanswered up to |e| = 3 x 2 m x 15 N / kp_theta.
+    let deadband = 3.0 * 2.0 * 15.0 / 5240.0;
+    let err = z[2] - std::f64::consts::FRAC_PI_2;
+    eprintln!("PD slew: final attitude error {err:e} rad (deadband {deadband:e} rad)");
+    assert!(err.abs() < deadband, "theta error {err} rad");
+    assert!(z[0].hypot(z[1]) < 0.01, "position ({}, {})", z[0], z[1]);
+    let body = [z[0], z[1], z[2]];
+    for j in 0..3 {
+        let nominal = model.plant().nominal_robot_pose(body, j);
+        let k = 6 * (j + 1);
+        let off = (z[k] - nominal[0]).hypot(z[k + 1] - nominal[1]);
+        assert!(off < 1e-6, "robot {j} is {off} m off its locked pose");
+        assert!((z[k + 2] - nominal[2]).abs() < 1e-6, "robot {j} attitude");
+    }
+}

@@ -19,11 +19,13 @@ pub enum PlanarGuard {
     /// baseline's single allocation, [`PlanarLoop::allocation_groups`]): falls through zero
     /// where the thrust command leaves the region of command space in which the current
     /// subset is chosen (a jump). Each group has two slots (`0`, `1`) watching the same
-    /// margin, of which one is active at a time; they alternate at every change of subset,
-    /// so the guard watching the new subset's margin is not the one that just fired (the
-    /// integrator keeps a guard that just fired falling disarmed on its surface, and the new
-    /// margin may start falling at once, when a valve's minimum on-time made the command
-    /// leave the new subset's region as soon as it was entered).
+    /// margin, of which one is active at a time. Where a valve of the group has a minimum
+    /// on-time they alternate at every change of subset, so the guard watching the new
+    /// subset's margin is not the one that just fired: the integrator keeps a guard that
+    /// just fired falling disarmed on its surface, and the new margin may start falling at
+    /// once (a valve held on by its minimum on-time ends the hold where the command is
+    /// already past the turn-on boundary). An ideal group stays on slot 0, where the sliding
+    /// check finds it.
     Allocation(usize, u8),
     /// Robot `j`'s manipulator power `P_j` (W): a kink of `max(P_j, 0)`.
     ManipulatorPower(usize),
@@ -207,7 +209,7 @@ impl PlanarLoop {
 
     /// Sets group `g`'s subset to `mask` and commands its valves accordingly at `t`.
     fn command(&self, t: f64, g: usize, mask: u16, mode: &mut PlanarMode) {
-        if mask != mode.subsets[g] {
+        if mask != mode.subsets[g] && self.holds_on(g) {
             mode.slots[g] ^= 1;
         }
         mode.subsets[g] = mask;
@@ -218,6 +220,15 @@ impl PlanarLoop {
                 valve.reevaluate(t, f64::from(u8::from(on)));
             }
         }
+    }
+
+    /// Whether a valve of group `g` has a minimum on-time: its guard slots alternate (an
+    /// ideal group keeps slot 0, so that the integrator's sliding check, which looks at the
+    /// guard that fired in the new mode, sees the surface).
+    fn holds_on(&self, g: usize) -> bool {
+        self.groups[g]
+            .iter()
+            .any(|&(j, k)| self.valve_configs[j][k].min_on_time > 0.0)
     }
 
     /// Whether the allocation commands robot `j`'s enabled thruster `k` on in `mode`.
