@@ -53,7 +53,7 @@ pub enum PlanarControl {
 #[derive(Debug, Clone)]
 pub(super) enum Law {
     Backstepping(PlanarBackstepping),
-    Pd(PdParts),
+    Pd(Box<PdParts>),
 }
 
 /// The PD baseline's parts: the law, the locked assembly, and the split of its wrench per
@@ -201,7 +201,7 @@ impl PlanarLoop {
                         assembly,
                         share: None,
                     };
-                    (Law::Pd(parts), vec![union])
+                    (Law::Pd(Box::new(parts)), vec![union])
                 } else {
                     let share = Some(WrenchShare::new(&assembly));
                     let parts = PdParts {
@@ -209,7 +209,7 @@ impl PlanarLoop {
                         assembly,
                         share,
                     };
-                    (Law::Pd(parts), per_robot)
+                    (Law::Pd(Box::new(parts)), per_robot)
                 }
             }
         };
@@ -223,11 +223,7 @@ impl PlanarLoop {
             for &(j, k) in members {
                 let (m, v) = (&enabled_mounts[j][k], &valve_configs[j][k]);
                 let wrench = match &law {
-                    Law::Pd(PdParts {
-                        assembly,
-                        share: None,
-                        ..
-                    }) => assembly.body_wrench(j, m.wrench()),
+                    Law::Pd(p) if p.share.is_none() => p.assembly.body_wrench(j, m.wrench()),
                     _ => m.wrench(),
                 };
                 alloc_in.push(AllocatedThruster {

@@ -8,7 +8,7 @@ use oosim_plants::planar::{
 };
 use oosim_plants::Desired;
 
-use super::build::{Law, PdParts, PlanarLoop};
+use super::build::{Law, PlanarLoop};
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
@@ -116,9 +116,9 @@ impl PlanarLoop {
                     *g = c.thrust;
                 }
             }
-            Law::Pd(PdParts { law, share, .. }) => {
-                let w = law.command(z, &desired);
-                match share {
+            Law::Pd(p) => {
+                let w = p.law.command(z, &desired);
+                match &p.share {
                     None => group_commands[0] = w,
                     Some(share) => {
                         for j in 0..n {
