@@ -79,3 +79,31 @@ fn planar_run_writes_outputs_and_exact_method_exits_2_naming_the_key() {
     }
     assert!(!out2.exists());
 }
+
+/// The PD baseline through the binary: the run succeeds, the locked arms put no energy in and
+/// never leave reach, the thrusters fire, and the resolved scenario.toml keeps
+/// `kind = "pd_on_off"` with its gains and no backstepping keys.
+#[test]
+fn planar_pd_run_locks_the_arms_and_keeps_its_controller_keys() {
+    let out = fresh_dir("cli_planar", "pd");
+    let o = oosim(&[
+        "run",
+        "scenarios/planar/collinear_fig11ac_pd.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "ok");
+    assert_eq!(summary["manipulator_energy"], 0.0);
+    assert_eq!(summary["reach_events"], 0);
+    assert!(summary["firings"].as_u64().unwrap() > 100, "{summary}");
+    let resolved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("kind = \"pd_on_off\""), "{resolved}");
+    assert!(
+        resolved.contains("kp = [1305.0, 1305.0, 1068.75]"),
+        "{resolved}"
+    );
+    assert!(!resolved.contains("body_gain") && !resolved.contains("thrust_law"));
+}
