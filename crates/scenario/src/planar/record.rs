@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use oosim_hybrid::{EventKind, EventRecord, HybridModel, Observer, StepView};
-use oosim_plants::planar::{BODY_DIM, THETA, X, Y};
+use oosim_plants::planar::{THETA, X, Y};
 
 use super::build::PlanarLoop;
 use super::model::{PlanarGuard, PlanarMode};
@@ -22,6 +22,14 @@ pub(super) struct PlanarRecorder {
     buf: Vec<f64>,
 }
 
+/// The per-robot wrench columns of `trajectory.csv`, after the prefix `robot<j>_`: the
+/// thrust wrench the controller commands `cj = (Fx, Fy, T)` and the summed wrench of the
+/// subset the allocation chose, both in the robot's own frame (N, N, N m; `T` about its
+/// centre of mass, counter-clockwise positive). Their difference is the allocation's error.
+pub const WRENCH_COLUMNS: [&str; 6] = [
+    "cmd_fx", "cmd_fy", "cmd_tz", "alloc_fx", "alloc_fy", "alloc_tz",
+];
+
 /// `robot<j>.thruster<k>` with 1-based indices of the robot and of the thruster in its list.
 pub(super) fn actuator(j: usize, k: usize) -> String {
     format!("robot{}.thruster{}", j + 1, k + 1)
@@ -29,7 +37,9 @@ pub(super) fn actuator(j: usize, k: usize) -> String {
 
 impl PlanarRecorder {
     /// Writes both headers: the trajectory has every body's pose and rate (`body_*`,
-    /// `robot<j>_*`) and the state (1 firing, 0 not) of every enabled thruster.
+    /// `robot<j>_*`), every robot's commanded and allocated thrust wrench
+    /// (`robot<j>_cmd_*`, `robot<j>_alloc_*`, see [`WRENCH_COLUMNS`]) and the state (1 firing,
+    /// 0 not) of every enabled thruster.
     pub(super) fn new(model: &PlanarLoop, step: f64, duration: f64) -> Self {
         let mut trajectory = String::from("t");
         let names = ["x", "y", "theta", "vx", "vy", "omega"];
@@ -41,6 +51,11 @@ impl PlanarRecorder {
             };
             for n in names {
                 let _ = write!(trajectory, ",{prefix}_{n}");
+            }
+        }
+        for j in 1..=model.plant().robot_count() {
+            for n in WRENCH_COLUMNS {
+                let _ = write!(trajectory, ",robot{j}_{n}");
             }
         }
         for (j, on) in model.enabled().iter().enumerate() {
@@ -61,10 +76,20 @@ impl PlanarRecorder {
         }
     }
 
-    fn row(&mut self, t: f64, x: &[f64], mode: &PlanarMode, plant_dim: usize) {
+    fn row(&mut self, model: &PlanarLoop, t: f64, x: &[f64], mode: &PlanarMode) {
         let _ = write!(self.trajectory, "{}", num(t));
-        for v in &x[..plant_dim] {
+        for v in &x[..model.plant().dim()] {
             let _ = write!(self.trajectory, ",{}", num(*v));
+        }
+        let signals = model.signals(t, x, mode);
+        for j in 0..model.plant().robot_count() {
+            let command = signals.commands[j].thrust;
+            // The subset the allocation chose (what its valves are commanded to); a valve's
+            // lag or minimum on-time can make the delivered wrench differ for a while.
+            let allocated = model.allocations[j].wrench(mode.subsets[j]);
+            for v in command.iter().chain(&allocated) {
+                let _ = write!(self.trajectory, ",{}", num(*v));
+            }
         }
         for valve in mode.valves.iter().flatten() {
             let _ = write!(self.trajectory, ",{}", u8::from(valve.is_firing()));
@@ -92,12 +117,11 @@ impl PlanarRecorder {
 
 impl Observer<PlanarLoop> for PlanarRecorder {
     fn on_step(&mut self, s: &StepView<'_, PlanarLoop>) {
-        let dim = BODY_DIM * (1 + s.model().plant().robot_count());
         let mut buf = std::mem::take(&mut self.buf);
         while self.grid(self.next_k) <= s.t1() && self.grid(self.next_k) >= s.t0() {
             let t = self.grid(self.next_k);
             s.state_at(t, &mut buf);
-            self.row(t, &buf, s.mode(), dim);
+            self.row(s.model(), t, &buf, s.mode());
             self.next_k += 1;
             if t >= self.duration {
                 self.next_k = u64::MAX / 2;
@@ -110,7 +134,7 @@ impl Observer<PlanarLoop> for PlanarRecorder {
     fn on_event(&mut self, e: &EventRecord<'_, PlanarLoop>) {
         let model = e.model;
         if e.kind == EventKind::Initial && self.next_k == 0 {
-            self.row(e.t, e.x_after, e.mode_after, model.plant().dim());
+            self.row(model, e.t, e.x_after, e.mode_after);
             self.next_k = 1;
         }
         for (j, (before, after)) in e
