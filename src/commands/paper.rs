@@ -1,10 +1,12 @@
-//! `oosim paper`: every scenario under `scenarios/paper/` into `report.md` and `report.html`.
+//! `oosim paper`: every scenario under `scenarios/paper/` and every planar scenario under
+//! `scenarios/planar/` beside it into `report.md` and `report.html`.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use oosim_report::planar::PlanarInput;
 use oosim_scenario::run::{claim, DirLock, Layout};
 use oosim_scenario::Scenario;
 
@@ -107,8 +109,38 @@ pub fn finish(
     }
 }
 
-/// Runs the paper's scenarios from `scenarios` (default `scenarios/paper`) into `out`
-/// (default `report/`).
+/// The planar scenarios beside the paper's directory `dir` (`scenarios/planar` beside
+/// `scenarios/paper`): every `*.toml` there, each loaded with its located diagnostic printed
+/// on failure (`None`: exit status 2). Without that directory, or with no file in it, the
+/// report's planar section says "Not run" and why.
+fn planar_input(dir: &Path) -> Option<PlanarInput> {
+    let planar = oosim_report::planar::sibling_dir(dir);
+    let files = match oosim_report::planar::toml_files(&planar) {
+        Ok(f) if !f.is_empty() => f,
+        _ => return Some(PlanarInput::beside(dir)),
+    };
+    let mut loaded = Vec::new();
+    let mut ok = true;
+    for p in &files {
+        match super::run_planar::load(p) {
+            Some((s, _)) => loaded.push(s),
+            None => ok = false,
+        }
+    }
+    if !ok {
+        return None;
+    }
+    match PlanarInput::from_loaded(&planar, loaded) {
+        Ok(input) => Some(input),
+        Err(e) => {
+            eprintln!("error: {}: {e}", planar.display());
+            None
+        }
+    }
+}
+
+/// Runs the paper's scenarios from `scenarios` (default `scenarios/paper`) and the planar
+/// scenarios beside them into `out` (default `report/`).
 pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> ExitCode {
     let given = scenarios.is_some();
     let dir = scenarios.unwrap_or_else(|| PathBuf::from(oosim_report::paper::DEFAULT_SCENARIOS));
@@ -123,12 +155,16 @@ pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> E
     let Some(loaded) = load_dir(&dir) else {
         return ExitCode::from(exit::USAGE);
     };
+    let Some(planar) = planar_input(&dir) else {
+        return ExitCode::from(exit::USAGE);
+    };
     let Some(_lock) = claim_report_dir(&out) else {
         return ExitCode::from(exit::USAGE);
     };
     let start = Instant::now();
-    let bar = progress(oosim_report::paper::job_count(&loaded), quiet);
-    let result = oosim_report::paper::paper_from(&dir, &loaded, &|label| {
+    let runs = oosim_report::paper::job_count(&loaded) + planar.loaded().len();
+    let bar = progress(runs, quiet);
+    let result = oosim_report::paper::paper_with(&dir, &loaded, &planar, &|label| {
         bar.set_message(label.to_string());
         bar.inc(1);
     });
@@ -139,7 +175,7 @@ pub fn paper(scenarios: Option<PathBuf>, out: Option<PathBuf>, quiet: bool) -> E
             if !quiet {
                 println!(
                     "{} runs in {:.2} s",
-                    report.runs.len(),
+                    report.runs.len() + report.planar.len(),
                     start.elapsed().as_secs_f64()
                 );
             }

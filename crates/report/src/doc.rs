@@ -45,6 +45,17 @@ pub struct Figure {
     pub panels: Vec<String>,
 }
 
+/// An animated SVG, one file of its own: linked (and shown) from Markdown, inline in HTML.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// Its file under `figures/` (e.g. `slew_animation.svg`).
+    pub file: String,
+    /// Caption.
+    pub caption: String,
+    /// The SVG document.
+    pub svg: String,
+}
+
 /// One block of the document.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Block {
@@ -58,6 +69,8 @@ pub enum Block {
     Table(Table),
     /// A figure.
     Figure(Figure),
+    /// An animation.
+    Animation(Animation),
 }
 
 /// A whole report.
@@ -112,6 +125,15 @@ impl Document {
         }));
     }
 
+    /// Appends an animation written to `figures/<file>`.
+    pub fn animation(&mut self, file: &str, caption: impl Into<String>, svg: String) {
+        self.blocks.push(Block::Animation(Animation {
+            file: file.into(),
+            caption: caption.into(),
+            svg,
+        }));
+    }
+
     /// Markdown, with the figure files it links to (`figures/<id>_<letter>.svg`).
     pub fn to_markdown(&self) -> (String, Vec<(String, String)>) {
         let mut md = format!("# {}\n\n", self.title);
@@ -158,6 +180,12 @@ impl Document {
                         files.push((name, svg.clone()));
                     }
                     let _ = write!(md, "\n*{}*\n\n", f.caption);
+                }
+                Block::Animation(a) => {
+                    let name = format!("figures/{}", a.file);
+                    let _ = writeln!(md, "[![{}]({name})]({name})", a.file);
+                    let _ = write!(md, "\n*{}*\n\n", a.caption);
+                    files.push((name, a.svg.clone()));
                 }
             }
         }
@@ -213,6 +241,14 @@ impl Document {
                         h,
                         "</div><figcaption>{}</figcaption></figure>",
                         inline(&f.caption)
+                    );
+                }
+                Block::Animation(a) => {
+                    let _ = writeln!(
+                        h,
+                        "<figure class=\"animation\"><div class=\"panel\">{}</div><figcaption>{}</figcaption></figure>",
+                        strip_xml_decl(&a.svg),
+                        inline(&a.caption)
                     );
                 }
             }

@@ -12,6 +12,7 @@ pub mod figures;
 pub mod format;
 pub mod limit_cycle;
 pub mod paper;
+pub mod planar;
 pub mod plot;
 pub mod rounding;
 pub mod runs;

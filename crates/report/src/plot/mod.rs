@@ -4,12 +4,14 @@
 //! axis labels with units. Series are decimated to a few points per pixel column
 //! ([`decimate`]) so that a 0.1 s grid over minutes stays a small SVG.
 
+pub mod canvas;
 mod decimate;
 pub mod heatmap;
 mod render;
+pub mod shapes;
 
 pub use decimate::{decimate, drop_repeats};
-pub use render::render;
+pub use render::{color, render};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -16,6 +16,13 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(240, 228, 66),
 ];
 
+/// Palette colour `index` (modulo its length) as `#rrggbb`, for pictures drawn without
+/// plotters in the same colours as the plots.
+pub fn color(index: usize) -> String {
+    let c = PALETTE[index % PALETTE.len()];
+    format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+}
+
 /// A tick value that is zero up to rounding (relative to the axis span) prints as 0.
 fn snap(v: f64, span: f64) -> f64 {
     if v.abs() < 1e-9 * span.abs() {
