@@ -106,10 +106,21 @@ pub fn paths(run: &PlanarRun) -> String {
     }
     s.push_str("</g>");
     c.push(&s);
+    // Each instant's time at the tip of the body's x-axis tick, unless it would overprint an
+    // earlier label (a body that only turns a little, or does not move).
+    let size = run.setup.plant.body.shape.size();
+    let mut placed: Vec<[f64; 2]> = Vec::new();
     for (t, poses) in &instants {
-        let at = c.px(to_world(poses[0], [0.0, 0.0]));
+        let at = c.px(to_world(poses[0], [0.6 * size, 0.0]));
+        if placed
+            .iter()
+            .any(|p| (p[0] - at[0]).abs() < 48.0 && (p[1] - at[1]).abs() < 13.0)
+        {
+            continue;
+        }
+        placed.push(at);
         let label = format!("t = {} s", crate::plot::tick(*t));
-        c.push(&text([at[0] + 4.0, at[1] - 4.0], &label, 11.0, Anchor::Start, "#333"));
+        c.push(&text([at[0] + 3.0, at[1] - 3.0], &label, 11.0, Anchor::Start, "#333"));
     }
     // Legend (px), upper left.
     let [l, t, _, _] = c.area();

@@ -36,7 +36,7 @@ pub(super) fn heatmaps(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
             rows.iter()
                 .filter(|r| !matches!(d.field(r, "status"), "invalid" | "timeout"))
                 .find(|r| d.field(r, p) == xs[i] && d.field(r, q) == ys[j])
-                .and_then(|r| (o.of)(d, r))
+                .and_then(|r| o.of(d, r))
                 .filter(|v| v.is_finite())
         };
         let filled = (0..xs.len())

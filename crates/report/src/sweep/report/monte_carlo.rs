@@ -7,68 +7,64 @@ use crate::stats::{
     bootstrap_mean, mean, spearman, wilson, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED, Z95,
 };
 
+/// How an output is read from a row of runs.csv.
+#[derive(Clone, Copy)]
+pub(super) enum Of {
+    /// The column of that name.
+    Column(&'static str),
+    /// `min(distance_min_1, distance_min_2)`.
+    SmallestDistance,
+    /// `max(distance_max_1, distance_max_2)`.
+    LargestDistance,
+    /// `min(smallest distance, reach - largest distance)`.
+    ReachMargin,
+}
+
 /// An output of a run, from its row of runs.csv.
 pub(super) struct Output {
     /// As printed.
     pub(super) name: &'static str,
     /// Its unit.
     pub(super) unit: &'static str,
-    /// The value of a row (`None`: empty field).
-    pub(super) of: fn(&Data<'_>, &[String]) -> Option<f64>,
+    /// How it is read.
+    of: Of,
+}
+
+impl Output {
+    /// The output printed as `name` in `unit`, read as `of`.
+    const fn new(name: &'static str, unit: &'static str, of: Of) -> Self {
+        Self { name, unit, of }
+    }
+
+    /// The output that is the column `name` itself.
+    const fn column(name: &'static str, unit: &'static str) -> Self {
+        Self::new(name, unit, Of::Column(name))
+    }
+
+    /// Its value in row `r` (`None`: an empty field).
+    pub(super) fn of(&self, d: &Data<'_>, r: &[String]) -> Option<f64> {
+        let smallest = || Some(d.num(r, "distance_min_1")?.min(d.num(r, "distance_min_2")?));
+        let largest = || Some(d.num(r, "distance_max_1")?.max(d.num(r, "distance_max_2")?));
+        match self.of {
+            Of::Column(c) => d.num(r, c),
+            Of::SmallestDistance => smallest(),
+            Of::LargestDistance => largest(),
+            Of::ReachMargin => Some(smallest()?.min(d.num(r, "reach")? - largest()?)),
+        }
+    }
 }
 
 /// The outputs the intervals and the ranking cover.
 pub(super) const OUTPUTS: &[Output] = &[
-    Output {
-        name: "max_abs_body_error",
-        unit: "m",
-        of: |d, r| d.num(r, "max_abs_body_error"),
-    },
-    Output {
-        name: "rms_body_error",
-        unit: "m",
-        of: |d, r| d.num(r, "rms_body_error"),
-    },
-    Output {
-        name: "thruster_impulse",
-        unit: "N s",
-        of: |d, r| d.num(r, "thruster_impulse"),
-    },
-    Output {
-        name: "firings",
-        unit: "",
-        of: |d, r| d.num(r, "firings"),
-    },
-    Output {
-        name: "thruster_work",
-        unit: "J",
-        of: |d, r| d.num(r, "thruster_work"),
-    },
-    Output {
-        name: "manipulator_energy",
-        unit: "J",
-        of: |d, r| d.num(r, "manipulator_energy"),
-    },
-    Output {
-        name: "smallest distance min(d1, d2)",
-        unit: "m",
-        of: |d, r| Some(d.num(r, "distance_min_1")?.min(d.num(r, "distance_min_2")?)),
-    },
-    Output {
-        name: "largest distance max(d1, d2)",
-        unit: "m",
-        of: |d, r| Some(d.num(r, "distance_max_1")?.max(d.num(r, "distance_max_2")?)),
-    },
-    Output {
-        name: "reach margin min(d, xm - d)",
-        unit: "m",
-        of: |d, r| {
-            let reach = d.num(r, "reach")?;
-            let lo = d.num(r, "distance_min_1")?.min(d.num(r, "distance_min_2")?);
-            let hi = d.num(r, "distance_max_1")?.max(d.num(r, "distance_max_2")?);
-            Some(lo.min(reach - hi))
-        },
-    },
+    Output::column("max_abs_body_error", "m"),
+    Output::column("rms_body_error", "m"),
+    Output::column("thruster_impulse", "N s"),
+    Output::column("firings", ""),
+    Output::column("thruster_work", "J"),
+    Output::column("manipulator_energy", "J"),
+    Output::new("smallest distance min(d1, d2)", "m", Of::SmallestDistance),
+    Output::new("largest distance max(d1, d2)", "m", Of::LargestDistance),
+    Output::new("reach margin min(d, xm - d)", "m", Of::ReachMargin),
 ];
 
 /// Means with their 95 % bootstrap intervals, and the reach fraction with its Wilson
@@ -105,7 +101,7 @@ pub(super) fn intervals(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
     for o in OUTPUTS {
         let v: Vec<f64> = rows
             .iter()
-            .filter_map(|r| (o.of)(d, r))
+            .filter_map(|r| o.of(d, r))
             .filter(|x| x.is_finite())
             .collect();
         let Some((lo, hi)) = bootstrap_mean(&v, 0.95, BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED) else {
@@ -209,7 +205,7 @@ pub(super) fn drivers(d: &Data<'_>, base: &str, b: &mut Vec<Block>) {
     header.push("strongest".to_owned());
     let mut table = Vec::new();
     for o in OUTPUTS {
-        let ys: Vec<Option<f64>> = rows.iter().map(|r| (o.of)(d, r)).collect();
+        let ys: Vec<Option<f64>> = rows.iter().map(|r| o.of(d, r)).collect();
         if ys.iter().all(Option::is_none) {
             continue;
         }
