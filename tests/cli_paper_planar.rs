@@ -18,7 +18,11 @@ fn layout(base: &Path) -> (std::path::PathBuf, std::path::PathBuf) {
     let name = "fig11ac_pd_trapezoid.toml";
     std::fs::copy(root().join("scenarios/paper").join(name), paper.join(name)).unwrap();
     let slew = "slew90_three_robots.toml";
-    std::fs::copy(root().join("scenarios/planar").join(slew), planar.join(slew)).unwrap();
+    std::fs::copy(
+        root().join("scenarios/planar").join(slew),
+        planar.join(slew),
+    )
+    .unwrap();
     (paper, planar)
 }
 
@@ -45,7 +49,10 @@ fn a_planar_file_that_does_not_load_stops_the_paper_before_any_run() {
     let out = paper(&dir, &out_dir);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("bad_mass.toml") && err.contains("plant.body.mass"), "{err}");
+    assert!(
+        err.contains("bad_mass.toml") && err.contains("plant.body.mass"),
+        "{err}"
+    );
     assert!(!out_dir.exists(), "nothing is written");
     std::fs::remove_dir_all(&base).unwrap();
 }
@@ -87,7 +94,9 @@ fn the_paper_runs_the_planar_scenarios_beside_its_directory() {
     assert!(md.contains("### Planar: `slew90_three_robots`"), "{md}");
     assert!(md.contains("(figures/slew90_three_robots_animation.svg)"));
     let anim = out_dir.join("figures/slew90_three_robots_animation.svg");
-    assert!(std::fs::read_to_string(anim).unwrap().contains("<animateTransform"));
+    assert!(std::fs::read_to_string(anim)
+        .unwrap()
+        .contains("<animateTransform"));
     let html = std::fs::read_to_string(out_dir.join("report.html")).unwrap();
     assert!(html.contains("class=\"body-motion\"") && !html.contains("<script"));
     std::fs::remove_dir_all(&base).unwrap();

@@ -92,13 +92,19 @@ fn the_section_shows_every_planar_scenario_in_markdown_and_html() {
     for name in &names {
         assert!(md.contains(&format!("### Planar: `{name}`")), "{name}");
         let anim = format!("figures/{name}_animation.svg");
-        assert!(md.contains(&format!("]({anim})")), "{name}: no link to {anim}");
+        assert!(
+            md.contains(&format!("]({anim})")),
+            "{name}: no link to {anim}"
+        );
         assert!(files.iter().any(|(f, _)| f == &anim), "{anim} not written");
         for fig in ["config_a", "motion_a", "motion_d", "firing_a"] {
             let f = format!("figures/planar_{name}_{fig}.svg");
             assert!(files.iter().any(|(p, _)| p == &f), "{f} not written");
         }
-        assert!(html.contains(&format!("Planar: <code>{name}</code>")), "{name}");
+        assert!(
+            html.contains(&format!("Planar: <code>{name}</code>")),
+            "{name}"
+        );
     }
     // The animations are inline in the page, and nothing runs a script.
     assert_eq!(html.matches("class=\"body-motion\"").count(), 4);
@@ -151,7 +157,9 @@ fn the_configuration_marks_exactly_the_disabled_thrusters() {
         // Each disabled thruster carries a cross (two red lines besides its arrow's).
         for a in &listed {
             let at = svg
-                .find(&format!("class=\"thruster disabled\" data-actuator=\"{a}\""))
+                .find(&format!(
+                    "class=\"thruster disabled\" data-actuator=\"{a}\""
+                ))
                 .unwrap();
             let group = &svg[at..at + svg[at..].find("</g></g>").unwrap()];
             assert_eq!(group.matches("<line").count(), 3, "{a}: {group}");
@@ -159,7 +167,9 @@ fn the_configuration_marks_exactly_the_disabled_thrusters() {
         }
     }
     // The shipped cases do disable thrusters.
-    assert!(runs().iter().all(|r| !r.summary.disabled_thrusters.is_empty()));
+    assert!(runs()
+        .iter()
+        .all(|r| !r.summary.disabled_thrusters.is_empty()));
 }
 
 /// `(actuator, on, off)` pairs from `events.csv` text: each `thruster_on` with the next
@@ -231,7 +241,11 @@ fn keyframes(svg: &str, from: usize, kind: &str) -> (Vec<f64>, Vec<String>) {
         .split(';')
         .map(|k| k.parse().unwrap())
         .collect();
-    let values = attr(&el, "values").unwrap().split(';').map(String::from).collect();
+    let values = attr(&el, "values")
+        .unwrap()
+        .split(';')
+        .map(String::from)
+        .collect();
     (keys, values)
 }
 
@@ -266,10 +280,7 @@ fn animation_keyframes_are_the_trajectory_at_the_decimated_times() {
                 let i = ((k * (n - 1)) as f64 / (frames - 1) as f64).round() as usize;
                 let row = &rows[i];
                 assert!((t0 + key * (t1 - t0) - row[0]).abs() < 1e-6 * (t1 - t0));
-                let xy: Vec<f64> = moves[k]
-                    .split(' ')
-                    .map(|v| v.parse().unwrap())
-                    .collect();
+                let xy: Vec<f64> = moves[k].split(' ').map(|v| v.parse().unwrap()).collect();
                 let theta: f64 = turns[k].parse().unwrap();
                 let want = [
                     row[col(&format!("{prefix}_x"))],

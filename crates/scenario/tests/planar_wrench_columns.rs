@@ -3,6 +3,8 @@
 //! wrench as the sum of the firing thrusters' wrenches and as a brute-force minimiser of the
 //! allocation cost over every subset.
 
+#![allow(clippy::needless_range_loop)] // the three wrench axes read best indexed
+
 use oosim_controllers::planar::{AllocatedThruster, Allocation, AllocationConfig, RobotCommand};
 use oosim_scenario::planar::{run_planar_to_dir, PlanarLoop, PlanarScenario};
 use oosim_scenario::run::Provenance;

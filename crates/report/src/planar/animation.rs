@@ -99,7 +99,13 @@ pub fn animation(run: &PlanarRun) -> String {
         pts.extend(extent(run, &poses, false));
     }
     let (x, y) = bounds(pts, 0.3);
-    let mut c = Canvas::with_margin(MAP_SIZE.0, MAP_SIZE.1 + 40, x, y, true, [64.0, 16.0, 34.0, 82.0]);
+    let mut c = Canvas::map(
+        MAP_SIZE.0,
+        (340, MAP_SIZE.1 + 40),
+        x,
+        y,
+        [64.0, 16.0, 34.0, 82.0],
+    );
     c.title(&format!(
         "{}: {} s of motion in {} s, looping",
         run.scenario.name,
@@ -134,7 +140,11 @@ pub fn animation(run: &PlanarRun) -> String {
             x2.push(n(p[0]));
             y2.push(n(p[1]));
         }
-        let _ = write!(s, "<line stroke=\"{}\" stroke-width=\"3\" vector-effect=\"non-scaling-stroke\">", drawing::BODY);
+        let _ = write!(
+            s,
+            "<line stroke=\"{}\" stroke-width=\"3\" vector-effect=\"non-scaling-stroke\">",
+            drawing::BODY
+        );
         for (attr, v) in [("x1", &x1), ("y1", &y1), ("x2", &x2), ("y2", &y2)] {
             let _ = write!(
                 s,
@@ -178,8 +188,20 @@ pub fn animation(run: &PlanarRun) -> String {
         n(r - l),
         repeat()
     );
-    s += &text([l, y + 22.0], &format!("t = {} s", crate::plot::tick(t0)), 12.0, Anchor::Start, "#444");
-    s += &text([r, y + 22.0], &format!("{} s", crate::plot::tick(t1)), 12.0, Anchor::End, "#444");
+    s += &text(
+        [l, y + 22.0],
+        &format!("t = {} s", crate::plot::tick(t0)),
+        12.0,
+        Anchor::Start,
+        "#444",
+    );
+    s += &text(
+        [r, y + 22.0],
+        &format!("{} s", crate::plot::tick(t1)),
+        12.0,
+        Anchor::End,
+        "#444",
+    );
     c.push(&s);
     c.finish()
 }

@@ -84,18 +84,42 @@ fn legend(canvas: &mut Canvas) {
         &Style::stroke(ENABLED, 1.5),
         "",
     );
-    s += &text([x + 38.0, row(0.0) + 4.0], "thruster (thrust)", 12.0, Anchor::Start, "#222");
+    s += &text(
+        [x + 38.0, row(0.0) + 4.0],
+        "thruster (thrust)",
+        12.0,
+        Anchor::Start,
+        "#222",
+    );
     s += &shapes::cross([x + 19.0, row(1.0)], 5.0, &Style::stroke(DISABLED, 2.0), "");
-    s += &text([x + 38.0, row(1.0) + 4.0], "disabled by plume rule", 12.0, Anchor::Start, "#222");
+    s += &text(
+        [x + 38.0, row(1.0) + 4.0],
+        "disabled by plume rule",
+        12.0,
+        Anchor::Start,
+        "#222",
+    );
     s += &shapes::rect(
         [x + 8.0, row(2.0) - 5.0],
         [x + 30.0, row(2.0) + 5.0],
         &Style::fill(PLUME, 0.35),
         "",
     );
-    s += &text([x + 38.0, row(2.0) + 4.0], "plume cone", 12.0, Anchor::Start, "#222");
+    s += &text(
+        [x + 38.0, row(2.0) + 4.0],
+        "plume cone",
+        12.0,
+        Anchor::Start,
+        "#222",
+    );
     s += &shapes::circle([x + 19.0, row(3.0)], 3.0, &Style::fill("#000", 1.0), "");
-    s += &text([x + 38.0, row(3.0) + 4.0], "grasp point, arm", 12.0, Anchor::Start, "#222");
+    s += &text(
+        [x + 38.0, row(3.0) + 4.0],
+        "grasp point, arm",
+        12.0,
+        Anchor::Start,
+        "#222",
+    );
     canvas.push(&s);
 }
 
@@ -103,7 +127,7 @@ fn legend(canvas: &mut Canvas) {
 pub fn picture(run: &PlanarRun) -> String {
     let poses = nominal_poses(run);
     let (x, y) = bounds(extent(run, &poses, true), 0.2);
-    let mut c = Canvas::new(MAP_SIZE.0, MAP_SIZE.1, x, y, true);
+    let mut c = Canvas::map(MAP_SIZE.0, (300, MAP_SIZE.1), x, y, Canvas::MARGIN);
     c.title(&format!("{}: configuration at t = 0", run.scenario.name));
     c.axes("x (m)", "y (m)", None);
     let mut s = format!("<g transform=\"{}\">", c.data_transform());
@@ -130,7 +154,13 @@ pub fn picture(run: &PlanarRun) -> String {
         let p = poses[j + 1];
         let r = run.setup.plant.robots[j].footprint_radius;
         let at = c.px([p[0], p[1] - 1.15 * r]);
-        let label = text([at[0], at[1] + 12.0], &format!("robot{}", j + 1), 13.0, Anchor::Middle, &drawing::robot_color(j));
+        let label = text(
+            [at[0], at[1] + 12.0],
+            &format!("robot{}", j + 1),
+            13.0,
+            Anchor::Middle,
+            &drawing::robot_color(j),
+        );
         c.push(&label);
     }
     legend(&mut c);

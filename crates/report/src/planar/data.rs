@@ -6,7 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use oosim_scenario::planar::{run_planar_to_dir, PlanarLoop, PlanarScenario, PlanarSetup, PlanarSummary};
+use oosim_scenario::planar::{
+    run_planar_to_dir, PlanarLoop, PlanarScenario, PlanarSetup, PlanarSummary,
+};
 use oosim_scenario::run::Provenance;
 use rayon::prelude::*;
 

@@ -32,7 +32,7 @@ fn thin<T: Clone>(v: &[T], max: usize) -> Vec<T> {
     let stride = v.len().div_ceil(max.max(1)).max(1);
     let mut out: Vec<T> = v.iter().step_by(stride).cloned().collect();
     if let Some(last) = v.last() {
-        if (v.len() - 1) % stride != 0 {
+        if !(v.len() - 1).is_multiple_of(stride) {
             out.push(last.clone());
         }
     }
@@ -73,7 +73,7 @@ pub fn paths(run: &PlanarRun) -> String {
     let paths: Vec<Vec<[f64; 2]>> = (0..=n).map(path).collect();
     pts.extend(paths.iter().flatten().copied());
     let (x, y) = bounds(pts, 0.2);
-    let mut c = Canvas::new(MAP_SIZE.0, MAP_SIZE.1, x, y, true);
+    let mut c = Canvas::map(MAP_SIZE.0, (300, MAP_SIZE.1), x, y, Canvas::MARGIN);
     c.title("XY paths, outlines at five instants");
     c.axes("x (m)", "y (m)", None);
     let mut s = format!("<g transform=\"{}\">", c.data_transform());
@@ -94,15 +94,32 @@ pub fn paths(run: &PlanarRun) -> String {
             let p = poses[j + 1];
             let col = robot_color(j);
             let r = run.setup.plant.robots[j].footprint_radius;
-            s += &shapes::circle([p[0], p[1]], r, &Style::stroke(&col, 1.0).filled(&col, 0.06), "");
+            s += &shapes::circle(
+                [p[0], p[1]],
+                r,
+                &Style::stroke(&col, 1.0).filled(&col, 0.06),
+                "",
+            );
             let g = drawing::grasp_at(run, poses[0], j);
             s += &shapes::line(g, [p[0], p[1]], &Style::stroke("#999", 1.0), "");
         }
     }
-    s += &shapes::polyline(&reference, &Style::stroke("#888", 1.5).dashed(), " class=\"reference\"");
+    s += &shapes::polyline(
+        &reference,
+        &Style::stroke("#888", 1.5).dashed(),
+        " class=\"reference\"",
+    );
     for (b, p) in paths.iter().enumerate() {
-        let col = if b == 0 { "#000".to_owned() } else { robot_color(b - 1) };
-        s += &shapes::polyline(p, &Style::stroke(&col, 2.0), &format!(" class=\"path\" data-body=\"{b}\""));
+        let col = if b == 0 {
+            "#000".to_owned()
+        } else {
+            robot_color(b - 1)
+        };
+        s += &shapes::polyline(
+            p,
+            &Style::stroke(&col, 2.0),
+            &format!(" class=\"path\" data-body=\"{b}\""),
+        );
     }
     s.push_str("</g>");
     c.push(&s);
@@ -120,11 +137,20 @@ pub fn paths(run: &PlanarRun) -> String {
         }
         placed.push(at);
         let label = format!("t = {} s", crate::plot::tick(*t));
-        c.push(&text([at[0] + 3.0, at[1] - 3.0], &label, 11.0, Anchor::Start, "#333"));
+        c.push(&text(
+            [at[0] + 3.0, at[1] - 3.0],
+            &label,
+            11.0,
+            Anchor::Start,
+            "#333",
+        ));
     }
     // Legend (px), upper left.
     let [l, t, _, _] = c.area();
-    let mut entries = vec![("body".to_owned(), "#000".to_owned(), false), ("body reference".to_owned(), "#888".to_owned(), true)];
+    let mut entries = vec![
+        ("body".to_owned(), "#000".to_owned(), false),
+        ("body reference".to_owned(), "#888".to_owned(), true),
+    ];
     entries.extend((0..n).map(|j| (format!("robot{}", j + 1), robot_color(j), false)));
     let mut s = shapes::rect(
         [l + 6.0, t + 6.0],
@@ -150,7 +176,10 @@ pub fn paths(run: &PlanarRun) -> String {
 pub fn attitude(run: &PlanarRun) -> String {
     let rows = &run.trajectory.rows;
     let deg = f64::to_degrees;
-    let body: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], deg(run.pose(r, 0)[2]))).collect();
+    let body: Vec<(f64, f64)> = rows
+        .iter()
+        .map(|r| (r[0], deg(run.pose(r, 0)[2])))
+        .collect();
     let reference: Vec<(f64, f64)> = rows
         .iter()
         .map(|r| (r[0], deg(run.model.desired_at(r[0], &[])[2])))
@@ -163,7 +192,9 @@ pub fn attitude(run: &PlanarRun) -> String {
             .iter()
             .map(|r| (r[0], deg(run.pose(r, j + 1)[2] - robot.attitude)))
             .collect();
-        p = p.with(Series::line(format!("robot{} - phi{}", j + 1, j + 1), pts).colored(robot_palette(j)));
+        p = p.with(
+            Series::line(format!("robot{} - phi{}", j + 1, j + 1), pts).colored(robot_palette(j)),
+        );
     }
     render(&p)
 }
@@ -183,7 +214,11 @@ pub fn wrench_error(run: &PlanarRun, row: &[f64], j: usize) -> Option<(f64, f64)
 /// `|T_cmd - T_alloc|` (N m) against time.
 pub fn wrench_errors(run: &PlanarRun) -> [String; 2] {
     let mut force = Panel::new("allocation force error", "t (s)", "|F cmd - F alloc| (N)");
-    let mut torque = Panel::new("allocation torque error", "t (s)", "|T cmd - T alloc| (N m)");
+    let mut torque = Panel::new(
+        "allocation torque error",
+        "t (s)",
+        "|T cmd - T alloc| (N m)",
+    );
     for j in 0..run.setup.plant.robot_count() {
         let errors: Vec<(f64, (f64, f64))> = run
             .trajectory
@@ -192,8 +227,14 @@ pub fn wrench_errors(run: &PlanarRun) -> [String; 2] {
             .filter_map(|r| wrench_error(run, r, j).map(|e| (r[0], e)))
             .collect();
         let name = format!("robot{}", j + 1);
-        force = force.with(Series::line(&name, errors.iter().map(|&(t, e)| (t, e.0)).collect()).colored(robot_palette(j)));
-        torque = torque.with(Series::line(&name, errors.iter().map(|&(t, e)| (t, e.1)).collect()).colored(robot_palette(j)));
+        force = force.with(
+            Series::line(&name, errors.iter().map(|&(t, e)| (t, e.0)).collect())
+                .colored(robot_palette(j)),
+        );
+        torque = torque.with(
+            Series::line(&name, errors.iter().map(|&(t, e)| (t, e.1)).collect())
+                .colored(robot_palette(j)),
+        );
     }
     [render(&force), render(&torque)]
 }

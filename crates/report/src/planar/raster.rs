@@ -48,7 +48,9 @@ pub fn raster(run: &PlanarRun, j: usize) -> String {
                 a,
                 b,
                 &Style::fill(&col, 1.0),
-                &format!(" class=\"on\" data-actuator=\"{name}\" data-on=\"{on}\" data-off=\"{off}\""),
+                &format!(
+                    " class=\"on\" data-actuator=\"{name}\" data-on=\"{on}\" data-off=\"{off}\""
+                ),
             );
         }
     }

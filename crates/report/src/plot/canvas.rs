@@ -38,7 +38,43 @@ pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
+/// The height (px) of a map `width` px wide with `margin` that shows `x` and `y` at equal
+/// scales without widening `y`, kept within `[min_height, max_height]`: a long, flat path gets
+/// a flat picture.
+pub fn map_height(
+    width: u32,
+    (min_height, max_height): (u32, u32),
+    x: (f64, f64),
+    y: (f64, f64),
+    margin: [f64; 4],
+) -> u32 {
+    let aw = f64::from(width) - margin[0] - margin[1];
+    let ratio = (y.1 - y.0) / (x.1 - x.0);
+    let h = if ratio.is_finite() && ratio > 0.0 {
+        aw * ratio + margin[2] + margin[3]
+    } else {
+        f64::from(max_height)
+    };
+    (h.ceil() as u32).clamp(min_height, max_height)
+}
+
 impl Canvas {
+    /// An equal-scale map `width` px wide showing `x` and `y`, its height from
+    /// [`map_height`] within `heights` (px).
+    pub fn map(
+        width: u32,
+        heights: (u32, u32),
+        x: (f64, f64),
+        y: (f64, f64),
+        margin: [f64; 4],
+    ) -> Self {
+        let h = map_height(width, heights, x, y, margin);
+        Self::with_margin(width, h, x, y, true, margin)
+    }
+
+    /// The default margins (px: left, right, top, bottom).
+    pub const MARGIN: [f64; 4] = MARGIN;
+
     /// A `width` x `height` px picture whose plotting area shows `x` and `y` (data units).
     /// With `equal`, the shorter range is widened about its centre so that one data unit is
     /// as many pixels along both axes (a map).
@@ -110,13 +146,7 @@ impl Canvas {
     pub fn data_transform(&self) -> String {
         let (sx, sy) = self.scale();
         let o = self.px([0.0, 0.0]);
-        format!(
-            "matrix({} 0 0 {} {} {})",
-            n(sx),
-            n(-sy),
-            n(o[0]),
-            n(o[1])
-        )
+        format!("matrix({} 0 0 {} {} {})", n(sx), n(-sy), n(o[0]), n(o[1]))
     }
 
     /// The plotting area in px: left, top, right, bottom.
@@ -137,7 +167,13 @@ impl Canvas {
 
     /// The title above the plotting area.
     pub fn title(&mut self, title: &str) {
-        let t = text([0.5 * self.width, 22.0], title, 17.0, Anchor::Middle, "#222");
+        let t = text(
+            [0.5 * self.width, 22.0],
+            title,
+            17.0,
+            Anchor::Middle,
+            "#222",
+        );
         self.push(&t);
     }
 
@@ -200,7 +236,10 @@ mod tests {
 
     #[test]
     fn ticks_are_round_and_cover_the_range() {
-        assert_eq!(nice_ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        assert_eq!(
+            nice_ticks(0.0, 10.0, 5),
+            vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
+        );
         let t = nice_ticks(-0.37, 1.2, 6);
         assert_eq!(t.first(), Some(&-0.2));
         assert!((t.last().unwrap() - 1.2).abs() < 1e-12);
