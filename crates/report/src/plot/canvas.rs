@@ -33,8 +33,9 @@ pub fn nice_ticks(lo: f64, hi: f64, count: usize) -> Vec<f64> {
         .map(|m| m * mag)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * mag);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
+    // A bound that is a multiple of the step up to rounding is a tick.
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
@@ -240,9 +241,12 @@ mod tests {
             nice_ticks(0.0, 10.0, 5),
             vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
         );
-        let t = nice_ticks(-0.37, 1.2, 6);
-        assert_eq!(t.first(), Some(&-0.2));
-        assert!((t.last().unwrap() - 1.2).abs() < 1e-12);
+        // (1.2 + 0.37) / 6 = 0.26: the next round step is 0.5.
+        assert_eq!(nice_ticks(-0.37, 1.2, 6), vec![0.0, 0.5, 1.0]);
+        let t = nice_ticks(-0.37, 1.2, 8);
+        let want = [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2];
+        assert_eq!(t.len(), want.len(), "{t:?}");
+        assert!(t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{t:?}");
     }
 
     #[test]
