@@ -101,3 +101,24 @@ fn the_paper_runs_the_planar_scenarios_beside_its_directory() {
     assert!(html.contains("class=\"body-motion\"") && !html.contains("<script"));
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+#[test]
+fn a_planar_name_that_is_no_plain_file_name_stops_the_paper() {
+    let base = fresh_dir("cli_paper_planar", "name");
+    let (dir, planar) = layout(&base);
+    let file = planar.join("slew90_three_robots.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let bad = text.replacen("name = \"slew90_three_robots\"", "name = \"../x\"", 1);
+    assert_ne!(bad, text);
+    std::fs::write(&file, bad).unwrap();
+    let out_dir = base.join("report");
+    let out = paper(&dir, &out_dir);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the planar scenario name \"../x\" cannot name its figures' files"),
+        "{err}"
+    );
+    assert!(!out_dir.exists(), "nothing is written");
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -39,8 +39,8 @@ impl PlanarInput {
         Self { dir, scenarios }
     }
 
-    /// Scenarios loaded from `dir` (file-name order); refused if two share a name (their
-    /// figures' files would collide).
+    /// Scenarios loaded from `dir` (file-name order); refused if a name is not a plain file
+    /// name or two share one (it names their figures' files).
     pub fn from_loaded(dir: &Path, scenarios: Vec<PlanarScenario>) -> Result<Self, String> {
         unique_names(&scenarios)?;
         Ok(Self {
@@ -74,7 +74,8 @@ pub fn toml_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 }
 
 /// Every planar scenario of `dir`, or why not: the directory is missing, holds no `*.toml`,
-/// a file does not load (its located error), or two files share a name.
+/// a file does not load (its located error), a name is not a plain file name or two files
+/// share one.
 pub fn load_dir(dir: &Path) -> Result<Vec<PlanarScenario>, String> {
     if !dir.is_dir() {
         return Err(format!("there is no directory `{}`", dir.display()));
@@ -92,9 +93,17 @@ pub fn load_dir(dir: &Path) -> Result<Vec<PlanarScenario>, String> {
     Ok(out)
 }
 
-/// Refuses two scenarios of the same name: `two planar scenarios are named `NAME``.
+/// Refuses a name that is not a plain file name (it names the scenario's figure files) and
+/// two scenarios of the same name.
 fn unique_names(scenarios: &[PlanarScenario]) -> Result<(), String> {
     for (i, s) in scenarios.iter().enumerate() {
+        if let Some(why) = oosim_scenario::name_fault(&s.name) {
+            return Err(format!(
+                "the planar scenario name {:?} cannot name its figures' files: {why}; allowed: {}",
+                s.name,
+                oosim_scenario::PLAIN_NAME
+            ));
+        }
         if scenarios[..i].iter().any(|o| o.name == s.name) {
             return Err(format!(
                 "two planar scenarios are named `{}`: each needs its own name (it names its figures' files)",

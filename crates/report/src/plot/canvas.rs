@@ -246,7 +246,10 @@ mod tests {
         let t = nice_ticks(-0.37, 1.2, 8);
         let want = [-0.2, 0.0, 0.2, 0.4, 0.6, 0.8, 1.0, 1.2];
         assert_eq!(t.len(), want.len(), "{t:?}");
-        assert!(t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12), "{t:?}");
+        assert!(
+            t.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-12),
+            "{t:?}"
+        );
     }
 
     #[test]
