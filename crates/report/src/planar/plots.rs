@@ -40,7 +40,7 @@ fn thin<T: Clone>(v: &[T], max: usize) -> Vec<T> {
 }
 
 /// XY paths of the body (black), its reference (dashed) and each robot (its colour), with the
-/// body's outline and the robots' footprints at [`outline_times`].
+/// body's outline and the robots' footprints at `t = 0, T/4, T/2, 3T/4, T`.
 pub fn paths(run: &PlanarRun) -> String {
     let rows = &run.trajectory.rows;
     let n = run.setup.plant.robot_count();
