@@ -153,9 +153,17 @@ pub fn picture(run: &PlanarRun) -> String {
     for j in 0..n {
         let p = poses[j + 1];
         let r = run.setup.plant.robots[j].footprint_radius;
-        let at = c.px([p[0], p[1] - 1.15 * r]);
+        // Outside the robot, on the side away from the body.
+        let (dx, dy) = (p[0] - poses[0][0], p[1] - poses[0][1]);
+        let len = dx.hypot(dy);
+        let u = if len > 0.0 {
+            [dx / len, dy / len]
+        } else {
+            [0.0, -1.0]
+        };
+        let at = c.px([p[0] + 1.25 * r * u[0], p[1] + 1.25 * r * u[1]]);
         let label = text(
-            [at[0], at[1] + 12.0],
+            [at[0] + 20.0 * u[0], at[1] - 8.0 * u[1] + 4.0],
             &format!("robot{}", j + 1),
             13.0,
             Anchor::Middle,
