@@ -42,11 +42,7 @@ fn files_of(s: &PlanarScenario) -> (String, String) {
         s.name
     ));
     let _ = std::fs::remove_dir_all(&dir);
-    let prov = Provenance {
-        scenario_sha256: None,
-        warnings: Vec::new(),
-        header: String::new(),
-    };
+    let prov = Provenance::default();
     run_planar_to_dir(s, &dir, &prov).unwrap();
     let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
     let out = (read("trajectory.csv"), read("events.csv"));

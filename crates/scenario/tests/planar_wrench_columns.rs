@@ -19,11 +19,7 @@ fn load(name: &str) -> PlanarScenario {
 fn trajectory(s: &PlanarScenario, tag: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let dir = std::env::temp_dir().join(format!("oosim-wrench-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let prov = Provenance {
-        scenario_sha256: None,
-        warnings: Vec::new(),
-        header: String::new(),
-    };
+    let prov = Provenance::default();
     run_planar_to_dir(s, &dir, &prov).unwrap();
     let text = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();

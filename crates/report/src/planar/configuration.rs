@@ -76,50 +76,34 @@ fn legend(canvas: &mut Canvas) {
         &Style::stroke("#b4b4b4", 1.0).filled("#fff", 0.85),
         "",
     );
-    let row = |k: f64| y + 16.0 + 19.0 * k;
-    s += &shapes::arrow(
-        [x + 8.0, row(0.0)],
-        [x + 30.0, row(0.0)],
-        7.0,
-        &Style::stroke(ENABLED, 1.5),
-        "",
-    );
-    s += &text(
-        [x + 38.0, row(0.0) + 4.0],
+    let row = |k: usize| y + 16.0 + 19.0 * k as f64;
+    let markers = [
+        shapes::arrow(
+            [x + 8.0, row(0)],
+            [x + 30.0, row(0)],
+            7.0,
+            &Style::stroke(ENABLED, 1.5),
+            "",
+        ),
+        shapes::cross([x + 19.0, row(1)], 5.0, &Style::stroke(DISABLED, 2.0), ""),
+        shapes::rect(
+            [x + 8.0, row(2) - 5.0],
+            [x + 30.0, row(2) + 5.0],
+            &Style::fill(PLUME, 0.35),
+            "",
+        ),
+        shapes::circle([x + 19.0, row(3)], 3.0, &Style::fill("#000", 1.0), ""),
+    ];
+    let labels = [
         "thruster (thrust)",
-        12.0,
-        Anchor::Start,
-        "#222",
-    );
-    s += &shapes::cross([x + 19.0, row(1.0)], 5.0, &Style::stroke(DISABLED, 2.0), "");
-    s += &text(
-        [x + 38.0, row(1.0) + 4.0],
         "disabled by plume rule",
-        12.0,
-        Anchor::Start,
-        "#222",
-    );
-    s += &shapes::rect(
-        [x + 8.0, row(2.0) - 5.0],
-        [x + 30.0, row(2.0) + 5.0],
-        &Style::fill(PLUME, 0.35),
-        "",
-    );
-    s += &text(
-        [x + 38.0, row(2.0) + 4.0],
         "plume cone",
-        12.0,
-        Anchor::Start,
-        "#222",
-    );
-    s += &shapes::circle([x + 19.0, row(3.0)], 3.0, &Style::fill("#000", 1.0), "");
-    s += &text(
-        [x + 38.0, row(3.0) + 4.0],
         "grasp point, arm",
-        12.0,
-        Anchor::Start,
-        "#222",
-    );
+    ];
+    for (k, (marker, label)) in markers.iter().zip(labels).enumerate() {
+        s += marker;
+        s += &text([x + 38.0, row(k) + 4.0], label, 12.0, Anchor::Start, "#222");
+    }
     canvas.push(&s);
 }
 

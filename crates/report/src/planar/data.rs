@@ -193,11 +193,7 @@ fn run_in(scenario: &PlanarScenario, dir: &Path) -> Result<PlanarRun, ReportErro
     };
     let setup = scenario.to_setup();
     let (model, _) = PlanarLoop::new(setup.clone()).map_err(|e| assemble(e.to_string()))?;
-    let provenance = Provenance {
-        scenario_sha256: None,
-        warnings: Vec::new(),
-        header: String::new(),
-    };
+    let provenance = Provenance::default();
     let (summary, files) =
         run_planar_to_dir(scenario, dir, &provenance).map_err(|e| assemble(e.to_string()))?;
     let trajectory = parse_columns(&read(&files.trajectory)?)
