@@ -84,7 +84,7 @@ fn the_section_shows_every_planar_scenario_in_markdown_and_html() {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(names.len(), 4, "{names:?}");
+    assert!(names.len() >= 6, "{names:?}");
     for name in &names {
         assert!(md.contains(&format!("### Planar: `{name}`")), "{name}");
         let anim = format!("figures/{name}_animation.svg");
@@ -103,7 +103,7 @@ fn the_section_shows_every_planar_scenario_in_markdown_and_html() {
         );
     }
     // The animations are inline in the page, and nothing runs a script.
-    assert_eq!(html.matches("class=\"body-motion\"").count(), 4);
+    assert_eq!(html.matches("class=\"body-motion\"").count(), names.len());
     assert!(html.contains("<animateTransform") && !html.contains("<script"));
 }
 

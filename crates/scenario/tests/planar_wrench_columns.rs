@@ -6,7 +6,7 @@
 #![allow(clippy::needless_range_loop)] // the three wrench axes read best indexed
 
 use oosim_controllers::planar::{AllocatedThruster, Allocation, AllocationConfig, RobotCommand};
-use oosim_scenario::planar::{run_planar_to_dir, PlanarLoop, PlanarScenario};
+use oosim_scenario::planar::{run_planar_to_dir, PlanarControl, PlanarLoop, PlanarScenario};
 use oosim_scenario::run::Provenance;
 
 fn load(name: &str) -> PlanarScenario {
@@ -64,9 +64,10 @@ fn wrench_columns_match_the_control_law_and_a_brute_force_allocation() {
         }
         let desired = [0, 1, 2].map(|a| setup.references[a].desired(t));
         let mut out = vec![RobotCommand::default(); n];
-        setup
-            .controller
-            .output(&setup.plant, &row[1..=dim], &desired, &mut out);
+        let PlanarControl::Backstepping(law) = &setup.controller else {
+            panic!("slew90_three_robots runs the backstepping law");
+        };
+        law.output(&setup.plant, &row[1..=dim], &desired, &mut out);
         for j in 0..n {
             let p = format!("robot{}_", j + 1);
             let cmd = ["cmd_fx", "cmd_fy", "cmd_tz"].map(|c| row[col(&format!("{p}{c}"))]);

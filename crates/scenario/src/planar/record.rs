@@ -22,13 +22,25 @@ pub(super) struct PlanarRecorder {
     buf: Vec<f64>,
 }
 
-/// The per-robot wrench columns of `trajectory.csv`, after the prefix `robot<j>_`: the
-/// thrust wrench the controller commands `cj = (Fx, Fy, T)` and the summed wrench of the
-/// subset the allocation chose, both in the robot's own frame (N, N, N m; `T` about its
-/// centre of mass, counter-clockwise positive). Their difference is the allocation's error.
+/// The wrench columns of `trajectory.csv`, one set per allocation group after its prefix
+/// ([`group_prefix`]): the thrust wrench the controller commands `cj = (Fx, Fy, T)` and the
+/// summed wrench of the subset the allocation chose (N, N, N m; `T` counter-clockwise
+/// positive). A robot's own allocation (`robot<j>_`) is in the robot's frame, `T` about its
+/// centre of mass; the on-off PD baseline's single allocation over every robot's thrusters
+/// (`assembly_`) is in the locked assembly's body frame, `T` about its combined centre of
+/// mass. Their difference is the allocation's error.
 pub const WRENCH_COLUMNS: [&str; 6] = [
     "cmd_fx", "cmd_fy", "cmd_tz", "alloc_fx", "alloc_fy", "alloc_tz",
 ];
+
+/// The prefix of allocation group `members`' wrench columns: `robot<j>` (1-based) when every
+/// member is robot `j`'s thruster, `assembly` otherwise.
+fn group_prefix(members: &[(usize, usize)]) -> String {
+    match members.first() {
+        Some(&(j, _)) if members.iter().all(|m| m.0 == j) => format!("robot{}", j + 1),
+        _ => "assembly".to_owned(),
+    }
+}
 
 /// `robot<j>.thruster<k>` with 1-based indices of the robot and of the thruster in its list.
 pub(super) fn actuator(j: usize, k: usize) -> String {
@@ -37,8 +49,8 @@ pub(super) fn actuator(j: usize, k: usize) -> String {
 
 impl PlanarRecorder {
     /// Writes both headers: the trajectory has every body's pose and rate (`body_*`,
-    /// `robot<j>_*`), every robot's commanded and allocated thrust wrench
-    /// (`robot<j>_cmd_*`, `robot<j>_alloc_*`, see [`WRENCH_COLUMNS`]) and the state (1 firing,
+    /// `robot<j>_*`), every allocation group's commanded and allocated thrust wrench
+    /// (`robot<j>_cmd_*`, `robot<j>_alloc_*` or `assembly_*`, see [`WRENCH_COLUMNS`]) and the state (1 firing,
     /// 0 not) of every enabled thruster.
     pub(super) fn new(model: &PlanarLoop, step: f64, duration: f64) -> Self {
         let mut trajectory = String::from("t");
@@ -53,9 +65,10 @@ impl PlanarRecorder {
                 let _ = write!(trajectory, ",{prefix}_{n}");
             }
         }
-        for j in 1..=model.plant().robot_count() {
+        for members in model.allocation_groups() {
+            let prefix = group_prefix(members);
             for n in WRENCH_COLUMNS {
-                let _ = write!(trajectory, ",robot{j}_{n}");
+                let _ = write!(trajectory, ",{prefix}_{n}");
             }
         }
         for (j, on) in model.enabled().iter().enumerate() {
@@ -82,11 +95,11 @@ impl PlanarRecorder {
             let _ = write!(self.trajectory, ",{}", num(*v));
         }
         let signals = model.signals(t, x, mode);
-        for j in 0..model.plant().robot_count() {
-            let command = signals.commands[j].thrust;
+        for g in 0..model.allocation_groups().len() {
+            let command = signals.group_commands[g];
             // The subset the allocation chose (what its valves are commanded to); a valve's
             // lag or minimum on-time can make the delivered wrench differ for a while.
-            let allocated = model.allocations[j].wrench(mode.subsets[j]);
+            let allocated = model.allocations[g].wrench(mode.subsets[g]);
             for v in command.iter().chain(&allocated) {
                 let _ = write!(self.trajectory, ",{}", num(*v));
             }
