@@ -37,6 +37,15 @@ impl Factor {
     fn eval(&self, s: f64) -> f64 {
         self.a.iter().rev().fold(0.0, |acc, &c| acc * s + c)
     }
+
+    /// The value and the derivative (per second) at `s` (Horner).
+    #[inline]
+    fn eval_with_derivative(&self, s: f64) -> (f64, f64) {
+        self.a
+            .iter()
+            .rev()
+            .fold((0.0, 0.0), |(v, d), &c| (v * s + c, d * s + v))
+    }
 }
 
 /// What is certified about a guard on an interval.
@@ -94,6 +103,28 @@ impl SlotPoly {
         } else {
             v
         }
+    }
+
+    /// How far (s) the root of a guard without band lies before `s`, to first order:
+    /// `(g(s) / g'(s), e / |g'(s)|)` with `e` an estimate of the rounding of `g(s)` (four
+    /// ulps of the size of the terms summed), so the second says how far the first can be
+    /// trusted. NaN where it does not apply (a band, `g' = 0`).
+    pub fn lag(&self, s: f64) -> (f64, f64) {
+        if self.band != 0.0 {
+            return (f64::NAN, f64::NAN);
+        }
+        let (mut g, mut dg, mut err) = (1.0f64, 0.0f64, 0.0f64);
+        for f in &self.factors {
+            let (v, d) = f.eval_with_derivative(s);
+            let size =
+                f.a.iter()
+                    .rev()
+                    .fold(0.0, |acc, &c| acc * s.abs() + c.abs());
+            err = err * v.abs() + g.abs() * size;
+            dg = dg * v + g * d;
+            g *= v;
+        }
+        (g / dg, 4.0 * f64::EPSILON * err / dg.abs())
     }
 
     /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch.
