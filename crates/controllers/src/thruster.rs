@@ -228,6 +228,13 @@ impl Thruster {
         &self.config
     }
 
+    /// The pending deferred turn-off as `(turn-on instant, minimum on-time)` (s, s): it is
+    /// due at their sum.
+    pub fn deferred_off(&self) -> Option<(f64, f64)> {
+        self.off_deferred_to
+            .map(|_| (self.commanded_on_at, self.config.min_on_time))
+    }
+
     /// Which robot it sits on.
     pub fn side(&self) -> Side {
         self.side

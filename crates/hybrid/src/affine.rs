@@ -91,6 +91,16 @@ pub trait AffineModel: HybridModel {
     /// [`AffineModel::quadrature_terms`] give the same values for both (they must not depend
     /// on anything the key leaves out, such as values carried in `z`), and the engine computes
     /// them once per key and run. `None` (the default): computed at every segment start.
+    /// Where the time event due at `t` (s) in `mode` was scheduled as `origin + offset`
+    /// (s, s) from the event at `origin` (the end of a minimum on-time: the turn-on instant
+    /// plus the on-time), and nothing else is due at `t`: the exact engine then applies it
+    /// `offset` after that event's root rather than at the float `t` (see
+    /// `docs/exact_engine.md`, "Event times below an ulp"). `None` (the default): applied at
+    /// `t`.
+    fn time_event_origin(&self, _t: f64, _mode: &Self::Mode) -> Option<(f64, f64)> {
+        None
+    }
+
     fn phase_key(&self, _t: f64, _mode: &Self::Mode) -> Option<u128> {
         None
     }

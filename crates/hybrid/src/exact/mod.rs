@@ -28,6 +28,7 @@
 
 mod boundary;
 mod isolate;
+mod lag;
 mod phase;
 mod propagator;
 mod quadrature;
@@ -44,6 +45,7 @@ use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
 use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
+use lag::Lags;
 use phase::{Phase, PhaseCache, SlotRows};
 use propagator::{row_mat, ExpmCache, Served, Taylor};
 use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTION};
@@ -107,6 +109,8 @@ pub(crate) struct Exact {
     /// (`boundary.rs`), valid if `g_end_ready`.
     g_end: Vec<f64>,
     g_end_ready: bool,
+    /// The guard events' sub-ulp lags (`lag.rs`).
+    lags: Lags,
 }
 
 impl Exact {
@@ -150,6 +154,7 @@ impl Exact {
             zg: vec![0.0; nz],
             g_end: Vec::new(),
             g_end_ready: false,
+            lags: Lags::default(),
         }
     }
 
@@ -382,6 +387,7 @@ impl<M: AffineModel> Engine<M> for Exact {
     ) -> Result<(), SimError> {
         let model = &*core.model;
         model.lift(t, x, core.mode, &mut self.z_a);
+        let lag = self.lag_at_start(t, x);
         let exits = match core.sliding.as_ref() {
             None => {
                 self.cur = self
@@ -392,6 +398,10 @@ impl<M: AffineModel> Engine<M> for Exact {
             Some(s) => Some(self.sliding_phase(model, t, s)?),
         };
         let ph = &mut self.phases.list[self.cur];
+        if lag != 0.0 {
+            self.lags
+                .correct((t, lag), &ph.sparse, &mut self.z_a, self.q);
+        }
         self.h_max = if ph.rho > 0.0 {
             CHUNK_MAX.min(CHUNK_NORM / ph.rho)
         } else {
@@ -489,6 +499,7 @@ impl<M: AffineModel> Engine<M> for Exact {
             self.end_values(core)?;
         }
         core.crossings.clear();
+        self.lags.clear();
         let mut count = ScanCount::default();
         for j in 0..core.active.len() {
             let a = core.active[j];
@@ -514,9 +525,11 @@ impl<M: AffineModel> Engine<M> for Exact {
             })?;
             for k in 0..self.found.len() {
                 let (mut t, g_before) = self.found[k];
+                let (t_root, lag) = (t, self.polys[j].lag(t - self.t_a));
                 if let Slot::Model(i) = a.slot {
                     t = self.settle(core, i, a.direction, (t, g_before), t1);
                 }
+                self.lags.push(t, t_root, lag);
                 core.crossings.push(Crossing {
                     active: j,
                     t,
@@ -536,6 +549,7 @@ impl<M: AffineModel> Engine<M> for Exact {
 
     fn cut<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t: f64, x: &mut [f64]) {
         self.state(core, t, x);
+        self.lags.cut(t, &x[..self.q]);
     }
 
     fn accept<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t1: f64, x: &mut [f64]) {
@@ -547,6 +561,7 @@ impl<M: AffineModel> Engine<M> for Exact {
         // chunk, from a state that was finite.
         let _ = self.ensure_z1(core);
         x[..q].copy_from_slice(&self.z1[..q]);
+        self.lag_landing(core, t1, x);
         // The values the chunk's scan decided its end on (`boundary.rs`).
         if !core.active.is_empty() && self.end_values(core).is_ok() {
             core.g_now.copy_from_slice(&self.g_end);

@@ -220,6 +220,20 @@ impl AffineModel for ClosedLoop {
     /// and the reference piece (by its end
     /// corner): everything `M`, the guard rows and the integrand terms read from the mode
     /// (the held values themselves are states of `z`).
+    fn time_event_origin(&self, t: f64, mode: &LoopMode) -> Option<(f64, f64)> {
+        // A minimum on-time's end, unless a sample or a reference corner is due with it.
+        let other = mode.segment_end == t
+            || (self.sample_period > 0.0 && self.sample_time(mode.samples) == t);
+        let mut due = mode
+            .thrusters
+            .iter()
+            .filter_map(|v| v.deferred_off().filter(|&(on, tau)| on + tau == t));
+        match (due.next(), due.next()) {
+            (Some(o), None) if !other => Some(o),
+            _ => None,
+        }
+    }
+
     fn phase_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
         let flags = [
             mode.thrusters[0].is_firing(),
