@@ -10,16 +10,17 @@ use oosim_scenario::config::Method;
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions};
 use oosim_scenario::Scenario;
 
-/// Bound on |simulated period - closed form| (s). Not 1e-12 s: the period is ill-conditioned
-/// in the pulse length. A pulse ends at the float `t_on + tau`, so at `t` near 100 s it lasts
-/// `tau` only to an ulp of `t` (1.4e-14 s), which changes the velocity step `dv` by
-/// `fm / m * 1.4e-14 = 1.2e-15 m/s`; the drift that follows takes `D / v^2` (about
-/// 3500 s per m/s at the drift velocities 1.9e-3 and 6.7e-3 m/s) times that longer. Measured
-/// over 14 periods to 300 s: 2e-13 s to 9e-12 s, 3.7e-11 s at worst (DP5 at rtol 1e-9:
-/// 3.2e-11 s), the same conditioning as the switching times in
-/// `oosim-scenario`'s `high_precision_events.rs` (5e-11 s there). A modelling slip is far
+/// Bound on |simulated period - closed form| (s). The period is ill-conditioned in the
+/// pulse length: a pulse `dt` too long changes the velocity step `dv` by `fm / m dt`, and the
+/// drift that follows takes `D / v^2` (about 3500 s per m/s at the drift velocities 1.9e-3
+/// and 6.7e-3 m/s) times that longer. A pulse that ended at the float `t_on + tau` after a
+/// turn-on applied at the float after its root lasted `tau` only to an ulp of `t` (1.4e-14 s
+/// near 100 s): the periods were off by up to 3.7e-11 s. The exact engine now applies each
+/// jump at its root and ends a minimum on-time `tau` after it (`exact/lag.rs` in
+/// `oosim-hybrid`); measured over 14 periods to 300 s: 5.0e-14 s at worst, which is about
+/// an ulp of the event times the period is the difference of. A modelling slip is far
 /// outside this (the pulse time `2 tau` alone is 0.5 % of the period).
-const PERIOD_TOL: f64 = 5e-11;
+const PERIOD_TOL: f64 = 1e-12;
 
 fn fig03() -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -19,11 +19,6 @@ use oosim_scenario::Scenario;
 const DP5_TOL: f64 = 1e-8;
 /// The exact engine (s).
 const EXACT_TOL: f64 = 1e-11;
-/// The exact engine on the PD minimum-on-time limit cycle (s). Its switching times are
-/// ill-conditioned: in the double-double replay itself, a body mass 2 ulps heavier moves the
-/// switchings by up to 9e-12 s (at 64 s), so an engine that rounds its state to `f64` at every
-/// step cannot hold 1e-11 s there (measured: 2.0e-11 s exact, 3.5e-11 s DP5 at rtol 1e-10).
-const EXACT_TOL_PD_LIMIT_CYCLE: f64 = 5e-11;
 /// The exact engine's impulses and on-times, relative.
 const EXACT_INTEGRAL_RTOL: f64 = 1e-12;
 
@@ -89,7 +84,10 @@ fn compare(path: &str, method: Method) -> (f64, f64) {
         .collect();
     if std::env::var_os("OOSIM_SHOW_SWITCHINGS").is_some() {
         for ((e, w), d) in events.iter().zip(&reference.switchings).zip(&diffs) {
-            eprintln!("  {:.17} {} {} {d:.2e}", w.t.hi, e.1, e.2);
+            eprintln!(
+                "  {:.17} {} {} {d:.2e} (switching function's rate {:.3e} per s)",
+                w.t.hi, e.1, e.2, w.rate
+            );
         }
     }
     let dt = diffs.iter().copied().fold(0.0, f64::max);
@@ -116,31 +114,20 @@ fn dp5_switchings_agree_with_the_double_double_replay() {
     }
 }
 
-/// The exact engine on the paper scenarios but the sine (below).
+/// The exact engine on every paper scenario. Measured: 2.1e-12 s on the sine (1.2e-11 s
+/// before the engine applied each jump at its guard's root instead of at the float after it,
+/// `exact/lag.rs` in `oosim-hybrid`), 8.6e-12 s on the trapezoid, 3.4e-12 s on the PD limit
+/// cycle (whose switchings are ill-conditioned: in the replay itself a body mass 2 ulps
+/// heavier moves them by up to 9e-12 s, at 64 s), 1.7e-13 s on the PD trapezoid.
 #[test]
 fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
-    for path in PAPER.iter().filter(|p| !p.contains("fig07")) {
+    for path in PAPER {
         check_exact(path);
     }
 }
 
-/// The exact engine on the paper sine. Ignored: it misses the bound, measured 1.2e-11 s (the
-/// sine is well-conditioned: 2 ulps of body mass move the replay's switchings by 4e-15 s, so
-/// this is the engine's own error, not yet found). Run it with `cargo test -p oosim-scenario
-/// --test high_precision_events -- --ignored`.
-#[test]
-#[ignore = "misses 1e-11 s (1.2e-11 s measured); see the doc comment"]
-fn exact_engine_sine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
-    check_exact("scenarios/paper/fig07_08_sine.toml");
-}
-
 fn check_exact(path: &str) {
     let (dt, integrals) = compare(path, Method::Exact);
-    let tol = if path.contains("fig03") {
-        EXACT_TOL_PD_LIMIT_CYCLE
-    } else {
-        EXACT_TOL
-    };
-    assert!(dt < tol, "{path}: {dt:e} s");
+    assert!(dt < EXACT_TOL, "{path}: {dt:e} s");
     assert!(integrals < EXACT_INTEGRAL_RTOL, "{path}: {integrals:e}");
 }

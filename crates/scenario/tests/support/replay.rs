@@ -8,7 +8,9 @@
 //! `z(a + s) = sum_k (M s)^k z_a / k!`, summed in double-double to 1e-34 of its size with
 //! `s` at most [`STEP`] (`|M| s` about 0.1 for the paper's loops, so some 30 terms); the
 //! scan chains such steps, and a bisection evaluates the series from the bracket's left grid
-//! point. Only the guards that change the flow are located: the thruster surfaces (jumps);
+//! point. A minimum on-time ends exactly its length after the root of its turn-on (the loop
+//! keeps the turn-on as a float). Only the guards that change the flow are located: the
+//! thruster surfaces (jumps);
 //! the kink and observe guards of the integrands and extrema do not change `z`. Impulse and
 //! on-time follow in closed form from the switching times.
 #![allow(dead_code, clippy::needless_range_loop)]
@@ -26,11 +28,16 @@ pub const STEP: f64 = 5e-3;
 pub const ROOT_WIDTH: f64 = 1e-21;
 
 /// A switching: time (s, double-double), thruster (0, 1) and whether it turns on.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Switching {
     pub t: Dd,
     pub thruster: usize,
     pub on: bool,
+    /// The plant state at the switching (m, m/s, in the reference's frame).
+    pub state: Vec<f64>,
+    /// The switching function's rate there (its unit per s; zero at the start's turn-ons):
+    /// a state error `dg` of the switching function moves the switching by `dg / rate`.
+    pub rate: f64,
 }
 
 /// What the replay found.
@@ -83,6 +90,21 @@ impl Segment {
     }
 }
 
+impl Segment {
+    /// `c . M z`: the rate of the guard row `c` at `z` (its unit per s).
+    fn rate(&self, z: &[Dd], c: &[f64]) -> f64 {
+        let n = self.n;
+        let mz: Vec<Dd> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .filter(|&j| self.m[i * n + j].hi != 0.0)
+                    .fold(Dd::ZERO, |acc, j| acc + self.m[i * n + j] * z[j])
+            })
+            .collect();
+        dot(c, &mz).to_f64()
+    }
+}
+
 fn dot(r: &[f64], z: &[Dd]) -> Dd {
     r.iter()
         .zip(z)
@@ -113,6 +135,8 @@ pub fn replay(scenario: &Scenario) -> Replay {
                 t,
                 thruster: k,
                 on: true,
+                state: x[..q].to_vec(),
+                rate: 0.0,
             });
         }
     }
@@ -122,7 +146,19 @@ pub fn replay(scenario: &Scenario) -> Replay {
         let te = model
             .next_time_event(t.to_f64(), &mode)
             .unwrap_or(f64::INFINITY);
-        let t_stop = Dd::from(te.min(end));
+        // A minimum on-time ends exactly `tau` after its turn-on's root, not after the float
+        // the model keeps of it.
+        let exact_end = model.time_event_origin(te, &mode).and_then(|(o, tau)| {
+            on_since
+                .iter()
+                .flatten()
+                .find(|s| s.to_f64() == o)
+                .map(|s| *s + Dd::from(tau))
+        });
+        let t_stop = match exact_end {
+            Some(e) if te <= end => e,
+            _ => Dd::from(te.min(end)),
+        };
         let mut mf = vec![0.0; n * n];
         model.flow_matrix(t.to_f64(), &mode, &mut mf);
         let seg = Segment {
@@ -149,6 +185,7 @@ pub fn replay(scenario: &Scenario) -> Replay {
         let value = |z: &[Dd], r: &[f64]| dot(r, z).to_f64();
         let mut left: Vec<f64> = guards.iter().map(|g| value(&z, &g.2)).collect();
         let mut hit = None;
+        let mut rate = 0.0;
         while t.to_f64() < t_stop.to_f64() {
             let h = (t_stop - t).to_f64().min(STEP);
             let tb = if h < STEP { t_stop } else { t + Dd::from(h) };
@@ -177,6 +214,7 @@ pub fn replay(scenario: &Scenario) -> Replay {
                 }
                 let (s, j) = best.expect("a crossing");
                 z = seg.advance(&z, s);
+                rate = seg.rate(&z, &guards[j].2);
                 t = t + s;
                 hit = Some(guards[j].0);
                 break;
@@ -195,7 +233,9 @@ pub fn replay(scenario: &Scenario) -> Replay {
             }
             None if t.to_f64() >= end => break,
             None => {
-                model.jump(Jump::Time, t.to_f64(), &mut x, &mut mode);
+                // The model's own float for a time event it scheduled.
+                let tj = if exact_end.is_some() { te } else { t.to_f64() };
+                model.jump(Jump::Time, tj, &mut x, &mut mode);
             }
         }
         for k in 0..2 {
@@ -205,6 +245,8 @@ pub fn replay(scenario: &Scenario) -> Replay {
                     t,
                     thruster: k,
                     on: now,
+                    state: x[..q].to_vec(),
+                    rate,
                 });
                 if now {
                     on_since[k] = Some(t);
