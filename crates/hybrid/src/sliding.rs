@@ -16,6 +16,15 @@
 //! as their duty-weighted averages, exactly. Sliding ends where `a` leaves `[0, 1]`: `g'+`
 //! rising through zero (the flow leaves to the positive side) or `g'-` falling through zero
 //! (to the negative side).
+//!
+//! A side's rate must pass zero by more than the engine's own error in it for the flow to
+//! leave ([`SlidingState::exit_margin`]): on the DP5 path, `rtol |g'- - g'+|` at the sliding
+//! start, that is, the fraction must leave `[0, 1]` by more than `rtol`. A sliding motion
+//! that comes to rest on an equilibrium of the sliding dynamics (an ideal relay holding a
+//! position: the fraction decays like `e^(-t kp / kd)` towards 0 and reaches it only in the
+//! limit) then stays sliding, as its exact solution does; without the margin DP5 left at
+//! the first sign change of its integration error. The exact engine's exits are certified
+//! crossings of the exact rows (`exact/isolate.rs`) and use no margin.
 
 use crate::model::HybridModel;
 
@@ -30,6 +39,17 @@ pub struct SlidingState<Mode> {
     pub plus: Mode,
     /// The mode on the guard's negative side.
     pub minus: Mode,
+    /// How far (units of the guard per s) a side's rate must pass zero for the flow to leave
+    /// to that side: the exit on the positive side is where `g'+ > exit_margin`, on the
+    /// negative side where `g'- < -exit_margin` (zero: where they cross zero).
+    pub exit_margin: f64,
+}
+
+/// The exit margin (units of the guard per s) of a sliding phase entered with side rates
+/// `rate_plus`, `rate_minus`, for an engine whose relative error in the Filippov fraction is
+/// `rel`: `rel |g'- - g'+|`, the fraction then leaving `[0, 1]` by more than `rel`.
+pub fn exit_margin(rate_plus: f64, rate_minus: f64, rel: f64) -> f64 {
+    rel * (rate_minus - rate_plus).abs()
 }
 
 /// The Filippov fraction from the two guard rates: `a = g'- / (g'- - g'+)`, clamped to [0, 1].
@@ -103,6 +123,19 @@ mod tests {
         let a = filippov_fraction(-0.5, 1.5);
         assert!((a - 0.75).abs() < 1e-15);
         assert!((a * -0.5 + (1.0 - a) * 1.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn at_the_exit_margin_the_fraction_has_left_the_unit_interval_by_rel() {
+        // Entered with g'+ = -0.5, g'- = 1.5 (g'- - g'+ = 2, as for an affine loop all the
+        // way): the negative side's exit is at g'- = -m, where the unclamped fraction
+        // g'- / (g'- - g'+) is -rel; the positive side's at g'+ = m, where it is 1 + rel.
+        let rel = 1e-10;
+        let m = super::exit_margin(-0.5, 1.5, rel);
+        assert!((m - 2e-10).abs() < 1e-25);
+        let unclamped = |rp: f64, rm: f64| rm / (rm - rp);
+        assert!((unclamped(-m - 2.0, -m) + rel).abs() < 1e-20);
+        assert!((unclamped(m, m + 2.0) - (1.0 + rel)).abs() < 1e-15);
     }
 
     #[test]
