@@ -441,6 +441,10 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.taylor_ready = false;
     }
 
+    fn exits_exact(&self) -> bool {
+        true
+    }
+
     fn forget_history(&mut self) {}
 
     fn restart<O: Observer<M>>(

@@ -131,14 +131,14 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
                     .sliding
                     .as_ref()
                     .expect("exit slots exist only while sliding");
-                let (side, f) = if slot == Slot::ExitPlus {
-                    (&s.plus, &mut self.fp)
+                let (side, f, shift) = if slot == Slot::ExitPlus {
+                    (&s.plus, &mut self.fp, -s.exit_margin)
                 } else {
-                    (&s.minus, &mut self.fm)
+                    (&s.minus, &mut self.fm, s.exit_margin)
                 };
                 self.model.flow(t, x, side, f);
                 self.stats.rhs_evals += 1;
-                self.model.guard_rate(s.guard, t, x, side, f)
+                self.model.guard_rate(s.guard, t, x, side, f) + shift
             }
         }
     }

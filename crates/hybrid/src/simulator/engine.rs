@@ -37,6 +37,12 @@ pub(crate) trait Engine<M: HybridModel> {
     /// The state jumped (or the field changed): nothing carries over from the last segment.
     fn invalidate(&mut self);
 
+    /// Whether sliding exits are certified crossings of the exact flow (no margin for the
+    /// engine's error, [`crate::sliding::SlidingState::exit_margin`]).
+    fn exits_exact(&self) -> bool {
+        false
+    }
+
     /// After a jump group: the step-size history is forgotten.
     fn forget_history(&mut self);
 

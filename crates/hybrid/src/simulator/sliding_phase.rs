@@ -73,11 +73,28 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         } else {
             (mode_before, after)
         };
+        let (rate_plus, rate_minus) = if sigma > 0.0 {
+            (rate_after, rate_before)
+        } else {
+            (rate_before, rate_after)
+        };
+        let rel = if self.eng.exits_exact() {
+            0.0
+        } else {
+            self.core
+                .cfg
+                .rtol
+                .values()
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+        };
         let state = SlidingState {
             guard: i,
             name: spec_after.name,
             plus,
             minus,
+            exit_margin: crate::sliding::exit_margin(rate_plus, rate_minus, rel),
         };
         let (a, _, _) = state.rates(
             &*self.core.model,
@@ -124,6 +141,8 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         self.core.stats.guard_evals += 3;
         // "On the surface": less than a microsecond of travel away at the sides' rates.
         let near = g.abs() <= (rp.abs() + rm.abs()) * 1e-6;
+        // Both sides still point into the surface, to within the exit margin.
+        let (rp, rm) = (rp - s.exit_margin, rm + s.exit_margin);
         if near && rp < 0.0 && rm > 0.0 {
             return Ok(());
         }
