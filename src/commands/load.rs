@@ -99,8 +99,10 @@ pub fn load_with_provenance(path: &Path) -> Option<(Scenario, Provenance)> {
             source,
         })
         .and_then(|bytes| {
-            Scenario::from_toml_bytes(&bytes, &path.display().to_string())
-                .map(|l| (l, Provenance::of_file(&bytes, &[])))
+            Scenario::from_toml_bytes(&bytes, &path.display().to_string()).map(|l| {
+                let p = Provenance::of_inputs(&bytes, &l.referenced, &[]);
+                (l, p)
+            })
         });
     match loaded {
         Ok((loaded, mut provenance)) => {

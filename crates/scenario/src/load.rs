@@ -29,6 +29,10 @@ pub struct Loaded {
     pub scenario: Scenario,
     /// Questionable settings that do not stop the run, in the order they were found.
     pub warnings: Vec<Warning>,
+    /// The bytes of the files the scenario references (the waypoint CSV of
+    /// `reference.file`), in the order read: the provenance hash covers them
+    /// (`run::Provenance::of_inputs`).
+    pub referenced: Vec<Vec<u8>>,
 }
 
 impl Scenario {
@@ -74,7 +78,10 @@ impl Scenario {
         if let Some(e) = doc.shape_matches(&scenario) {
             return Err(e.into());
         }
-        waypoints_file::read_into(&doc, &mut scenario).map_err(ScenarioError::Invalid)?;
+        let referenced: Vec<Vec<u8>> = waypoints_file::read_into(&doc, &mut scenario)
+            .map_err(ScenarioError::Invalid)?
+            .into_iter()
+            .collect();
         let report = validate::check(&scenario);
         let mut errors = report.errors.into_iter().map(|f| doc.finding_error(f));
         if let Some(first) = errors.next() {
@@ -85,7 +92,11 @@ impl Scenario {
             .into_iter()
             .map(|f| doc.finding_warning(f))
             .collect();
-        Ok(Loaded { scenario, warnings })
+        Ok(Loaded {
+            scenario,
+            warnings,
+            referenced,
+        })
     }
 }
 

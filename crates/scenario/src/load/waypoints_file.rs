@@ -19,21 +19,21 @@ use crate::validate::num;
 /// The key every fault of the file is reported under.
 const KEY: &str = "reference.file";
 
-/// Reads `reference.file` into `times`, `positions` (and `velocities`) and clears it. Leaves
-/// the scenario as it is if there is no file, or if inline points are given too (validation
-/// reports that conflict).
+/// Reads `reference.file` into `times`, `positions` (and `velocities`) and clears it, and
+/// returns the file's bytes (for the provenance hash). Leaves the scenario as it is if there
+/// is no file, or if inline points are given too (validation reports that conflict).
 pub(super) fn read_into(
     doc: &Document<'_>,
     scenario: &mut Scenario,
-) -> Result<(), Box<InvalidScenario>> {
+) -> Result<Option<Vec<u8>>, Box<InvalidScenario>> {
     let ReferenceConfig::Waypoints(w) = &mut scenario.reference else {
-        return Ok(());
+        return Ok(None);
     };
     let Some(file) = w.file.clone() else {
-        return Ok(());
+        return Ok(None);
     };
     if w.times.is_some() || w.positions.is_some() || w.velocities.is_some() {
-        return Ok(());
+        return Ok(None);
     }
     let base = Path::new(doc.file).parent().unwrap_or(Path::new(""));
     let path = base.join(&file);
@@ -71,7 +71,7 @@ pub(super) fn read_into(
     w.positions = Some(points.positions);
     w.velocities = points.velocities;
     w.file = None;
-    Ok(())
+    Ok(Some(bytes))
 }
 
 /// The columns of a waypoint file.

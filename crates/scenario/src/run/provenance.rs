@@ -36,8 +36,8 @@ impl From<&Warning> for WarningRecord {
 /// What a run's outputs record about where its scenario came from.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Provenance {
-    /// SHA-256 of the input file's bytes, lower-case hex; `None` for a scenario built in
-    /// memory.
+    /// SHA-256 of the input file's bytes followed by those of every file it references
+    /// (the waypoint CSV), lower-case hex; `None` for a scenario built in memory.
     pub scenario_sha256: Option<String>,
     /// The loader's warnings, in the order found.
     pub warnings: Vec<WarningRecord>,
@@ -49,8 +49,20 @@ pub struct Provenance {
 impl Provenance {
     /// The provenance of a file whose bytes are `bytes` and whose loader raised `warnings`.
     pub fn of_file(bytes: &[u8], warnings: &[Warning]) -> Self {
+        Self::of_inputs(bytes, &[], warnings)
+    }
+
+    /// The provenance of a file whose bytes are `bytes`, referencing files whose bytes are
+    /// `referenced` (`Loaded::referenced`), and whose loader raised `warnings`: the hash is
+    /// of all of them in that order, so a changed waypoint file changes it.
+    pub fn of_inputs(bytes: &[u8], referenced: &[Vec<u8>], warnings: &[Warning]) -> Self {
+        let mut h = Sha256::new();
+        h.update(bytes);
+        for r in referenced {
+            h.update(r);
+        }
         Self {
-            scenario_sha256: Some(sha256_hex(bytes)),
+            scenario_sha256: Some(hex(&h.finalize())),
             warnings: warnings.iter().map(WarningRecord::from).collect(),
             header: String::new(),
         }
@@ -59,10 +71,11 @@ impl Provenance {
 
 /// SHA-256 of `bytes` as 64 lower-case hex digits.
 pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    hex(&Sha256::digest(bytes))
+}
+
+fn hex(digest: &[u8]) -> String {
+    digest.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// The scenario as resolved, every key written out with its value (defaults included), as
