@@ -9,10 +9,11 @@
 
 #[path = "../crates/scenario/benches/support/exact.rs"]
 mod exact;
+#[path = "../crates/scenario/tests/support/switchings.rs"]
+mod switchings;
 
 use std::path::Path;
 
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
 use oosim_scenario::Scenario;
 
 /// Bound on every thruster switching time (s) at rtol 1e-10: 1e-8 s.
@@ -48,36 +49,12 @@ fn load(path: &str) -> Scenario {
     s
 }
 
-/// The thruster switchings of a run, as `(t, thruster, on)`.
-fn simulated(s: &Scenario) -> (Vec<(f64, usize, bool)>, Summary) {
-    let mut sink = MemorySink::default();
-    let r = simulate(s, RunOptions::default(), &mut sink).expect("assembles");
-    assert!(r.failure.is_none(), "{}: {:?}", s.name, r.failure);
-    let events = sink
-        .events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        .collect();
-    (events, r.summary)
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
-}
-
 /// Compares one scenario; returns the largest event-time difference (s) and the largest
 /// relative integral difference, for the report printed with `--nocapture`.
 fn compare(path: &str, check_rms: bool) -> (f64, f64) {
     let s = load(path);
     let reference = exact::solve(&s);
-    let (events, summary) = simulated(&s);
+    let (events, summary) = switchings::thruster_switchings(&s);
     assert_eq!(
         events.len(),
         reference.events.len(),
@@ -130,7 +107,7 @@ fn compare(path: &str, check_rms: bool) -> (f64, f64) {
     let mut max_rel: f64 = 0.0;
     let mut lines = Vec::new();
     for (name, got, want) in integrals {
-        let r = rel(got, want);
+        let r = switchings::rel(got, want);
         lines.push(format!("{name}: {got:.15e} vs {want:.15e} (rel {r:.2e})"));
         assert!(
             r <= INTEGRAL_RTOL,
@@ -140,7 +117,7 @@ fn compare(path: &str, check_rms: bool) -> (f64, f64) {
     }
     let rms = (reference.e0_squared / s.duration).sqrt();
     if check_rms {
-        let r = rel(summary.rms_body_error, rms);
+        let r = switchings::rel(summary.rms_body_error, rms);
         lines.push(format!(
             "rms_body_error: {:.15e} vs {rms:.15e} (rel {r:.2e})",
             summary.rms_body_error
@@ -237,7 +214,7 @@ fn event_time_error_against_rtol() {
         for rtol in [1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11, 1e-11, 3e-12, 1e-12] {
             let mut s = base.clone();
             s.solver.rtol = rtol;
-            let (events, summary) = simulated(&s);
+            let (events, summary) = switchings::thruster_switchings(&s);
             let same = events.len() == reference.events.len()
                 && events
                     .iter()
@@ -252,11 +229,11 @@ fn event_time_error_against_rtol() {
             } else {
                 f64::NAN
             };
-            let impulse = rel(
+            let impulse = switchings::rel(
                 summary.thruster_impulse,
                 reference.impulse[0] + reference.impulse[1],
             );
-            let energy = rel(summary.manipulator_energy, reference.manipulator_energy);
+            let energy = switchings::rel(summary.manipulator_energy, reference.manipulator_energy);
             println!(
                 "{path} rtol {rtol:.0e}: {} switchings (exact {}), max |dt| {dt:.2e} s, impulse rel {impulse:.1e}, energy rel {energy:.1e}, {} steps",
                 events.len(),

@@ -10,9 +10,10 @@ mod common;
 mod dd;
 #[path = "support/replay.rs"]
 mod replay;
+#[path = "support/switchings.rs"]
+mod switchings;
 
 use oosim_scenario::config::Method;
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
 use oosim_scenario::Scenario;
 
 /// DP5 at rtol 1e-10 (s).
@@ -42,31 +43,12 @@ fn load(path: &str, method: Method) -> Scenario {
     s
 }
 
-fn switchings(s: &Scenario) -> (Vec<(f64, usize, bool)>, Summary) {
-    let mut sink = MemorySink::default();
-    let r = simulate(s, RunOptions::default(), &mut sink).expect("assembles");
-    assert!(r.failure.is_none(), "{}: {:?}", s.name, r.failure);
-    let events = sink
-        .events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        .collect();
-    (events, r.summary)
-}
-
 /// The largest switching-time difference (s) and the largest relative impulse or on-time
 /// difference; panics unless the sequences agree.
 fn compare(path: &str, method: Method) -> (f64, f64) {
     let s = load(path, method);
     let reference = replay::replay(&s);
-    let (events, summary) = switchings(&s);
+    let (events, summary) = switchings::thruster_switchings(&s);
     let want: Vec<(usize, bool)> = reference
         .switchings
         .iter()
@@ -91,11 +73,11 @@ fn compare(path: &str, method: Method) -> (f64, f64) {
         }
     }
     let dt = diffs.iter().copied().fold(0.0, f64::max);
-    let rel = |a: f64, b: f64| if a == b { 0.0 } else { (a - b).abs() / b.abs() };
     let integrals = (0..2)
         .map(|k| {
-            rel(summary.thruster_impulse_each[k], reference.impulse[k])
-                .max(rel(summary.thruster_on_time[k], reference.on_time[k]))
+            switchings::rel(summary.thruster_impulse_each[k], reference.impulse[k]).max(
+                switchings::rel(summary.thruster_on_time[k], reference.on_time[k]),
+            )
         })
         .fold(0.0, f64::max);
     eprintln!(
