@@ -86,11 +86,6 @@ pub trait AffineModel: HybridModel {
         0.0
     }
 
-    /// A key of the phase of `mode` at `t` for reuse: where two calls return the same
-    /// `Some(key)`, [`AffineModel::flow_matrix`], [`AffineModel::guard_rows`] and
-    /// [`AffineModel::quadrature_terms`] give the same values for both (they must not depend
-    /// on anything the key leaves out, such as values carried in `z`), and the engine computes
-    /// them once per key and run. `None` (the default): computed at every segment start.
     /// Where the time event due at `t` (s) in `mode` was scheduled as `origin + offset`
     /// (s, s) from the event at `origin` (the end of a minimum on-time: the turn-on instant
     /// plus the on-time), and nothing else is due at `t`: the exact engine then applies it
@@ -101,6 +96,11 @@ pub trait AffineModel: HybridModel {
         None
     }
 
+    /// A key of the phase of `mode` at `t` for reuse: where two calls return the same
+    /// `Some(key)`, [`AffineModel::flow_matrix`], [`AffineModel::guard_rows`] and
+    /// [`AffineModel::quadrature_terms`] give the same values for both (they must not depend
+    /// on anything the key leaves out, such as values carried in `z`), and the engine computes
+    /// them once per key and run. `None` (the default): computed at every segment start.
     fn phase_key(&self, _t: f64, _mode: &Self::Mode) -> Option<u128> {
         None
     }
