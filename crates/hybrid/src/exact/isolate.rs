@@ -55,14 +55,14 @@ pub(crate) enum Class {
     Excluded,
     /// At most one root: a monotone factor, the others root-free.
     Single,
-    /// Within the band, or within the rounding allowance of zero, throughout.
-    Flat,
-    /// Not certified, but every factor that may vanish varies by less than its remainder
-    /// bound over the interval: halving it cannot certify more (the bound does not shrink
-    /// with the width), so its end values decide, as at the event tolerance. This is a guard
-    /// that hovers within rounding of zero or of its band's edge for a long stretch (a
-    /// velocity decaying into the noise band while sliding).
-    Blurred,
+    /// Nothing more can be certified, so the values at its ends decide: the guard is within
+    /// its band, or within the rounding allowance of zero, throughout (flat); or every factor
+    /// that may vanish varies by less than its remainder bound over the interval, so halving
+    /// cannot certify more (the bound does not shrink with the width: a guard that hovers
+    /// within rounding of zero or of its band's edge for a long stretch, a velocity decaying
+    /// into the noise band while sliding); or, set by [`scan`], an uncertified interval as
+    /// narrow as the event tolerance. All three are tangencies to rounding.
+    Unresolved,
     /// Nothing certified: split.
     Unknown,
 }
@@ -169,7 +169,7 @@ impl SlotPoly {
             }
             let b0 = b[0].abs();
             if b0 + s1 <= f.t_val {
-                return Class::Flat;
+                return Class::Unresolved;
             }
             let lo = b0 - s1 - f.t_val;
             let up = b0 + s1 + f.t_val;
@@ -186,11 +186,11 @@ impl SlotPoly {
         if lower > self.band {
             Class::Excluded
         } else if upper <= self.band {
-            Class::Flat
+            Class::Unresolved
         } else if open == 1 && monotone && (self.factors.len() == 1 || self.band == 0.0) {
             Class::Single
         } else if blurred {
-            Class::Blurred
+            Class::Unresolved
         } else {
             Class::Unknown
         }
@@ -326,15 +326,17 @@ pub(crate) fn scan(
                 iterations: examined.min(u64::from(u32::MAX)) as u32,
             });
         }
-        let class = poly.classify(a - t_a, z - t_a, b);
-        let narrow = z - a <= cfg.event_tolerance(z);
         let mid = 0.5 * (a + z);
-        if class == Class::Unknown && !narrow && mid > a && mid < z {
-            stack.push((mid, z));
-            stack.push((a, mid));
-            continue;
-        }
-        if matches!(class, Class::Unknown | Class::Flat | Class::Blurred) {
+        let class = match poly.classify(a - t_a, z - t_a, b) {
+            Class::Unknown if z - a > cfg.event_tolerance(z) && mid > a && mid < z => {
+                stack.push((mid, z));
+                stack.push((a, mid));
+                continue;
+            }
+            Class::Unknown => Class::Unresolved,
+            c => c,
+        };
+        if class == Class::Unresolved {
             count.touches += 1;
         }
         let g_z = match g1 {
