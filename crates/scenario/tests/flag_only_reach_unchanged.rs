@@ -44,11 +44,6 @@ const BEFORE_CONTACTS: &[(&str, &str, &str)] = &[
         "00e6c2a92bffa45b3d2a555e126054a7ddbd0e0f12b4f2589147073a9ef5be1f",
     ),
     (
-        "examples/ideal_relay_pd.toml",
-        "e8e1444e335651349ecc420ece6dda0fce672c3c9523ae67a4772e3d009bf98a",
-        "44690e8238f1c9a927de214d91982309b827e6db97bcde6c1377ab84c9c919fc",
-    ),
-    (
         "examples/minimal.toml",
         "9a5e7fec46426a50a610161a502bf3c4d4c7520b8e2885f08f11b34eec606271",
         "9dc2ebd7f2caba489235b23662bd1f56017c825c1e0356a092320c620803cc58",
@@ -73,6 +68,12 @@ const BEFORE_CONTACTS: &[(&str, &str, &str)] = &[
 /// Files written when contacts already existed: there are no earlier outputs to compare.
 const NEWER: &[&str] = &["examples/waypoints_sine.toml"];
 
+/// Files whose outputs changed on purpose since: `ideal_relay_pd` slides to rest, and its DP5
+/// run used to leave the sliding phase at 44.7 s where its integration error first turned the
+/// off side's rate negative; with the sliding exit margin (docs/integrator.md, "Sliding
+/// modes") it slides to the end, as its exact solution does (`engine_agreement.rs`).
+const CHANGED: &[&str] = &["examples/ideal_relay_pd.toml"];
+
 #[test]
 fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
     let root = common::workspace_root().join("scenarios");
@@ -87,8 +88,10 @@ fn flag_only_reach_reproduces_the_outputs_from_before_contacts_byte_for_byte() {
             .to_string_lossy()
             .into_owned();
         assert!(
-            BEFORE_CONTACTS.iter().any(|(b, _, _)| *b == rel) || NEWER.contains(&rel.as_str()),
-            "{rel}: a scenario file without a recorded hash (or not listed as newer)"
+            BEFORE_CONTACTS.iter().any(|(b, _, _)| *b == rel)
+                || NEWER.contains(&rel.as_str())
+                || CHANGED.contains(&rel.as_str()),
+            "{rel}: a scenario file without a recorded hash (or not listed as newer or changed)"
         );
     }
     for (file, trajectory, events) in BEFORE_CONTACTS {
