@@ -86,6 +86,16 @@ pub trait AffineModel: HybridModel {
         0.0
     }
 
+    /// Where the time event due at `t` (s) in `mode` was scheduled as `origin + offset`
+    /// (s, s) from the event at `origin` (the end of a minimum on-time: the turn-on instant
+    /// plus the on-time), and nothing else is due at `t`: the exact engine then applies it
+    /// `offset` after that event's root rather than at the float `t` (see
+    /// `docs/exact_engine.md`, "Event times below an ulp"). `None` (the default): applied at
+    /// `t`.
+    fn time_event_origin(&self, _t: f64, _mode: &Self::Mode) -> Option<(f64, f64)> {
+        None
+    }
+
     /// A key of the phase of `mode` at `t` for reuse: where two calls return the same
     /// `Some(key)`, [`AffineModel::flow_matrix`], [`AffineModel::guard_rows`] and
     /// [`AffineModel::quadrature_terms`] give the same values for both (they must not depend

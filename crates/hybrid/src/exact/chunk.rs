@@ -22,7 +22,7 @@ use super::propagator::{norm_inf, Sparse};
 pub(crate) const CHUNK_MAX: f64 = 1.0;
 /// Largest `rho_D h` of a chunk (`rho_D` the scaled norm of `M`, 1/s): the expansion's
 /// radius in units of `1 / rho_D`.
-pub(crate) const CHUNK_NORM: f64 = 2.0;
+pub(crate) const CHUNK_NORM: f64 = 1.0;
 /// Largest `|M|_inf h` of a chunk: the tail bound `n_K r / (1 - r)` of the expansion needs
 /// `r = |M|_inf h / (K + 1) < 1`, so this keeps it below 0.6 at the largest degree (40).
 pub(crate) const CHUNK_DEGREE_NORM: f64 = 24.0;
@@ -65,7 +65,7 @@ pub(crate) fn scaled_norm(m: &Sparse, n: usize) -> f64 {
 }
 
 /// The longest chunk (s) of `z' = M z` for a matrix with `|M|_inf = rho` and scaled norm
-/// `rho_d` ([`scaled_norm`]): `min(1 s, 2 / rho_D, 24 / |M|_inf)`.
+/// `rho_d` ([`scaled_norm`]): `min(1 s, 1 / rho_D, 24 / |M|_inf)`.
 pub(crate) fn longest_chunk(rho: f64, rho_d: f64) -> f64 {
     let mut h = CHUNK_MAX;
     if rho_d > 0.0 {
@@ -78,7 +78,7 @@ pub(crate) fn longest_chunk(rho: f64, rho_d: f64) -> f64 {
 }
 
 /// The exact engine's longest chunk (s) for the row-major `n` x `n` matrix `m` of a mode:
-/// `min(1 s, 2 / rho_D, 24 / |M|_inf)`, with `rho_D` the infinity norm of `M` in a diagonal
+/// `min(1 s, 1 / rho_D, 24 / |M|_inf)`, with `rho_D` the infinity norm of `M` in a diagonal
 /// scaling from power iterations on `|M|` (1/s). A segment of that mode is chained in chunks
 /// of this length from its start (the last one shorter), so that tests can place roots on
 /// the chunk ends.

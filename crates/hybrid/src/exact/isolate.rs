@@ -37,6 +37,15 @@ impl Factor {
     fn eval(&self, s: f64) -> f64 {
         self.a.iter().rev().fold(0.0, |acc, &c| acc * s + c)
     }
+
+    /// The value and the derivative (per second) at `s` (Horner).
+    #[inline]
+    fn eval_with_derivative(&self, s: f64) -> (f64, f64) {
+        self.a
+            .iter()
+            .rev()
+            .fold((0.0, 0.0), |(v, d), &c| (v * s + c, d * s + v))
+    }
 }
 
 /// What is certified about a guard on an interval.
@@ -46,14 +55,14 @@ pub(crate) enum Class {
     Excluded,
     /// At most one root: a monotone factor, the others root-free.
     Single,
-    /// Within the band, or within the rounding allowance of zero, throughout.
-    Flat,
-    /// Not certified, but every factor that may vanish varies by less than its remainder
-    /// bound over the interval: halving it cannot certify more (the bound does not shrink
-    /// with the width), so its end values decide, as at the event tolerance. This is a guard
-    /// that hovers within rounding of zero or of its band's edge for a long stretch (a
-    /// velocity decaying into the noise band while sliding).
-    Blurred,
+    /// Nothing more can be certified, so the values at its ends decide: the guard is within
+    /// its band, or within the rounding allowance of zero, throughout (flat); or every factor
+    /// that may vanish varies by less than its remainder bound over the interval, so halving
+    /// cannot certify more (the bound does not shrink with the width: a guard that hovers
+    /// within rounding of zero or of its band's edge for a long stretch, a velocity decaying
+    /// into the noise band while sliding); or, set by [`scan`], an uncertified interval as
+    /// narrow as the event tolerance. All three are tangencies to rounding.
+    Unresolved,
     /// Nothing certified: split.
     Unknown,
 }
@@ -94,6 +103,28 @@ impl SlotPoly {
         } else {
             v
         }
+    }
+
+    /// How far (s) the root of a guard without band lies before `s`, to first order:
+    /// `(g(s) / g'(s), e / |g'(s)|)` with `e` an estimate of the rounding of `g(s)` (four
+    /// ulps of the size of the terms summed), so the second says how far the first can be
+    /// trusted. NaN where it does not apply (a band, `g' = 0`).
+    pub fn lag(&self, s: f64) -> (f64, f64) {
+        if self.band != 0.0 {
+            return (f64::NAN, f64::NAN);
+        }
+        let (mut g, mut dg, mut err) = (1.0f64, 0.0f64, 0.0f64);
+        for f in &self.factors {
+            let (v, d) = f.eval_with_derivative(s);
+            let size =
+                f.a.iter()
+                    .rev()
+                    .fold(0.0, |acc, &c| acc * s.abs() + c.abs());
+            err = err * v.abs() + g.abs() * size;
+            dg = dg * v + g * d;
+            g *= v;
+        }
+        (g / dg, 4.0 * f64::EPSILON * err / dg.abs())
     }
 
     /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch.
@@ -138,7 +169,7 @@ impl SlotPoly {
             }
             let b0 = b[0].abs();
             if b0 + s1 <= f.t_val {
-                return Class::Flat;
+                return Class::Unresolved;
             }
             let lo = b0 - s1 - f.t_val;
             let up = b0 + s1 + f.t_val;
@@ -155,11 +186,11 @@ impl SlotPoly {
         if lower > self.band {
             Class::Excluded
         } else if upper <= self.band {
-            Class::Flat
+            Class::Unresolved
         } else if open == 1 && monotone && (self.factors.len() == 1 || self.band == 0.0) {
             Class::Single
         } else if blurred {
-            Class::Blurred
+            Class::Unresolved
         } else {
             Class::Unknown
         }
@@ -295,15 +326,17 @@ pub(crate) fn scan(
                 iterations: examined.min(u64::from(u32::MAX)) as u32,
             });
         }
-        let class = poly.classify(a - t_a, z - t_a, b);
-        let narrow = z - a <= cfg.event_tolerance(z);
         let mid = 0.5 * (a + z);
-        if class == Class::Unknown && !narrow && mid > a && mid < z {
-            stack.push((mid, z));
-            stack.push((a, mid));
-            continue;
-        }
-        if matches!(class, Class::Unknown | Class::Flat | Class::Blurred) {
+        let class = match poly.classify(a - t_a, z - t_a, b) {
+            Class::Unknown if z - a > cfg.event_tolerance(z) && mid > a && mid < z => {
+                stack.push((mid, z));
+                stack.push((a, mid));
+                continue;
+            }
+            Class::Unknown => Class::Unresolved,
+            c => c,
+        };
+        if class == Class::Unresolved {
             count.touches += 1;
         }
         let g_z = match g1 {
