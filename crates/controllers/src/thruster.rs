@@ -23,7 +23,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{check, ControllerError};
 
+mod pending;
 mod pwpf;
+use pending::{Pending, PendingQueue};
 pub use pwpf::Pwpf;
 
 /// Standard gravity `g0` (m/s^2), for propellant mass `impulse / (Isp g0)`.
@@ -146,56 +148,10 @@ pub enum GuardDirection {
     Falling,
 }
 
-/// A lagged change of the delivered force.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Pending {
-    /// When it takes effect (s).
-    time: f64,
-    /// Whether the thruster fires from then on.
-    on: bool,
-}
-
-/// The FIFO of lagged changes. It grows as needed: a noisy sampled controller can toggle a
-/// valve at every sample, `lag / sample_period` times within one lag.
-#[derive(Debug, Clone, PartialEq, Default)]
-struct PendingQueue {
-    items: std::collections::VecDeque<Pending>,
-}
-
-impl PendingQueue {
-    fn len(&self) -> usize {
-        self.items.len()
-    }
-
-    fn times(&self) -> impl Iterator<Item = f64> + '_ {
-        self.items.iter().map(|p| p.time)
-    }
-
-    fn push(&mut self, p: Pending) {
-        self.items.push_back(p);
-    }
-
-    fn pop_back_if_at(&mut self, time: f64) -> bool {
-        if self.items.back().is_some_and(|p| p.time == time) {
-            self.items.pop_back();
-            true
-        } else {
-            false
-        }
-    }
-
-    fn pop_front_due(&mut self, t: f64) -> Option<Pending> {
-        if self.items.front()?.time > t {
-            return None;
-        }
-        self.items.pop_front()
-    }
-}
-
 /// One thruster valve: the commanded state, the delivered state and what is pending between
-/// them. Small and cheap to clone (the integrator clones modes at events): the lag queue is
-/// the only heap part, and it is empty without a lag.
-#[derive(Debug, Clone, PartialEq)]
+/// them. Cheap to clone (the integrator clones modes at events): the lag queue is inline up
+/// to 16 pending changes and allocates only past that, and `clone_from` reuses that storage.
+#[derive(Debug, PartialEq)]
 pub struct Thruster {
     config: ThrusterConfig,
     side: Side,
@@ -207,7 +163,51 @@ pub struct Thruster {
     firings: u64,
 }
 
+impl Clone for Thruster {
+    fn clone(&self) -> Self {
+        let mut t = Self {
+            config: self.config,
+            side: self.side,
+            commanded: false,
+            firing: false,
+            commanded_on_at: 0.0,
+            off_deferred_to: None,
+            pending: self.pending.clone(),
+            firings: 0,
+        };
+        t.copy_plain_fields(self);
+        t
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.pending.clone_from(&source.pending);
+        self.copy_plain_fields(source);
+    }
+}
+
 impl Thruster {
+    /// Copies every field but the lag queue from `source`. (The destructuring names every
+    /// field: a new one does not compile until it is copied here.)
+    fn copy_plain_fields(&mut self, source: &Self) {
+        let Self {
+            config,
+            side,
+            commanded,
+            firing,
+            commanded_on_at,
+            off_deferred_to,
+            pending: _,
+            firings,
+        } = *source;
+        self.config = config;
+        self.side = side;
+        self.commanded = commanded;
+        self.firing = firing;
+        self.commanded_on_at = commanded_on_at;
+        self.off_deferred_to = off_deferred_to;
+        self.firings = firings;
+    }
+
     /// A validated valve, commanded off and not firing.
     pub fn new(config: ThrusterConfig, side: Side) -> Result<Self, ControllerError> {
         config.validate()?;

@@ -30,9 +30,7 @@ impl ContinuousExtension for DenseOutput {
         DenseOutput::eval(self, t, out)
     }
     fn eval_head(&self, t: f64, out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = self.eval_component(t, i);
-        }
+        DenseOutput::eval_head(self, t, out)
     }
 }
 
@@ -110,6 +108,22 @@ impl DenseOutput {
         }
     }
 
+    /// The first `out.len()` interpolated components at time `t` (s): the same numbers as
+    /// [`DenseOutput::eval_component`] for each, with the step fraction computed once.
+    #[inline]
+    pub fn eval_head(&self, t: f64, out: &mut [f64]) {
+        let theta = self.theta(t);
+        let theta1 = 1.0 - theta;
+        let n = self.dim;
+        let c = &self.coef;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = c[i]
+                + theta
+                    * (c[n + i]
+                        + theta1 * (c[2 * n + i] + theta * (c[3 * n + i] + theta1 * c[4 * n + i])));
+        }
+    }
+
     /// One interpolated component at time `t` (s).
     #[inline]
     pub fn eval_component(&self, t: f64, i: usize) -> f64 {
@@ -119,5 +133,36 @@ impl DenseOutput {
         let c = &self.coef;
         c[i] + theta
             * (c[n + i] + theta1 * (c[2 * n + i] + theta * (c[3 * n + i] + theta1 * c[4 * n + i])))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `eval_head` gives, bit for bit, the components of `eval` and of `eval_component`, at
+    /// the ends and inside a step.
+    #[test]
+    fn head_evaluation_matches_the_full_one() {
+        let n = 7;
+        let mut d = DenseOutput::new(n);
+        for (k, c) in d.reset(1.25, 0.01).iter_mut().enumerate() {
+            *c = ((k * 37 % 11) as f64 - 5.0) * 0.3 + (k as f64).sqrt();
+        }
+        let mut full = vec![0.0; n];
+        for t in [1.25, 1.2537, 1.258, 1.26] {
+            d.eval(t, &mut full);
+            for len in [0, 2, n] {
+                let mut head = vec![f64::NAN; len];
+                d.eval_head(t, &mut head);
+                let mut dyn_head = vec![f64::NAN; len];
+                ContinuousExtension::eval_head(&d, t, &mut dyn_head);
+                for i in 0..len {
+                    assert_eq!(head[i].to_bits(), full[i].to_bits(), "t {t} i {i}");
+                    assert_eq!(head[i].to_bits(), d.eval_component(t, i).to_bits());
+                    assert_eq!(dyn_head[i].to_bits(), head[i].to_bits());
+                }
+            }
+        }
     }
 }

@@ -358,3 +358,36 @@ proptest! {
         }
     }
 }
+
+/// A copy made by `clone_from` into a valve in another state (here: a long lag queue that
+/// has spilled to the heap) behaves like the source from then on: the same delivered
+/// switchings, and equal state at every step.
+#[test]
+fn clone_from_copies_the_whole_valve_state() {
+    let mut src = Thruster::new(cfg(40.0, 2.0, 0.05, 0.3), Side::Left).unwrap();
+    let mut busy = Thruster::new(cfg(10.0, 0.0, 0.0, 1.0), Side::Right).unwrap();
+    // Toggle `busy` every 10 ms for 0.5 s: 50 changes within its 1 s lag.
+    for k in 0..50 {
+        busy.reevaluate(0.01 * f64::from(k), if k % 2 == 0 { -20.0 } else { 0.0 });
+    }
+    assert!(busy.pending_changes() > 40);
+    let c = |t: f64| 60.0 * (7.0 * t).sin();
+    for k in 0..40 {
+        src.reevaluate(0.013 * f64::from(k), c(0.013 * f64::from(k)));
+    }
+    assert!(src.pending_changes() > 0);
+    busy.clone_from(&src);
+    assert_eq!(busy, src);
+    let copy = src.clone();
+    assert_eq!(copy, src);
+    for k in 40..400 {
+        let t = 0.013 * f64::from(k);
+        for v in [&mut src, &mut busy] {
+            v.on_time(t, c(t));
+            v.reevaluate(t, c(t));
+        }
+        assert_eq!(busy, src, "t = {t}");
+        assert_eq!(busy.next_time_event(t), src.next_time_event(t));
+    }
+    assert!(src.firings() > 3);
+}

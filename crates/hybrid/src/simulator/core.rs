@@ -13,13 +13,16 @@ use crate::simulator::{EndReason, Outcome};
 use crate::sliding::SlidingState;
 use crate::stats::Stats;
 
+/// One cutting event of a group at an instant: its slot, kind and name, and its value just
+/// before the crossing.
+pub(crate) type GroupEntry = (Slot, crate::model::GuardKind, &'static str, f64);
+
 /// Everything of one run that does not depend on how segments are propagated.
 pub(crate) struct Core<'a, M: HybridModel, O> {
     pub cfg: &'a SolverConfig,
     pub model: &'a mut M,
     pub obs: &'a mut O,
     pub mode: &'a mut M::Mode,
-    pub n: usize,
     pub stats: Stats,
     pub sliding: Option<SlidingState<M::Mode>>,
     pub active: Vec<Active>,
@@ -31,6 +34,19 @@ pub(crate) struct Core<'a, M: HybridModel, O> {
     pub fp: Vec<f64>,
     pub fm: Vec<f64>,
     pub before: Vec<f64>,
+    /// Scratch states (one state long each), reused from event to event so that no event allocates:
+    /// the state at a quadrature kink, at an observe crossing, the negative side's state
+    /// of a jump while sliding, and a trial state of the initial step-size estimate.
+    pub x_kink: Vec<f64>,
+    pub x_observe: Vec<f64>,
+    pub x_minus: Vec<f64>,
+    pub x_trial: Vec<f64>,
+    /// Scratch of the event group at an instant, and of the observe crossings of a segment.
+    pub group: Vec<GroupEntry>,
+    pub observes: Vec<Crossing>,
+    /// Storage for the copy of the mode before an event, reused (`clone_from`) from event
+    /// to event.
+    pub spare_mode: Option<M::Mode>,
     pub jump_times: VecDeque<f64>,
     /// Guards that jumped in the current group, with their value at the event just before
     /// the jump (the right end of the root bracket: zero or just past the surface).
@@ -80,7 +96,6 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
             model,
             obs,
             mode,
-            n,
             stats: Stats::default(),
             sliding: None,
             active: Vec::new(),
@@ -90,6 +105,13 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
             fp: vec![0.0; n],
             fm: vec![0.0; n],
             before: vec![0.0; n],
+            x_kink: vec![0.0; n],
+            x_observe: vec![0.0; n],
+            x_minus: vec![0.0; n],
+            x_trial: vec![0.0; n],
+            group: Vec::new(),
+            observes: Vec::new(),
+            spare_mode: None,
             jump_times: VecDeque::new(),
             fired: Vec::new(),
             fired_at: f64::NAN,
@@ -172,6 +194,38 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
             x_before: &self.before,
             x_after,
             mode_before,
+            mode_after: &*self.mode,
+            model: &*self.model,
+        };
+        self.obs.on_event(&record);
+    }
+
+    /// A copy of the current mode (the "before" side of an event), made in the storage of
+    /// the last one given back with [`Core::recycle_mode`].
+    pub fn snapshot_mode(&mut self) -> M::Mode {
+        match self.spare_mode.take() {
+            Some(mut m) => {
+                m.clone_from(self.mode);
+                m
+            }
+            None => self.mode.clone(),
+        }
+    }
+
+    /// Gives a mode copy back for the next [`Core::snapshot_mode`].
+    pub fn recycle_mode(&mut self, m: M::Mode) {
+        self.spare_mode = Some(m);
+    }
+
+    /// Reports an event that leaves the mode as it is (the current mode on both sides; no
+    /// copy of it is made).
+    pub fn report_in_mode(&mut self, t: f64, kind: EventKind, x_after: &[f64]) {
+        let record = EventRecord {
+            t,
+            kind,
+            x_before: &self.before,
+            x_after,
+            mode_before: &*self.mode,
             mode_after: &*self.mode,
             model: &*self.model,
         };

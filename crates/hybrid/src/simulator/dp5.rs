@@ -140,7 +140,7 @@ impl<M: HybridModel> Engine<M> for Dp5<M::Mode> {
             Some(h) => h.min(c.cfg.h_max).min(remaining),
             None => {
                 let mut work = std::mem::take(&mut c.xs);
-                let mut y1 = vec![0.0; c.n];
+                let mut y1 = std::mem::take(&mut c.x_trial);
                 let h = {
                     let model = &*c.model;
                     let mode = &*c.mode;
@@ -162,6 +162,7 @@ impl<M: HybridModel> Engine<M> for Dp5<M::Mode> {
                     )
                 };
                 c.xs = work;
+                c.x_trial = y1;
                 c.stats.rhs_evals += c.rhs_cost();
                 h
             }

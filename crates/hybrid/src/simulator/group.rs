@@ -18,16 +18,18 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         t: f64,
         x: &mut [f64],
     ) -> Result<Option<Outcome>, SimError> {
-        let mut group: Vec<(Slot, GuardKind, &'static str, f64)> = self
-            .core
-            .crossings
-            .iter()
-            .filter(|c| self.in_group(c, t))
-            .map(|c| {
-                let a = self.core.active[c.active];
-                (a.slot, a.kind, a.name, c.g_before)
-            })
-            .collect();
+        let mut group = std::mem::take(&mut self.core.group);
+        group.clear();
+        group.extend(
+            self.core
+                .crossings
+                .iter()
+                .filter(|c| self.in_group(c, t))
+                .map(|c| {
+                    let a = self.core.active[c.active];
+                    (a.slot, a.kind, a.name, c.g_before)
+                }),
+        );
         group.sort_by_key(|g| g.0);
         // Guards that fired at this instant stay known until time moves on (a time event at
         // the same instant must not re-arm them).
@@ -36,7 +38,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
             self.core.fired_at = t;
         }
         let mut restart = false;
-        for (slot, kind, name, g_before) in group {
+        for &(slot, kind, name, g_before) in &group {
             match slot {
                 Slot::Model(i) => {
                     let c = &mut self.core;
@@ -47,15 +49,14 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
                     c.stats.events += 1;
                     match kind {
                         GuardKind::Terminal => {
-                            let mode = c.mode.clone();
                             c.before.copy_from_slice(x);
-                            c.report(t, EventKind::Terminal { guard: i, name }, x, &mode);
+                            c.report_in_mode(t, EventKind::Terminal { guard: i, name }, x);
                             return c
                                 .finish(t, x, EndReason::Terminal { guard: i, name })
                                 .map(Some);
                         }
                         GuardKind::Kink | GuardKind::QuadratureKink | GuardKind::Jump => {
-                            let mode_before = c.mode.clone();
+                            let mode_before = c.snapshot_mode();
                             c.before.copy_from_slice(x);
                             let g_event = c.model.guard(i, t, x, c.mode);
                             c.stats.guard_evals += 1;
@@ -75,10 +76,11 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
                             self.eng.invalidate();
                             if kind == GuardKind::Jump && self.core.sliding.is_none() {
                                 let sigma = if g_before < 0.0 { 1.0 } else { -1.0 };
-                                self.try_start_sliding(i, spec.sliding, sigma, mode_before, t, x)?;
+                                self.try_start_sliding(i, spec.sliding, sigma, &mode_before, t, x)?;
                             } else if self.core.sliding.is_some() {
                                 self.revalidate_sliding(t, x)?;
                             }
+                            self.core.recycle_mode(mode_before);
                         }
                         GuardKind::Observe => unreachable!("observe guards are not in the group"),
                     }
@@ -91,6 +93,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
                 }
             }
         }
+        self.core.group = group;
         self.eng.invalidate();
         if restart {
             self.eng.forget_history();
@@ -105,9 +108,9 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         let c = &mut self.core;
         let action = c.model.jump(cause, t, x, c.mode);
         if let Some(s) = c.sliding.as_mut() {
-            s.plus = c.mode.clone();
-            let mut xm = c.before.clone();
-            c.model.jump(cause, t, &mut xm, &mut s.minus);
+            s.plus.clone_from(c.mode);
+            c.x_minus.copy_from_slice(&c.before);
+            c.model.jump(cause, t, &mut c.x_minus, &mut s.minus);
         }
         action
     }
@@ -118,13 +121,14 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         t: f64,
         x: &mut [f64],
     ) -> Result<Option<Outcome>, SimError> {
-        let mode_before = self.core.mode.clone();
+        let mode_before = self.core.snapshot_mode();
         self.core.before.copy_from_slice(x);
         let action = self.apply_jump(Jump::Time, t, x);
         let c = &mut self.core;
         c.stats.events += 1;
         c.stats.jumps += 1;
         c.report(t, EventKind::Time, x, &mode_before);
+        c.recycle_mode(mode_before);
         c.note_jump(t, "time event")?;
         if action == JumpAction::Stop {
             return c.finish(t, x, EndReason::Stopped).map(Some);

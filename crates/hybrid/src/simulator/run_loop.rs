@@ -141,40 +141,41 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         } else {
             0.0
         };
-        let c = &self.core;
-        let mut found: Vec<Crossing> = c
-            .crossings
-            .iter()
-            .copied()
-            .filter(|x| c.active[x.active].kind == GuardKind::Observe && x.t <= until + tol)
-            .map(|x| Crossing {
-                t: x.t.min(until),
-                ..x
-            })
-            .collect();
-        if found.is_empty() {
-            return;
-        }
-        found.sort_by(|a, b| a.t.total_cmp(&b.t));
-        let mut xe = vec![0.0; self.core.n];
-        let mode = self.core.mode.clone();
-        for x in found {
-            let a = self.core.active[x.active];
-            if let crate::events::Slot::Model(i) = a.slot {
-                self.eng.state_at(&mut self.core, x.t, &mut xe);
-                self.core.before.copy_from_slice(&xe);
-                self.core.stats.events += 1;
-                self.core.report(
-                    x.t,
-                    EventKind::Guard {
-                        guard: i,
-                        name: a.name,
-                    },
-                    &xe,
-                    &mode,
-                );
+        let c = &mut self.core;
+        let mut found = std::mem::take(&mut c.observes);
+        found.clear();
+        found.extend(
+            c.crossings
+                .iter()
+                .copied()
+                .filter(|x| c.active[x.active].kind == GuardKind::Observe && x.t <= until + tol)
+                .map(|x| Crossing {
+                    t: x.t.min(until),
+                    ..x
+                }),
+        );
+        if !found.is_empty() {
+            found.sort_by(|a, b| a.t.total_cmp(&b.t));
+            let mut xe = std::mem::take(&mut self.core.x_observe);
+            for x in &found {
+                let a = self.core.active[x.active];
+                if let crate::events::Slot::Model(i) = a.slot {
+                    self.eng.state_at(&mut self.core, x.t, &mut xe);
+                    self.core.before.copy_from_slice(&xe);
+                    self.core.stats.events += 1;
+                    self.core.report_in_mode(
+                        x.t,
+                        EventKind::Guard {
+                            guard: i,
+                            name: a.name,
+                        },
+                        &xe,
+                    );
+                }
             }
+            self.core.x_observe = xe;
         }
+        self.core.observes = found;
     }
 
     /// Whether the cutting events at `t` (those `handle_group` would take) are all quadrature
@@ -207,7 +208,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         t: f64,
         x: &mut [f64],
     ) -> Result<Option<Outcome>, SimError> {
-        let mut xq = vec![0.0; self.core.n];
+        let mut xq = std::mem::take(&mut self.core.x_kink);
         self.eng.kink(&mut self.core, t, &mut xq);
         self.eng.on_step(&mut self.core, t_lo, t);
         self.report_observes(t);
@@ -216,6 +217,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
             self.eng.abandon_kinks();
             x.copy_from_slice(&xq);
         }
+        self.core.x_kink = xq;
         result
     }
 }

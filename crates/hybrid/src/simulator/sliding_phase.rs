@@ -18,7 +18,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         i: usize,
         policy: SlidingPolicy,
         sigma: f64,
-        mode_before: M::Mode,
+        mode_before: &M::Mode,
         t: f64,
         x: &[f64],
     ) -> Result<(), SimError> {
@@ -49,11 +49,11 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         if g_after * sigma > 0.0 && g_after.abs() > rate_after.abs() * horizon {
             return Ok(());
         }
-        self.core.model.flow(t, x, &mode_before, &mut self.core.fm);
+        self.core.model.flow(t, x, mode_before, &mut self.core.fm);
         let rate_before = self
             .core
             .model
-            .guard_rate(i, t, x, &mode_before, &self.core.fm);
+            .guard_rate(i, t, x, mode_before, &self.core.fm);
         self.core.stats.rhs_evals += 1;
         self.core.stats.guard_evals += 1;
         if rate_before * sigma <= 0.0 {
@@ -67,11 +67,11 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
                 rate_after,
             });
         }
-        let after = self.core.mode.clone();
+        let (after, before) = (self.core.mode.clone(), mode_before.clone());
         let (plus, minus) = if sigma > 0.0 {
-            (after, mode_before)
+            (after, before)
         } else {
-            (mode_before, after)
+            (before, after)
         };
         let state = SlidingState {
             guard: i,

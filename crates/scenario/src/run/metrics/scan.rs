@@ -146,12 +146,6 @@ impl Scan {
             forces_move: free_flyers && step.mode().held.is_none(),
             held: [0.0; 2],
         };
-        if free_flyers && !probe.forces_move {
-            // Held forces are constant over the step (the state does not enter them).
-            let m = model.plant_dim();
-            step.dense().eval_head(t0, &mut probe.x[..m]);
-            probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
-        }
         let sample_time = |k: usize, m: usize| {
             if k == m + 1 {
                 t1
@@ -159,10 +153,19 @@ impl Scan {
                 t0 + (t1 - t0) * (k as f64) / ((m + 1) as f64)
             }
         };
-        // The forces, at the ends and the middle: an extremum between two samples is a sign
-        // change of the rate.
-        if probe.forces_move {
+        // The step's start is evaluated once: it serves the held forces, the force scan's
+        // first sample and the body error's (each evaluation of the continuous extension
+        // costs an expansion on the exact engine).
+        let mut prev = if probe.forces_move {
+            // The forces, at the ends and the middle: an extremum between two samples is a
+            // sign change of the rate.
             let mut prev = probe.at(t0, true);
+            // The body error's scan reads the state only.
+            let start = Sample {
+                u: probe.held,
+                du: [0.0; 2],
+                ..prev
+            };
             self.point(&prev);
             for k in 1..=FORCE_INTERIOR + 1 {
                 let next = probe.at(sample_time(k, FORCE_INTERIOR), true);
@@ -185,12 +188,17 @@ impl Scan {
                 self.point(&next);
                 prev = next;
             }
+            start
         } else {
-            let s = probe.at(t0, false);
-            self.point(&s);
-        }
+            let mut s = probe.at(t0, false);
+            if free_flyers {
+                // Held forces are constant over the step (the state does not enter them).
+                probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
+                s.u = probe.held;
+            }
+            s
+        };
         // The body error, at the ends and INTERIOR points between them.
-        let mut prev = probe.at(t0, false);
         self.point(&prev);
         for k in 1..=INTERIOR + 1 {
             let next = probe.at(sample_time(k, INTERIOR), false);
