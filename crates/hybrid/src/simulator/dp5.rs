@@ -264,13 +264,16 @@ impl<M: HybridModel> Engine<M> for Dp5<M::Mode> {
         let m = self.samples_now;
         let na = c.active.len();
         self.samples[..na].copy_from_slice(&c.g_now);
+        // No guard reads the quadratures (the contract of `quadrature_start`): the samples
+        // interpolate the components before them only.
+        let q = c.model.quadrature_start();
         let mut xk = std::mem::take(&mut c.xs);
         for k in 1..=m + 1 {
             let tk = sample_time(t0, t1, m, k);
             if k == m + 1 {
                 xk.copy_from_slice(self.stepper.y_new());
             } else {
-                self.dense.eval(tk, &mut xk);
+                self.dense.eval_head(tk, &mut xk[..q]);
             }
             c.eval_all(tk, &xk, &mut self.samples[k * na..(k + 1) * na]);
         }
@@ -287,7 +290,7 @@ impl<M: HybridModel> Engine<M> for Dp5<M::Mode> {
             let dense = &self.dense;
             let result = illinois(
                 |tau| {
-                    dense.eval(tau, &mut xk);
+                    dense.eval_head(tau, &mut xk[..q]);
                     c.eval_slot(j, tau, &xk)
                 },
                 ta,

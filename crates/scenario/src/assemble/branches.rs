@@ -14,6 +14,10 @@ impl ClosedLoop {
 
     /// The thrust commands `[c1, c2]` (N) in effect at `(t, z)`: held, or computed now.
     pub(super) fn thrust_commands(&self, t: f64, z: &[f64], mode: &LoopMode) -> [f64; 2] {
+        // Held: the description's commands are the held ones (no reference or state needed).
+        if let Some(h) = mode.held {
+            return h.commands;
+        }
         let d = self.desired(t, mode);
         let c = self.describe(mode, &self.inputs(z, mode, &d)).commands;
         [c[2], c[3]]
