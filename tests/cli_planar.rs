@@ -107,3 +107,48 @@ fn planar_pd_run_locks_the_arms_and_keeps_its_controller_keys() {
     );
     assert!(!resolved.contains("body_gain") && !resolved.contains("thrust_law"));
 }
+
+/// A planar file's `name` must be a plain file name, as a 1-D file's: `oosim validate` and
+/// `oosim run --out DIR` (which does not use the name as a directory) both refuse `../x`,
+/// located at the `name` line, with status 2, and the run writes nothing.
+#[test]
+fn planar_name_that_leaves_the_output_directory_is_refused_located() {
+    let text =
+        std::fs::read_to_string(common::root().join("scenarios/planar/collinear_fig05_06.toml"))
+            .unwrap();
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("name ="))
+        .expect("the file has a name line")
+        + 1;
+    let dir = fresh_dir("cli_planar", "bad_name");
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad_name.toml");
+    let renamed: String = text
+        .lines()
+        .map(|l| {
+            if l.starts_with("name =") {
+                "name = \"../x\"".to_owned()
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&bad, renamed + "\n").unwrap();
+    let out = dir.join("out");
+    for args in [
+        vec!["validate", bad.to_str().unwrap()],
+        vec!["run", bad.to_str().unwrap(), "--out", out.to_str().unwrap()],
+    ] {
+        let o = oosim(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains(&format!("bad_name.toml:{line}:")) && err.contains("name"),
+            "{err}"
+        );
+        assert!(err.contains("plain file name"), "{err}");
+    }
+    assert!(!out.exists());
+}

@@ -174,6 +174,19 @@ fn reference_of(r: &ReferenceConfig) -> Result<Reference, oosim_controllers::Con
 /// Every check of a planar scenario, in file order.
 pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
     let mut f = Findings(Vec::new());
+    // As for a 1-D file: the name becomes the output directory out/NAME.
+    if let Some(why) = crate::out_name::name_fault(&s.name) {
+        f.push(
+            ErrorClass::OutOfRange,
+            "name".into(),
+            format!(
+                "`name` = {:?} cannot name the output directory out/NAME: {why}",
+                s.name
+            ),
+            format!("{:?}", s.name),
+            crate::out_name::PLAIN_NAME,
+        );
+    }
     f.positive("duration", s.duration, "s");
     if s.plant.kind != "planar" {
         f.push(
