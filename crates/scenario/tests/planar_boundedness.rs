@@ -1,0 +1,312 @@
+//! Boundedness of the planar backstepping loop as property tests, and two counter-examples
+//! outside the feasible set (docs/planar.md, "Boundedness").
+//!
+//! Every case is `scenarios/planar/slew90_three_robots.toml` with its masses, inertias, gains,
+//! thruster force and the attitude trapezoid changed (three robots 120 degrees apart, the
+//! default eight-thruster layout with the inner face disabled by the plume rule). To keep a
+//! case well under a second in debug the slews are shorter than the file's (ramps 4–8 s,
+//! cruise 0–4 s, 5 s of hold after) and the tolerance is rtol 1e-8, atol 1e-11 (the file:
+//! 1e-9, 1e-12).
+//!
+//! Feasible set ([`feasible`]), the planar mirror of the 1-D `force - trigger >= 1.5 (m0 + m1
+//! + m2) a_peak`: a pure rotation at `alpha` (rad/s^2) reaching `omega = alpha ramp` (rad/s)
+//! asks robot `j`, at arm `r_j = |g_j + b_j|` (m) from the body's centre, for the tangential
+//! force `m_j alpha r_j` to move itself plus its share `I0 alpha / (N r_j)` of the body's
+//! torque (the minimum-norm split puts the torque into forces at the lever arms), and for the
+//! centripetal force `m_j omega^2 r_j` (the body's share has none). A face pair of the layout
+//! gives `2 fm` along the tangent (either way) and inward (the outward pair is disabled), and
+//! the allocation wakes at the trigger, so the condition is
+//! `2 fm - ft >= 1.5 hypot(m_j alpha r_j + I0 alpha / (N r_j), m_j omega^2 r_j)` for every
+//! robot. The robot gains stay in 1.5–3 1/s: below about 1 1/s the attitude correction
+//! `I_j K_j^2` is too weak against one thruster's torque and the robots tumble (the shipped
+//! file's comment: 0.8 1/s lost the thrust directions).
+//!
+//! Properties: (a) no grasp crosses its reach (`reach_events` of the run is 0) and the least
+//! reach margin `reach - |p_j - r_j|` over the run is positive; (b) the body's pose error stays
+//! below 1e-6 (m and rad): the body feels only the manipulators, whose wrench the backstepping
+//! law sets exactly, so with the reference started at rest `e0` stays at the solver's error
+//! whatever the thrusters do, as long as the manipulators stay within their force and torque
+//! limits (400 N, 200 N m). That is checked only in runs that crossed no limit: some feasible
+//! slews do cross one, and then the body leaves its reference
+//! (`counter_example_manipulator_limits_break_the_body_bound`). 12 cases per run
+//! (`PLANAR_BOUNDEDNESS_CASES=N` changes it), from the workspace's fixed proptest seed.
+
+use oosim_hybrid::{EventKind, EventRecord, Observer, Simulator, StepView};
+use oosim_scenario::config::{ReferenceConfig, TrapezoidConfig};
+use oosim_scenario::planar::{PlanarGuard, PlanarLoop, PlanarScenario};
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestCaseError};
+
+/// The base file, loaded and checked.
+fn base() -> PlanarScenario {
+    let path = "../../scenarios/planar/slew90_three_robots.toml";
+    let text = std::fs::read_to_string(path).unwrap();
+    PlanarScenario::from_toml_str(&text, path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// What a property varies: masses (kg), gains (1/s), thruster force (N; trigger 0.75 of it)
+/// and the attitude trapezoid (rad/s^2, s, s).
+#[derive(Debug, Clone)]
+struct Case {
+    body_mass: f64,
+    robot_masses: [f64; 3],
+    body_gain: f64,
+    robot_gain: f64,
+    force: f64,
+    accel: f64,
+    ramp: f64,
+    cruise: f64,
+}
+
+fn case() -> impl Strategy<Value = Case> {
+    (
+        200.0..800.0f64,
+        (60.0..120.0f64, 60.0..120.0f64, 60.0..120.0f64),
+        (0.5..1.5f64, 1.5..3.0f64),
+        15.0..40.0f64,
+        (0.002..0.05f64, 4.0..8.0f64, 0.0..4.0f64),
+    )
+        .prop_map(|(m0, m, (k0, k), force, (accel, ramp, cruise))| Case {
+            body_mass: m0,
+            robot_masses: [m.0, m.1, m.2],
+            body_gain: k0,
+            robot_gain: k,
+            force,
+            accel,
+            ramp,
+            cruise,
+        })
+}
+
+/// The base file with `c`'s values: the body a disc of radius 1 m (`I0 = m0 / 2`), each robot's
+/// inertia scaled with its mass from the file's 10 kg m^2 at 90 kg. Written out as TOML and
+/// loaded back, so the loader checks it as it would a file.
+fn scenario(c: &Case) -> PlanarScenario {
+    let mut s = base();
+    s.name = "planar_boundedness".to_owned();
+    s.plant.body.mass = c.body_mass;
+    s.plant.body.inertia = 0.5 * c.body_mass;
+    for (r, &m) in s.plant.robots.iter_mut().zip(&c.robot_masses) {
+        r.mass = m;
+        r.inertia = 10.0 * m / 90.0;
+    }
+    s.controller.body_gain = Some(c.body_gain);
+    s.controller.robot_gains = Some(vec![c.robot_gain; 3]);
+    s.thrusters.force = c.force;
+    s.thrusters.trigger = 0.75 * c.force;
+    s.reference.theta = ReferenceConfig::Trapezoid(TrapezoidConfig {
+        accel: c.accel,
+        ramp_time: c.ramp,
+        cruise_time: c.cruise,
+        start: 0.0,
+    });
+    s.duration = 2.0 * c.ramp + c.cruise + 5.0;
+    s.solver.rtol = 1e-8;
+    s.solver.atol = 1e-11;
+    PlanarScenario::from_toml_str(&as_toml(&s), "case.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn as_toml(s: &PlanarScenario) -> String {
+    toml::to_string(s).expect("a scenario serializes")
+}
+
+/// The peak attitude acceleration and rate of `s`'s slew (rad/s^2, rad/s).
+fn slew_peaks(s: &PlanarScenario) -> (f64, f64) {
+    (
+        s.reference.theta.peak_acceleration(),
+        s.reference.theta.peak_speed(),
+    )
+}
+
+/// The force robot `j` must deliver along its tangent and inward (N, N) for the slew
+/// (module doc).
+fn required_thrust(s: &PlanarScenario, j: usize) -> f64 {
+    let (alpha, omega) = slew_peaks(s);
+    let r = &s.plant.robots[j];
+    let arm = (r.grasp[0] + r.base_offset[0]).hypot(r.grasp[1] + r.base_offset[1]);
+    let n = s.plant.robots.len() as f64;
+    let tangential = r.mass * alpha * arm + s.plant.body.inertia * alpha / (n * arm);
+    let centripetal = r.mass * omega * omega * arm;
+    tangential.hypot(centripetal)
+}
+
+/// The feasible set of the module doc: `2 fm - ft >= 1.5 required_thrust` for every robot.
+fn feasible(s: &PlanarScenario) -> bool {
+    let capacity = 2.0 * s.thrusters.force - s.thrusters.trigger;
+    (0..s.plant.robots.len()).all(|j| capacity >= 1.5 * required_thrust(s, j))
+}
+
+/// What a run showed: reach events, manipulator force and torque limit crossings, the least reach margin (m) and the largest body pose
+/// error (m for x and y, rad for theta) over every accepted step's end and midpoint.
+#[derive(Debug, Clone, Default)]
+struct Bounds {
+    reach_events: u64,
+    limit_events: u64,
+    min_reach_margin: f64,
+    max_pose_error: [f64; 3],
+    t_end: f64,
+}
+
+struct Watch {
+    reach: Vec<f64>,
+    bounds: Bounds,
+    buf: Vec<f64>,
+}
+
+impl Watch {
+    fn look(&mut self, model: &PlanarLoop, t: f64, x: &[f64]) {
+        for (j, reach) in self.reach.iter().enumerate() {
+            let lever = model.plant().grasp_lever(x, j);
+            let margin = reach - lever[0].hypot(lever[1]);
+            self.bounds.min_reach_margin = self.bounds.min_reach_margin.min(margin);
+        }
+        let d = model.desired_at(t, x);
+        for (e, (xi, di)) in self.bounds.max_pose_error.iter_mut().zip(x.iter().zip(d)) {
+            *e = e.max((xi - di).abs());
+        }
+    }
+}
+
+impl Observer<PlanarLoop> for Watch {
+    fn on_step(&mut self, s: &StepView<'_, PlanarLoop>) {
+        let mut buf = std::mem::take(&mut self.buf);
+        for t in [0.5 * (s.t0() + s.t1()), s.t1()] {
+            s.state_at(t, &mut buf);
+            self.look(s.model(), t, &buf);
+        }
+        self.buf = buf;
+    }
+
+    fn on_event(&mut self, e: &EventRecord<'_, PlanarLoop>) {
+        if let EventKind::Guard { guard, .. } = e.kind {
+            match e.model.guard_ids()[guard] {
+                PlanarGuard::Reach(_) => self.bounds.reach_events += 1,
+                PlanarGuard::ForceLimit(_) | PlanarGuard::TorqueLimit(_) => {
+                    self.bounds.limit_events += 1
+                }
+                _ => {}
+            }
+        }
+        self.look(e.model, e.t, e.x_after);
+    }
+}
+
+/// Runs `s` to its end (or to the solver's failure) and reports what [`Watch`] saw.
+fn run(s: &PlanarScenario) -> Result<Bounds, String> {
+    let (mut model, mut mode) = PlanarLoop::new(s.to_setup()).expect("assembles");
+    let mut z = model.initial_state(0.0);
+    let mut watch = Watch {
+        reach: s.plant.robots.iter().map(|r| r.reach).collect(),
+        bounds: Bounds {
+            min_reach_margin: f64::INFINITY,
+            ..Bounds::default()
+        },
+        buf: vec![0.0; z.len()],
+    };
+    let mut sim = Simulator::new(s.solver_config());
+    let out = sim.run(&mut model, 0.0, &mut z, &mut mode, s.duration, &mut watch);
+    watch.bounds.t_end = match out {
+        Ok(o) => o.t,
+        Err(e) => return Err(format!("{e}")),
+    };
+
+    Ok(watch.bounds)
+}
+
+/// The bound of property (b) on every component of the body's pose error (m, m, rad).
+const POSE_ERROR_BOUND: f64 = 1e-6;
+
+fn config() -> Config {
+    Config {
+        cases: std::env::var("PLANAR_BOUNDEDNESS_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(12),
+        max_global_rejects: 10_000,
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn feasible_slews_keep_the_robots_within_reach_and_the_body_on_its_reference(c in case()) {
+        let s = scenario(&c);
+        prop_assume!(feasible(&s));
+        let b = run(&s).map_err(|e| TestCaseError::fail(format!("{e}\n{}", as_toml(&s))))?;
+        prop_assert!(
+            b.reach_events == 0 && b.min_reach_margin > 0.0,
+            "reach left: {b:?}\n--- scenario ---\n{}",
+            as_toml(&s)
+        );
+        // (b) holds while the manipulators stay within their limits: a limit crossing makes
+        // the delivered wrench differ from the law's (see the counter-example below).
+        prop_assert!(
+            b.limit_events > 0 || b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
+            "body pose error {:?} >= {POSE_ERROR_BOUND}\n--- scenario ---\n{}",
+            b.max_pose_error,
+            as_toml(&s)
+        );
+    }
+}
+
+/// The file's slew at the given robot masses (kg), thruster force (N) and trapezoid
+/// (rad/s^2, s), with a 2 s cruise; body, gains and geometry as in the file.
+fn slew(robot_mass: f64, force: f64, accel: f64, ramp: f64) -> PlanarScenario {
+    scenario(&Case {
+        body_mass: 400.0,
+        robot_masses: [robot_mass; 3],
+        body_gain: 1.0,
+        robot_gain: 2.0,
+        force,
+        accel,
+        ramp,
+        cruise: 2.0,
+    })
+}
+
+/// Too aggressive a slew for the file's 20 N thrusters: 0.3 rad/s^2 for 10 s (3 rad/s at the
+/// cruise) asks each robot for 1620 N of centripetal force against a capacity of 25 N. The
+/// grasps leave the reach.
+#[test]
+fn counter_example_too_aggressive_slew_leaves_the_reach() {
+    let s = slew(90.0, 20.0, 0.3, 10.0);
+    assert!(!feasible(&s));
+    let b = run(&s).unwrap();
+    assert!(b.reach_events > 0 && b.min_reach_margin < 0.0, "{b:?}");
+}
+
+/// Too weak thrusters on heavier robots: 15 N (trigger 11.25 N, capacity 18.75 N) on 120 kg
+/// robots asked for 41 N at 0.05 rad/s^2 for 8 s. The grasps leave the reach by metres.
+#[test]
+fn counter_example_too_weak_thrusters_leave_the_reach() {
+    let s = slew(120.0, 15.0, 0.05, 8.0);
+    assert!(!feasible(&s));
+    let b = run(&s).unwrap();
+    assert!(b.reach_events > 0 && b.min_reach_margin < -1.0, "{b:?}");
+}
+
+/// Inside the feasible set, property (b) needs the manipulators within their limits: a slow
+/// slew (0.0079 rad/s^2 for 6 s) crosses the force or torque limit and the body's attitude
+/// leaves its reference by more than 0.1 rad (the robots stay within reach); the same case
+/// with the limits lifted to 1e6 keeps the body on its reference to 1e-6.
+#[test]
+fn counter_example_manipulator_limits_break_the_body_bound() {
+    let s = slew(90.0, 20.0, 0.0079, 6.0);
+    assert!(feasible(&s));
+    let b = run(&s).unwrap();
+    assert!(b.limit_events > 0 && b.max_pose_error[2] > 0.1, "{b:?}");
+    assert!(b.reach_events == 0 && b.min_reach_margin > 0.0, "{b:?}");
+    let mut free = s.clone();
+    for r in &mut free.plant.robots {
+        r.force_limit = 1e6;
+        r.torque_limit = Some(1e6);
+    }
+    let b = run(&free).unwrap();
+    assert!(
+        b.limit_events == 0 && b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
+        "{b:?}"
+    );
+}
