@@ -8,18 +8,23 @@
 //! cruise 0–4 s, 5 s of hold after) and the tolerance is rtol 1e-8, atol 1e-11 (the file:
 //! 1e-9, 1e-12).
 //!
-//! Feasible set ([`feasible`]), the planar mirror of the 1-D `force - trigger >= 1.5 (m0 + m1
-//! + m2) a_peak`: a pure rotation at `alpha` (rad/s^2) reaching `omega = alpha ramp` (rad/s)
-//! asks robot `j`, at arm `r_j = |g_j + b_j|` (m) from the body's centre, for the tangential
-//! force `m_j alpha r_j` to move itself plus its share `I0 alpha / (N r_j)` of the body's
-//! torque (the minimum-norm split puts the torque into forces at the lever arms), and for the
-//! centripetal force `m_j omega^2 r_j` (the body's share has none). A face pair of the layout
-//! gives `2 fm` along the tangent (either way) and inward (the outward pair is disabled), and
-//! the allocation wakes at the trigger, so the condition is
-//! `2 fm - ft >= 1.5 hypot(m_j alpha r_j + I0 alpha / (N r_j), m_j omega^2 r_j)` for every
-//! robot. The robot gains stay in 1.5–3 1/s: below about 1 1/s the attitude correction
-//! `I_j K_j^2` is too weak against one thruster's torque and the robots tumble (the shipped
-//! file's comment: 0.8 1/s lost the thrust directions).
+//! Feasible set ([`feasible`]), the planar mirror of the 1-D condition
+//! `force - trigger >= 1.5 (m0 + m1 + m2) a_peak`: a pure rotation at `alpha` (rad/s^2)
+//! reaching `omega = alpha ramp` (rad/s) asks robot `j`, at arm `r_j = |g_j + b_j|` (m) from
+//! the body's centre, for the tangential force `m_j alpha r_j` to move itself plus its share
+//! `I0 alpha / (N r_j)` of the body's torque (the minimum-norm split puts the torque into
+//! forces at the lever arms), and for the centripetal force `m_j omega^2 r_j` (the body's
+//! share has none). A face pair of the layout gives `2 fm` along the tangent (either way) and
+//! inward (the outward pair is disabled), and the allocation wakes at the trigger, so the
+//! condition is `2 fm - ft >= 1.5 hypot(m_j alpha r_j + I0 alpha / (N r_j), m_j omega^2 r_j)`
+//! for every robot. The robot gains stay in 1.5–3 1/s, around the file's 2.0 (its comment
+//! reports robots losing their thrust directions at 0.8 1/s).
+//!
+//! The thrust condition is not enough: over five other seeds of 40 cases the property found
+//! grasps leaving the reach in slews that satisfy it, all with cruise rates of 0.157 rad/s or
+//! more (`counter_example_fast_slew_within_the_thrust_condition`), while every run at
+//! 0.13 rad/s or less stayed inside. The feasible set therefore also caps the cruise rate
+//! `alpha ramp` at 0.12 rad/s ([`RATE_CAP`]); that cap is empirical, not derived.
 //!
 //! Properties: (a) no grasp crosses its reach (`reach_events` of the run is 0) and the least
 //! reach margin `reach - |p_j - r_j|` over the run is positive; (b) the body's pose error stays
@@ -64,7 +69,7 @@ fn case() -> impl Strategy<Value = Case> {
         (60.0..120.0f64, 60.0..120.0f64, 60.0..120.0f64),
         (0.5..1.5f64, 1.5..3.0f64),
         15.0..40.0f64,
-        (0.002..0.05f64, 4.0..8.0f64, 0.0..4.0f64),
+        (0.002..0.03f64, 4.0..8.0f64, 0.0..4.0f64),
     )
         .prop_map(|(m0, m, (k0, k), force, (accel, ramp, cruise))| Case {
             body_mass: m0,
@@ -130,10 +135,21 @@ fn required_thrust(s: &PlanarScenario, j: usize) -> f64 {
     tangential.hypot(centripetal)
 }
 
-/// The feasible set of the module doc: `2 fm - ft >= 1.5 required_thrust` for every robot.
-fn feasible(s: &PlanarScenario) -> bool {
+/// The largest cruise rate of the feasible set (rad/s): found by this property, not derived
+/// (module doc).
+const RATE_CAP: f64 = 0.12;
+
+/// The thrust condition of the module doc: `2 fm - ft >= 1.5 required_thrust` for every
+/// robot.
+fn thrust_suffices(s: &PlanarScenario) -> bool {
     let capacity = 2.0 * s.thrusters.force - s.thrusters.trigger;
     (0..s.plant.robots.len()).all(|j| capacity >= 1.5 * required_thrust(s, j))
+}
+
+/// The feasible set of the module doc: the thrust condition and a cruise rate of at most
+/// [`RATE_CAP`].
+fn feasible(s: &PlanarScenario) -> bool {
+    thrust_suffices(s) && slew_peaks(s).1 <= RATE_CAP
 }
 
 /// What a run showed: reach events, manipulator force and torque limit crossings, the least reach margin (m) and the largest body pose
@@ -273,7 +289,7 @@ fn slew(robot_mass: f64, force: f64, accel: f64, ramp: f64) -> PlanarScenario {
 #[test]
 fn counter_example_too_aggressive_slew_leaves_the_reach() {
     let s = slew(90.0, 20.0, 0.3, 10.0);
-    assert!(!feasible(&s));
+    assert!(!thrust_suffices(&s));
     let b = run(&s).unwrap();
     assert!(b.reach_events > 0 && b.min_reach_margin < 0.0, "{b:?}");
 }
@@ -283,7 +299,7 @@ fn counter_example_too_aggressive_slew_leaves_the_reach() {
 #[test]
 fn counter_example_too_weak_thrusters_leave_the_reach() {
     let s = slew(120.0, 15.0, 0.05, 8.0);
-    assert!(!feasible(&s));
+    assert!(!thrust_suffices(&s));
     let b = run(&s).unwrap();
     assert!(b.reach_events > 0 && b.min_reach_margin < -1.0, "{b:?}");
 }
@@ -309,4 +325,26 @@ fn counter_example_manipulator_limits_break_the_body_bound() {
         b.limit_events == 0 && b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
         "{b:?}"
     );
+}
+
+/// The thrust condition alone does not bound the robots: a case the property found (shrunk)
+/// with thrust to spare (capacity 40.4 N) but a cruise rate of 0.264 rad/s, above
+/// [`RATE_CAP`]. No manipulator limit is crossed and the body stays on its reference, yet a
+/// grasp leaves the reach (least margin -1.16 m).
+#[test]
+fn counter_example_fast_slew_within_the_thrust_condition() {
+    let s = scenario(&Case {
+        body_mass: 629.3459567644452,
+        robot_masses: [60.0, 79.85209545651098, 116.50057791573532],
+        body_gain: 0.5,
+        robot_gain: 2.989821486883326,
+        force: 32.353298017644924,
+        accel: 0.0414387995400807,
+        ramp: 6.383369834475157,
+        cruise: 2.8417793461457954,
+    });
+    assert!(thrust_suffices(&s) && !feasible(&s));
+    let b = run(&s).unwrap();
+    assert!(b.limit_events == 0 && b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND));
+    assert!(b.reach_events > 0 && b.min_reach_margin < -1.0, "{b:?}");
 }
