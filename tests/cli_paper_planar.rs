@@ -115,8 +115,10 @@ fn a_planar_name_that_is_no_plain_file_name_stops_the_paper() {
     let out = paper(&dir, &out_dir);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
+    // The loader refuses it, located, before the paper runs anything.
     assert!(
-        err.contains("the planar scenario name \"../x\" cannot name its figures' files"),
+        err.contains("slew90_three_robots.toml:")
+            && err.contains("`name` = \"../x\" cannot name the output directory"),
         "{err}"
     );
     assert!(!out_dir.exists(), "nothing is written");
