@@ -15,34 +15,6 @@ use pyo3::types::{PyBytes, PyDict, PyTuple};
 
 use crate::interrupt::Interrupt;
 
-/// Every event kind, in the order docs/outputs.md lists them: the categories of `kind`, so
-/// that every run's `kind` has the same categories (a kind missing here would be appended
-/// after them, never lost).
-const KINDS: [EventRowKind; 19] = {
-    use EventRowKind::*;
-    [
-        ThrusterOn,
-        ThrusterOff,
-        CommandOn,
-        CommandOff,
-        CommandDeferred,
-        SlidingStart,
-        SlidingEnd,
-        Sample,
-        ReferenceBreakpoint,
-        ReachViolation,
-        ReachRestored,
-        ManipulatorSaturated,
-        ManipulatorUnsaturated,
-        Impact,
-        Accumulation,
-        StopLocked,
-        StopReleased,
-        ContactLost,
-        ContactMade,
-    ]
-};
-
 /// The categories of `actuator` (empty: the event concerns no actuator).
 const ACTUATORS: &[&str] = &[
     "",
@@ -207,7 +179,7 @@ impl Layout {
         }
         names.extend(self.state());
         let coded = vec![
-            Coded::new("kind", 1, KINDS.iter().map(|k| k.name())),
+            Coded::new("kind", 1, EventRowKind::ALL.iter().map(|k| k.name())),
             Coded::new("actuator", 2, ACTUATORS.iter().copied()),
         ];
         Table::new(names, coded)

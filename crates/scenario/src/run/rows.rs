@@ -52,6 +52,33 @@ pub enum EventRowKind {
 }
 
 impl EventRowKind {
+    /// Every kind, in the order docs/outputs.md lists them (the categories of the Python
+    /// package's `kind` column, so that every run's `kind` has the same categories).
+    pub const ALL: [EventRowKind; 19] = {
+        use EventRowKind::*;
+        [
+            ThrusterOn,
+            ThrusterOff,
+            CommandOn,
+            CommandOff,
+            CommandDeferred,
+            SlidingStart,
+            SlidingEnd,
+            Sample,
+            ReferenceBreakpoint,
+            ReachViolation,
+            ReachRestored,
+            ManipulatorSaturated,
+            ManipulatorUnsaturated,
+            Impact,
+            Accumulation,
+            StopLocked,
+            StopReleased,
+            ContactLost,
+            ContactMade,
+        ]
+    };
+
     /// The name written in `events.csv`.
     pub fn name(self) -> &'static str {
         match self {
