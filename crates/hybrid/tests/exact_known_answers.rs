@@ -3,21 +3,13 @@
 
 mod common;
 
-use common::Recorder;
+use common::thermostat::{Engine, ThermostatRun, PERIODS};
+use common::{ulps, Recorder};
 use oosim_hybrid::known::{BouncingBall, EventLog, Oscillator, SlidingBlock, Thermostat};
 use oosim_hybrid::{EndReason, EventKind, SimError, Simulator, SolverConfig};
 
-/// `k` ulps of `max(|t|, 1)`: the resolution of an event time at `t`.
-fn ulps(t: f64, k: f64) -> f64 {
-    k * f64::EPSILON * t.abs().max(1.0)
-}
-
 #[test]
 fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
-    let mut th = Thermostat::default();
-    let (mut x, mut on) = ([0.75], true);
-    let t_end = th.first_off(0.75) + 1000.0 * th.period() - 0.5 * th.off_time();
-    let mut log = EventLog::default();
     // Brackets refined to adjacent floats: each switching is then at most an ulp of t past
     // its root (the default 1e-15 t is ten ulps at t = 1000 s, and that delay accumulates
     // over the 2000 switchings as a phase lag).
@@ -25,22 +17,15 @@ fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
         event_rtol: 1e-17,
         ..SolverConfig::default()
     };
-    let mut sim = Simulator::new(cfg);
-    let out = sim
-        .run_affine(&mut th, 0.0, &mut x, &mut on, t_end, &mut log)
-        .unwrap();
-    assert_eq!(out.reason, EndReason::ReachedEnd);
-    assert_eq!(out.t, t_end);
-    let (offs, ons) = (log.times_of("heater_off"), log.times_of("heater_on"));
-    assert_eq!((offs.len(), ons.len()), (1000, 1000));
-    let p = th.period();
+    let run = ThermostatRun::new(Engine::Exact, cfg);
+    let (offs, ons) = (&run.offs, &run.ons);
+    let p = run.th.period();
     // Each switching lands on the first float at or past its root, so it is late by at most
     // an ulp of t, and the lag of the limit cycle's phase is the sum of those ulps (2e-10 s
     // by t = 1100 s): the bound allowed is twice that sum.
     let mut lag = 0.0;
-    for k in 0..1000 {
-        let off = th.first_off(0.75) + k as f64 * p;
-        let on_t = off + th.off_time();
+    for k in 0..PERIODS {
+        let (off, on_t) = run.closed_form(k);
         lag += ulps(off, 2.0);
         assert!(
             (offs[k] - off).abs() <= lag + ulps(off, 4.0),
@@ -63,18 +48,12 @@ fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
             w[1] - w[0]
         );
     }
-    for ((t, kind), (xb, _)) in log.events.iter().zip(&log.states) {
-        // On the threshold to within the guard's rate times the ulp of t the event is late by.
-        let (level, rate) = match kind {
-            EventKind::Guard {
-                name: "heater_off", ..
-            } => (th.high, th.b - th.high),
-            _ => (th.low, th.low),
-        };
-        let bound = rate * ulps(*t, 2.0) + 1e-15;
+    // On the threshold to within the guard's rate times the ulp of t the event is late by.
+    for (t, xb, _, level, rate) in run.on_thresholds() {
+        let bound = rate * ulps(t, 2.0) + 1e-15;
         assert!((xb[0] - level).abs() <= bound, "x = {} at {t}", xb[0]);
     }
-    let stats = sim.stats();
+    let stats = run.out.stats;
     assert!(
         stats.expm_computations > 0 && stats.segments >= 2000,
         "{stats:?}"

@@ -2,6 +2,7 @@
 
 mod common;
 
+use common::thermostat::{Engine, ThermostatRun, PERIODS};
 use common::Recorder;
 use oosim_hybrid::known::{
     BouncingBall, EventLog, EventWriter, Oscillator, SlidingBlock, Thermostat,
@@ -75,25 +76,15 @@ fn bouncing_ball_impacts_match_the_closed_form_and_it_stops_as_zeno() {
 
 #[test]
 fn thermostat_periods_match_the_closed_form_over_1000_periods() {
-    let mut th = Thermostat::default();
-    let (mut x, mut on) = ([0.75], true);
-    // The example's span: 1000 turn-offs and 1000 turn-ons.
-    let t_end = th.first_off(0.75) + 1000.0 * th.period() - 0.5 * th.off_time();
-    let mut log = EventLog::default();
-    let out = Simulator::new(tight())
-        .run(&mut th, 0.0, &mut x, &mut on, t_end, &mut log)
-        .unwrap();
-    assert_eq!(out.reason, EndReason::ReachedEnd);
-    assert_eq!(out.t, t_end);
+    let run = ThermostatRun::new(Engine::Dp5, tight());
+    let log = &run.log;
     assert_eq!(log.events.len(), 2000, "switchings");
-    let (offs, ons) = (log.times_of("heater_off"), log.times_of("heater_on"));
-    assert_eq!((offs.len(), ons.len()), (1000, 1000));
+    let (offs, ons) = (&run.offs, &run.ons);
 
-    let p = th.period();
+    let p = run.th.period();
     assert!((p - (1.5f64.ln() + 2f64.ln())).abs() < 1e-15);
-    for k in 0..1000 {
-        let off = th.first_off(0.75) + k as f64 * p;
-        let on_t = off + th.off_time();
+    for k in 0..PERIODS {
+        let (off, on_t) = run.closed_form(k);
         assert!(
             (offs[k] - off).abs() <= 1e-8 * off,
             "off {k}: {} vs {off}",
@@ -118,14 +109,8 @@ fn thermostat_periods_match_the_closed_form_over_1000_periods() {
     // event time tolerance (x' = 1 at the turn-off, -0.5 at the turn-on), and the reset
     // leaves it alone.
     let tol = tight();
-    for ((t, kind), (xb, xa)) in log.events.iter().zip(&log.states) {
-        let (level, rate) = match kind {
-            EventKind::Guard {
-                name: "heater_off", ..
-            } => (th.high, th.b - th.high),
-            _ => (th.low, th.low),
-        };
-        let bound = rate * tol.event_tolerance(*t) + 1e-14;
+    for (t, xb, xa, level, rate) in run.on_thresholds() {
+        let bound = rate * tol.event_tolerance(t) + 1e-14;
         assert!((xb[0] - level).abs() <= bound, "x = {} at {t}", xb[0]);
         assert_eq!(xb, xa);
     }

@@ -1,7 +1,14 @@
-//! Observers shared by the integration tests.
+//! What the integration tests share: observers, the thermostat's set-up, ulps of a time.
 #![allow(dead_code)]
 
+pub mod thermostat;
+
 use oosim_hybrid::{EventKind, EventRecord, HybridModel, Observer, StepView};
+
+/// `k` ulps of `max(|t|, 1)` (s): the resolution of an event time at `t`.
+pub fn ulps(t: f64, k: f64) -> f64 {
+    k * f64::EPSILON * t.abs().max(1.0)
+}
 
 /// Records every step's ends and interpolant samples, and every event with both sides.
 #[derive(Debug, Default)]
