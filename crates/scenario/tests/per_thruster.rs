@@ -3,9 +3,12 @@
 //! closed loop (its one affine description, so both engines) gives each thruster its own force
 //! and trigger. Checked against the closed form of an asymmetric on-off P loop.
 
+#[path = "support/switchings.rs"]
+mod switchings;
+
 use oosim_scenario::config::PerThruster;
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions};
 use oosim_scenario::{ErrorClass, Scenario, WarningClass};
+use switchings::{after_start, max_gap, thruster_switchings, Switching};
 
 /// A rigid 100 kg body under s = kp e (kd = 0), held at 1 m from rest at 0.
 fn scenario(force: &str, trigger: &str, method: &str) -> String {
@@ -25,13 +28,7 @@ fn scenario(force: &str, trigger: &str, method: &str) -> String {
 /// the start, and off at t1 = sqrt(2 xa m / F1) with speed w = F1 t1 / m. The motion is then a
 /// conservative cycle at speed +-w between the two bands: a coast of (xb - xa) / w, thruster2
 /// on for 2 w m / F2 (it reverses the speed), a coast back, thruster1 on for 2 w m / F1.
-fn closed_form(
-    m: f64,
-    kp: f64,
-    f: [f64; 2],
-    ft: [f64; 2],
-    duration: f64,
-) -> Vec<(f64, usize, bool)> {
+fn closed_form(m: f64, kp: f64, f: [f64; 2], ft: [f64; 2], duration: f64) -> Vec<Switching> {
     let (xa, xb) = (1.0 - ft[0] / kp, 1.0 + ft[1] / kp);
     let t1 = (2.0 * xa * m / f[0]).sqrt();
     let w = f[0] * t1 / m;
@@ -55,39 +52,17 @@ fn closed_form(
     }
 }
 
-fn switchings(text: &str) -> Vec<(f64, usize, bool)> {
+fn switchings(text: &str) -> Vec<Switching> {
     let s = Scenario::from_toml_str(text, "asym.toml")
         .unwrap_or_else(|e| panic!("{e}"))
         .scenario;
-    let mut sink = MemorySink::default();
-    let r = simulate(&s, RunOptions::default(), &mut sink).unwrap();
-    assert!(r.failure.is_none(), "{:?}", r.failure);
-    sink.events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        // The thruster1 firing at t = 0 is the initial mode, not a crossing.
-        .filter(|&(t, _, _)| t > 0.0)
-        .collect()
+    after_start(&thruster_switchings(&s).0)
 }
 
-fn assert_matches(got: &[(f64, usize, bool)], want: &[(f64, usize, bool)], tol: f64) {
-    assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");
-    for (g, w) in got.iter().zip(want) {
-        assert_eq!((g.1, g.2), (w.1, w.2), "got {got:?}\nwant {want:?}");
-        assert!(
-            (g.0 - w.0).abs() < tol,
-            "switching at {} s, closed form {} s",
-            g.0,
-            w.0
-        );
-    }
+/// `got` switches as `want` does, every time within `tol` (s).
+fn assert_matches(got: &[Switching], want: &[Switching], tol: f64) {
+    let gap = max_gap(got, want);
+    assert!(gap < tol, "worst switching {gap:e} s off the closed form");
 }
 
 #[test]

@@ -5,21 +5,26 @@
 //! on-off PD baseline on the locked assembly (fig11ac_pd_trapezoid) the same switching times,
 //! impulse and thruster work.
 
+#[path = "support/planar.rs"]
+mod planar;
+#[path = "support/switchings.rs"]
+mod switchings;
+
 use oosim_hybrid::{EventRecord, Observer, Simulator};
 use oosim_plants::planar::{Disabled, PlumeHit};
 use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions};
 use oosim_scenario::Scenario;
+use planar::robot_pose_offsets;
+use switchings::{after_start, max_gap, rel, thruster_switchings, Switching};
 
 /// A planar file, loaded and checked as `oosim run` does.
 fn collinear(name: &str) -> PlanarScenario {
-    let text = std::fs::read_to_string(format!("../../scenarios/planar/{name}.toml")).unwrap();
-    PlanarScenario::from_toml_str(&text, name).unwrap_or_else(|e| panic!("{e}"))
+    planar::load(name).0
 }
 
 /// Delivered switchings `(t, robot, on)` from the valves' states on both sides of each event.
 #[derive(Default)]
-struct Switchings(Vec<(f64, usize, bool)>);
+struct Switchings(Vec<Switching>);
 
 impl Observer<PlanarLoop> for Switchings {
     fn on_event(&mut self, e: &EventRecord<'_, PlanarLoop>) {
@@ -44,33 +49,43 @@ impl Observer<PlanarLoop> for Switchings {
 
 /// The 1-D paper file `name`'s switchings `(t, thruster, on)` and its impulse, thruster work
 /// and manipulator energy, run at `rtol`, `atol`.
-fn one_dimensional(name: &str, rtol: f64, atol: f64) -> (Vec<(f64, usize, bool)>, [f64; 3]) {
+fn one_dimensional(name: &str, rtol: f64, atol: f64) -> (Vec<Switching>, [f64; 3]) {
     let text = std::fs::read_to_string(format!("../../scenarios/paper/{name}.toml")).unwrap();
     let mut s = Scenario::from_toml_str(&text, name)
         .unwrap_or_else(|e| panic!("{e}"))
         .scenario;
     s.solver.rtol = rtol;
     s.solver.atol = atol;
-    let mut sink = MemorySink::default();
-    let r = simulate(&s, RunOptions::default(), &mut sink).unwrap();
-    assert!(r.failure.is_none());
-    let events = sink
-        .events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        .collect();
-    let m = &r.summary;
+    let (events, m) = thruster_switchings(&s);
     (
         events,
         [m.thruster_impulse, m.thruster_work, m.manipulator_energy],
     )
+}
+
+/// The planar run reduces to the 1-D one: the same switchings after `t = 0` in the same
+/// order, within 1e-8 s, and each figure `(name, planar, 1-D)` (impulse N s, thruster work J,
+/// manipulator energy J) within 1e-9 relative.
+fn assert_reduces(
+    label: &str,
+    got: &[Switching],
+    want: &[Switching],
+    figures: &[(&str, f64, f64)],
+) {
+    let worst = max_gap(&after_start(got), &after_start(want));
+    let rels: Vec<String> = figures
+        .iter()
+        .map(|&(name, a, b)| format!("{name} {:e}", rel(a, b)))
+        .collect();
+    eprintln!(
+        "{label}: {} switchings, worst time difference {worst:e} s; relative: {}",
+        got.len(),
+        rels.join(", ")
+    );
+    assert!(worst < 1e-8, "worst switching-time difference {worst} s");
+    for &(name, a, b) in figures {
+        assert!(rel(a, b) < 1e-9, "{name} {a} vs {b}");
+    }
 }
 
 #[test]
@@ -85,33 +100,20 @@ fn collinear_planar_run_reduces_to_the_one_dimensional_trapezoid() {
     sim.run(&mut model, 0.0, &mut z, &mut mode, 100.0, &mut obs)
         .unwrap();
     let (want, figures) = one_dimensional("fig05_06_trapezoid", file.solver.rtol, file.solver.atol);
-    let worst = worst_switching_difference(&obs.0, want);
     let impulse: f64 = (0..2).map(|j| z[model.impulse_index(j, 0)]).sum();
-    let work = z[model.work_index()];
-    let energy = z[model.manipulator_energy_index()];
-    let rel = |a: f64, b: f64| ((a - b) / b).abs();
-    eprintln!(
-        "{} switchings, worst time difference {worst:e} s; relative: impulse {:e}, work {:e}, manipulator energy {:e}",
-        obs.0.len(),
-        rel(impulse, figures[0]),
-        rel(work, figures[1]),
-        rel(energy, figures[2])
-    );
-    assert!(worst < 1e-8, "worst switching-time difference {worst} s");
-    assert!(
-        rel(impulse, figures[0]) < 1e-9,
-        "impulse {impulse} vs {}",
-        figures[0]
-    );
-    assert!(
-        rel(work, figures[1]) < 1e-9,
-        "work {work} vs {}",
-        figures[1]
-    );
-    assert!(
-        rel(energy, figures[2]) < 1e-9,
-        "manipulator energy {energy} vs {}",
-        figures[2]
+    assert_reduces(
+        "backstepping",
+        &obs.0,
+        &want,
+        &[
+            ("impulse", impulse, figures[0]),
+            ("work", z[model.work_index()], figures[1]),
+            (
+                "manipulator energy",
+                z[model.manipulator_energy_index()],
+                figures[2],
+            ),
+        ],
     );
 }
 
@@ -133,34 +135,21 @@ fn collinear_planar_pd_reduces_to_the_one_dimensional_pd_trapezoid() {
         .unwrap();
     let (want, figures) =
         one_dimensional("fig11ac_pd_trapezoid", file.solver.rtol, file.solver.atol);
-    let worst = worst_switching_difference(&obs.0, want);
     let impulse: f64 = (0..2).map(|j| z[model.impulse_index(j, 0)]).sum();
-    let work = z[model.work_index()];
-    let rel = |a: f64, b: f64| ((a - b) / b).abs();
-    eprintln!(
-        "PD: {} switchings, worst time difference {worst:e} s; relative: impulse {:e}, work {:e}",
-        obs.0.len(),
-        rel(impulse, figures[0]),
-        rel(work, figures[1]),
-    );
-    assert!(worst < 1e-8, "worst switching-time difference {worst} s");
-    assert!(
-        rel(impulse, figures[0]) < 1e-9,
-        "impulse {impulse} vs {}",
-        figures[0]
-    );
-    assert!(
-        rel(work, figures[1]) < 1e-9,
-        "work {work} vs {}",
-        figures[1]
+    assert_reduces(
+        "PD",
+        &obs.0,
+        &want,
+        &[
+            ("impulse", impulse, figures[0]),
+            ("work", z[model.work_index()], figures[1]),
+        ],
     );
     // Locked arms: no manipulator energy, and every robot still on its nominal pose.
     assert_eq!(z[model.manipulator_energy_index()], 0.0);
-    let body = [z[0], z[1], z[2]];
-    for j in 0..2 {
-        let nominal = model.plant().nominal_robot_pose(body, j);
-        let k = 6 * (j + 1);
-        let off = (z[k] - nominal[0]).hypot(z[k + 1] - nominal[1]);
+    let offsets = robot_pose_offsets(&model, &z);
+    assert_eq!(offsets.len(), 2);
+    for (j, (off, _)) in offsets.into_iter().enumerate() {
         assert!(off < 1e-9, "robot {j} is {off} m off its locked pose");
     }
 }
@@ -182,18 +171,4 @@ fn assert_outward_thrusters_only(model: &PlanarLoop) {
             },
         ]
     );
-}
-
-/// The worst difference (s) between the planar switchings `got` (after `t = 0`) and the 1-D
-/// ones `want`, which must be the same switchings in the same order.
-fn worst_switching_difference(got: &[(f64, usize, bool)], want: Vec<(f64, usize, bool)>) -> f64 {
-    let got: Vec<_> = got.iter().copied().filter(|e| e.0 > 0.0).collect();
-    let want: Vec<_> = want.into_iter().filter(|e| e.0 > 0.0).collect();
-    assert_eq!(got.len(), want.len(), "got {got:?}\nwant {want:?}");
-    let mut worst = 0.0f64;
-    for (g, w) in got.iter().zip(&want) {
-        assert_eq!((g.1, g.2), (w.1, w.2));
-        worst = worst.max((g.0 - w.0).abs());
-    }
-    worst
 }

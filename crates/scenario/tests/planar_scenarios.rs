@@ -1,17 +1,14 @@
 //! The planar scenario files and the planar loader's errors: the plume rule's verdicts on
 //! the shipped layouts, the slew's end state, and located errors for bad input.
 
+#[path = "support/planar.rs"]
+mod planar;
+
 use oosim_hybrid::Simulator;
 use oosim_plants::planar::PlumeHit;
 use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
 use oosim_scenario::ErrorClass;
-
-fn load(name: &str) -> (PlanarScenario, String) {
-    let path = format!("../../scenarios/planar/{name}.toml");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let s = PlanarScenario::from_toml_str(&text, &path).unwrap_or_else(|e| panic!("{e}"));
-    (s, text)
-}
+use planar::{load, robot_pose_offsets};
 
 #[test]
 fn plume_rule_disables_half_of_robot_one_in_the_plume_case() {
@@ -47,20 +44,31 @@ fn slew_ends_at_ninety_degrees_with_the_robots_on_their_nominal_poses() {
         "theta {}",
         z[2]
     );
-    let plant = model.plant();
-    let body = [z[0], z[1], z[2]];
-    for j in 0..3 {
-        let nominal = plant.nominal_robot_pose(body, j);
-        let k = 6 * (j + 1);
-        let dist = (z[k] - nominal[0]).hypot(z[k + 1] - nominal[1]);
+    let offsets = robot_pose_offsets(&model, &z);
+    assert_eq!(offsets.len(), 3);
+    for (j, (dist, attitude)) in offsets.into_iter().enumerate() {
         assert!(dist < 0.1, "robot {j} {dist} m from nominal");
-        assert!((z[k + 2] - nominal[2]).abs() < 0.05, "robot {j} attitude");
+        assert!(
+            attitude.abs() < 0.05,
+            "robot {j} attitude {attitude} rad off"
+        );
     }
 }
 
 fn error_of(text: &str) -> oosim_scenario::InvalidScenario {
     let e = PlanarScenario::from_toml_str(text, "bad.toml").expect_err("must be refused");
     e.invalid().expect("a located error").clone()
+}
+
+/// Each edit `(from, to, class, key)` of `text` (`from`, which must be there, replaced by
+/// `to`) is refused with `class` at `key`, on a line past the first, saying what is allowed.
+fn assert_located(text: &str, edits: &[(&str, &str, ErrorClass, &str)]) {
+    for &(from, to, class, path) in edits {
+        assert!(text.contains(from), "{from:?} is not in the file");
+        let e = error_of(&text.replace(from, to));
+        assert_eq!((e.class, e.location.path.as_str()), (class, path), "{e}");
+        assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
+    }
 }
 
 #[test]
@@ -86,97 +94,102 @@ fn exact_method_is_refused_at_the_key() {
 #[test]
 fn bad_planar_values_are_located_with_what_is_allowed() {
     let (_, text) = load("collinear_fig05_06");
-    let cases = [
-        (
-            text.replace("grasp = [-0.5, 0.0]", "grasp = [-0.4, 0.0]"),
-            ErrorClass::OutOfRange,
-            "plant.robots[0].grasp",
-        ),
-        (
-            text.replace("robot_gains = [0.8, 0.8]", "robot_gains = [0.8]"),
-            ErrorClass::WrongLength,
-            "controller.robot_gains",
-        ),
-        (
-            text.replace("radius = 0.5", "radius = -0.5"),
-            ErrorClass::OutOfRange,
-            "plant.body.radius",
-        ),
-        (
-            text.replace("shape = \"circle\"", "shape = \"ellipse\""),
-            ErrorClass::UnknownVariant,
-            "plant.body.shape",
-        ),
-        (
-            text.replace("trigger = 40.0", "trigger = 40.0\nplume_half_angle = 95.0"),
-            ErrorClass::OutOfRange,
-            "thrusters.plume_half_angle",
-        ),
-        (
-            text.replace("trigger = 40.0", "trigger = 20.0"),
-            ErrorClass::Conflict,
-            "thrusters.trigger",
-        ),
-        (
-            text.replace("base_offset = [-1.0, 0.0]", "base_offset = [-3.5, 0.0]"),
-            ErrorClass::OutOfRange,
-            "plant.robots[0].base_offset",
-        ),
-        (
-            text.replace("inertia = 50.0", "inertia = 50.0\ncolour = 1"),
-            ErrorClass::UnknownKey,
-            "plant.body.colour",
-        ),
-    ];
-    for (bad, class, path) in cases {
-        let e = error_of(&bad);
-        assert_eq!((e.class, e.location.path.as_str()), (class, path), "{e}");
-        assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
-    }
+    use ErrorClass::*;
+    assert_located(
+        &text,
+        &[
+            (
+                "grasp = [-0.5, 0.0]",
+                "grasp = [-0.4, 0.0]",
+                OutOfRange,
+                "plant.robots[0].grasp",
+            ),
+            (
+                "robot_gains = [0.8, 0.8]",
+                "robot_gains = [0.8]",
+                WrongLength,
+                "controller.robot_gains",
+            ),
+            (
+                "radius = 0.5",
+                "radius = -0.5",
+                OutOfRange,
+                "plant.body.radius",
+            ),
+            (
+                "shape = \"circle\"",
+                "shape = \"ellipse\"",
+                UnknownVariant,
+                "plant.body.shape",
+            ),
+            (
+                "trigger = 40.0",
+                "trigger = 40.0\nplume_half_angle = 95.0",
+                OutOfRange,
+                "thrusters.plume_half_angle",
+            ),
+            (
+                "trigger = 40.0",
+                "trigger = 20.0",
+                Conflict,
+                "thrusters.trigger",
+            ),
+            (
+                "base_offset = [-1.0, 0.0]",
+                "base_offset = [-3.5, 0.0]",
+                OutOfRange,
+                "plant.robots[0].base_offset",
+            ),
+            (
+                "inertia = 50.0",
+                "inertia = 50.0\ncolour = 1",
+                UnknownKey,
+                "plant.body.colour",
+            ),
+        ],
+    );
 }
 
 #[test]
 fn pd_controller_keys_are_checked_against_the_kind() {
     let (_, bs) = load("collinear_fig05_06");
     let (_, pd) = load("collinear_fig11ac_pd");
-    let cases = [
-        (
-            bs.replace(
-                "thrust_law = \"paper\"",
-                "thrust_law = \"paper\"\nkp = [1.0, 1.0, 1.0]",
-            ),
-            ErrorClass::Conflict,
+    use ErrorClass::*;
+    assert_located(
+        &bs,
+        &[(
+            "thrust_law = \"paper\"",
+            "thrust_law = \"paper\"\nkp = [1.0, 1.0, 1.0]",
+            Conflict,
             "controller.kp",
-        ),
-        (
-            pd.replace(
-                "kp = [1305.0, 1305.0, 1068.75]",
-                "kp = [1305.0, 1305.0, 1068.75]\nbody_gain = 1.5",
+        )],
+    );
+    let kp = "kp = [1305.0, 1305.0, 1068.75]";
+    let kd = "kd = [870.0, 870.0, 712.5]";
+    assert_located(
+        &pd,
+        &[
+            (
+                kp,
+                &format!("{kp}\nbody_gain = 1.5"),
+                Conflict,
+                "controller.body_gain",
             ),
-            ErrorClass::Conflict,
-            "controller.body_gain",
-        ),
-        (
-            pd.replace("kd = [870.0, 870.0, 712.5]\n", ""),
-            ErrorClass::MissingKey,
-            "controller.kd",
-        ),
-        (
-            pd.replace("kd = [870.0, 870.0, 712.5]", "kd = [870.0, -1.0, 712.5]"),
-            ErrorClass::OutOfRange,
-            "controller.kd[1]",
-        ),
-        (
-            pd.replace("kind = \"pd_on_off\"", "kind = \"lqr\""),
-            ErrorClass::UnknownVariant,
-            "controller.kind",
-        ),
-    ];
-    for (bad, class, path) in cases {
-        let e = error_of(&bad);
-        assert_eq!((e.class, e.location.path.as_str()), (class, path), "{e}");
-        assert!(e.location.line > 1 && !e.allowed.is_empty(), "{e}");
-    }
+            (&format!("{kd}\n"), "", MissingKey, "controller.kd"),
+            (
+                kd,
+                "kd = [870.0, -1.0, 712.5]",
+                OutOfRange,
+                "controller.kd[1]",
+            ),
+            (
+                "kind = \"pd_on_off\"",
+                "kind = \"lqr\"",
+                UnknownVariant,
+                "controller.kind",
+            ),
+        ],
+    );
 }
 
 /// The slew under the on-off PD baseline: 18 enabled thrusters, so one allocation per robot
@@ -206,12 +219,13 @@ fn pd_slew_ends_near_ninety_degrees_with_the_robots_locked() {
     eprintln!("PD slew: final attitude error {err:e} rad (deadband {deadband:e} rad)");
     assert!(err.abs() < deadband, "theta error {err} rad");
     assert!(z[0].hypot(z[1]) < 0.01, "position ({}, {})", z[0], z[1]);
-    let body = [z[0], z[1], z[2]];
-    for j in 0..3 {
-        let nominal = model.plant().nominal_robot_pose(body, j);
-        let k = 6 * (j + 1);
-        let off = (z[k] - nominal[0]).hypot(z[k + 1] - nominal[1]);
+    let offsets = robot_pose_offsets(&model, &z);
+    assert_eq!(offsets.len(), 3);
+    for (j, (off, attitude)) in offsets.into_iter().enumerate() {
         assert!(off < 1e-6, "robot {j} is {off} m off its locked pose");
-        assert!((z[k + 2] - nominal[2]).abs() < 1e-6, "robot {j} attitude");
+        assert!(
+            attitude.abs() < 1e-6,
+            "robot {j} attitude {attitude} rad off"
+        );
     }
 }

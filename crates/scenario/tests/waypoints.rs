@@ -4,15 +4,15 @@
 //! the sine run itself.
 
 mod common;
+#[path = "support/switchings.rs"]
+mod switchings;
 
 use std::path::PathBuf;
 
 use oosim_scenario::config::{Method, ReferenceConfig};
-use oosim_scenario::run::{resolved_toml, simulate, EventRowKind, MemorySink, RunOptions};
+use oosim_scenario::run::resolved_toml;
 use oosim_scenario::{ErrorClass, Scenario};
-
-/// A thruster switching: time (s), thruster index, on.
-type Switching = (f64, usize, bool);
+use switchings::{max_gap, thruster_switchings, Switching};
 
 fn load(path: &str) -> Scenario {
     Scenario::from_path(&common::workspace_root().join(path))
@@ -21,33 +21,7 @@ fn load(path: &str) -> Scenario {
 }
 
 fn switchings(s: &Scenario) -> Vec<Switching> {
-    let mut sink = MemorySink::default();
-    let r = simulate(s, RunOptions::default(), &mut sink).expect("assembles");
-    assert!(r.failure.is_none(), "{}: {:?}", s.name, r.failure);
-    sink.events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        .collect()
-}
-
-/// The largest difference of switching times, after checking that both runs switch the same
-/// thrusters in the same order.
-fn max_gap(a: &[Switching], b: &[Switching]) -> f64 {
-    assert_eq!(a.len(), b.len(), "{a:?}\n{b:?}");
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            assert_eq!((x.1, x.2), (y.1, y.2), "{a:?}\n{b:?}");
-            (x.0 - y.0).abs()
-        })
-        .fold(0.0, f64::max)
+    thruster_switchings(s).0
 }
 
 /// The waypoints of the example sample the paper's sine once a second, and its run fires the
