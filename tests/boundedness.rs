@@ -7,7 +7,7 @@
 //!
 //! The paper's claim (d1, d2 stay in (0, reach)) needs thrusters that can move the whole group
 //! along the reference: the properties keep the ranges and draw only the cases with
-//! `force - trigger >= 1.5 (m0 + m1 + m2) a_peak` (see `feasible`); the counter-examples outside
+//! `force - trigger >= 2 (m0 + m1 + m2) a_peak` (see `feasible`); the counter-examples outside
 //! that are in docs/model.md and pinned by the tests at the end. A failing case prints the
 //! shrunk scenario as a complete TOML file.
 
@@ -71,8 +71,15 @@ fn scenario(c: &Case, reference: &str, duration: f64, initial: &str) -> Scenario
     s
 }
 
+/// The thrust margin of [`feasible`]'s condition (1): the thrust above the trigger must be at
+/// least this many times what the whole group needs at the reference's peak acceleration
+/// (docs/model.md, condition 1). Every case count and seed docs/model.md reports was drawn
+/// with this factor.
+const THRUST_MARGIN: f64 = 2.0;
+
 /// Where the paper's claim can hold: (1) the thrusters can accelerate the whole group at the
-/// reference's peak acceleration with a margin, `force - trigger >= 1.5 (m0 + m1 + m2) a_peak`;
+/// reference's peak acceleration with a margin, `force - trigger >= 2 (m0 + m1 + m2) a_peak`
+/// ([`THRUST_MARGIN`]; force, trigger in N, masses in kg, `a_peak` in m/s^2);
 /// (2) the trigger's dead band is narrower than the reach: a robot error `e` commands about
 /// `m K^2 e` of thrust, so the thruster wakes up at `e = ft / (m K^2)`, which must stay below
 /// a quarter of the margin `xm / 2` (the paper: 40 / (90 * 0.8^2) = 0.69 m against 1.5 m,
@@ -90,7 +97,7 @@ fn feasible(s: &Scenario) -> bool {
     let dead_band = (0..2)
         .map(|k| trigger / (p.robot_masses[k] * b.gains[k + 1] * b.gains[k + 1]))
         .fold(0.0, f64::max);
-    force - trigger >= 2.0 * total * s.reference.peak_acceleration()
+    force - trigger >= THRUST_MARGIN * total * s.reference.peak_acceleration()
         && dead_band <= 0.25 * (0.5 * p.reach)
         && force / total >= 0.08
 }

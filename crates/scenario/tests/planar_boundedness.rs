@@ -8,8 +8,9 @@
 //! cruise 0–4 s, 5 s of hold after) and the tolerance is rtol 1e-8, atol 1e-11 (the file:
 //! 1e-9, 1e-12).
 //!
-//! Feasible set ([`feasible`]), the planar mirror of the 1-D condition
-//! `force - trigger >= 1.5 (m0 + m1 + m2) a_peak`: a pure rotation at `alpha` (rad/s^2)
+//! Feasible set ([`feasible`]), the planar counterpart of the 1-D thrust margin
+//! `force - trigger >= 2 (m0 + m1 + m2) a_peak` (docs/model.md), here with the factor 1.5 (the
+//! cases reported below were drawn with 1.5): a pure rotation at `alpha` (rad/s^2)
 //! reaching `omega = alpha ramp` (rad/s) asks robot `j`, at arm `r_j = |g_j + b_j|` (m) from
 //! the body's centre, for the tangential force `m_j alpha r_j` to move itself plus its share
 //! `I0 alpha / (N r_j)` of the body's torque (the minimum-norm split puts the torque into
