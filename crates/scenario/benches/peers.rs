@@ -2,17 +2,17 @@
 //! paper sine (Figs. 7-8) through `simulate` (no outputs) with the DP5 engine at rtol 1e-9 and
 //! with the exact engine (`[solver] method = "exact"`), and through `ode_solvers`' Dopri5 with
 //! root finding on its continuous output at rtol 1e-9 (`support/peer.rs`); thruster switching
-//! times of each against the exact matrix-exponential reference (`support/exact.rs`) are
-//! printed before the timings.
+//! times of each against the double-double replay of the tests (`support/replayed.rs`, to
+//! below 1e-14 s) are printed before the timings.
 //!
 //! `cargo bench -p oosim-scenario --bench peers`
 
-#[path = "support/exact.rs"]
-mod exact;
 #[path = "support/generic_peer.rs"]
 mod generic_peer;
 #[path = "support/peer.rs"]
 mod peer;
+#[path = "support/replayed.rs"]
+mod replayed;
 
 use std::hint::black_box;
 use std::path::Path;
@@ -71,7 +71,7 @@ fn bench(c: &mut Criterion) {
         let s = paper(file);
         let mut se = s.clone();
         se.solver.method = Method::Exact;
-        let reference = exact::solve(&s);
+        let reference = replayed::solve(&s);
         let ours = switchings(&s);
         let exact_engine = switchings(&se);
         let theirs = peer::run(&s);
