@@ -6,8 +6,8 @@
 
 mod common;
 
-use common::thermostat::{Engine, ThermostatRun, PERIODS};
-use common::ulps;
+use common::thermostat::{ThermostatRun, PERIODS};
+use common::{ulps, Engine};
 use oosim_hybrid::SolverConfig;
 
 #[test]

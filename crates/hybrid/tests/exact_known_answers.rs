@@ -3,10 +3,11 @@
 
 mod common;
 
-use common::thermostat::{Engine, ThermostatRun, PERIODS};
-use common::{ulps, Recorder};
+use common::bouncing_ball::BallRun;
+use common::thermostat::{ThermostatRun, PERIODS};
+use common::{ulps, Engine, Recorder};
 use oosim_hybrid::known::{BouncingBall, EventLog, Oscillator, SlidingBlock, Thermostat};
-use oosim_hybrid::{EndReason, EventKind, SimError, Simulator, SolverConfig};
+use oosim_hybrid::{EndReason, EventKind, Simulator, SolverConfig};
 
 #[test]
 fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
@@ -63,48 +64,12 @@ fn exact_thermostat_switchings_match_the_closed_form_over_1000_periods() {
 
 #[test]
 fn exact_bouncing_ball_impacts_match_the_closed_form_and_it_stops_as_zeno() {
-    let mut ball = BouncingBall::default();
-    let mut x = ball.initial_state();
-    let cfg = SolverConfig {
-        zeno_max_jumps: 10,
-        zeno_window: 1e-5,
-        ..SolverConfig::default()
-    };
-    let mut rec = Recorder::with_samples(8);
-    let err = Simulator::new(cfg)
-        .run_affine(&mut ball, 0.0, &mut x, &mut (), 20.0, &mut rec)
-        .expect_err("the bounces accumulate before t = 20 s");
-    let impacts = rec.guard_times("impact");
-    assert!(impacts.len() > 20, "only {} impacts", impacts.len());
-    for (k, &t) in impacts.iter().take(20).enumerate() {
-        let exact = ball.impact_time(k + 1);
-        assert!(
-            // Each impact is at most one event tolerance (1e-15 t) late, and the reset carries
-            // the lag into the next flight amplified by 1 + 2e: a few 1e-14 s per impact.
-            (t - exact).abs() <= 2e-13,
-            "impact {}: {t} vs {exact} ({:e})",
-            k + 1,
-            t - exact
-        );
-    }
-    match err {
-        SimError::Zeno {
-            ref surface,
-            time,
-            count,
-            window,
-        } => {
-            assert_eq!(surface, "impact");
-            assert_eq!(count, 11);
-            assert_eq!(window, 1e-5);
-            assert!((time - ball.accumulation_time()).abs() <= 1e-5);
-            assert_eq!(*impacts.last().unwrap(), time);
-        }
-        other => panic!("expected Zeno, got {other:?}"),
-    }
-    for (t, x) in &rec.points {
-        assert!(x[0] >= -1e-12, "x = {:e} m at t = {t}", x[0]);
-    }
+    let run = BallRun::new(Engine::Exact, SolverConfig::default());
+    // Each impact is at most one event tolerance (1e-15 t) late, and the reset carries the lag
+    // into the next flight amplified by 1 + 2e: a few 1e-14 s per impact.
+    run.assert_impacts_within(2e-13);
+    run.assert_zeno_at_the_accumulation();
+    assert!(run.lowest() >= -1e-12, "x = {:e} m", run.lowest());
 }
 
 #[test]

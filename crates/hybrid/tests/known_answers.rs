@@ -2,76 +2,29 @@
 
 mod common;
 
-use common::thermostat::{Engine, ThermostatRun, PERIODS};
-use common::Recorder;
-use oosim_hybrid::known::{
-    BouncingBall, EventLog, EventWriter, Oscillator, SlidingBlock, Thermostat,
-};
-use oosim_hybrid::{EndReason, EventKind, SimError, Simulator, SolverConfig};
+use common::bouncing_ball::BallRun;
+use common::thermostat::{ThermostatRun, PERIODS};
+use common::{Engine, Recorder};
+use oosim_hybrid::known::{EventLog, EventWriter, Oscillator, SlidingBlock, Thermostat};
+use oosim_hybrid::{EndReason, EventKind, Simulator, SolverConfig};
 
 fn tight() -> SolverConfig {
     SolverConfig::with_tolerances(1e-12, 1e-12)
 }
 
-/// The example's configuration: rtol = atol = 1e-12, more than 10 impacts within 10 us is Zeno.
-fn ball_config() -> SolverConfig {
-    let mut cfg = tight();
-    cfg.zeno_max_jumps = 10;
-    cfg.zeno_window = 1e-5;
-    cfg
-}
-
 #[test]
 fn bouncing_ball_impacts_match_the_closed_form_and_it_stops_as_zeno() {
-    let mut ball = BouncingBall::default();
-    let mut x = ball.initial_state();
-    let mut rec = Recorder::with_samples(8);
-    let err = Simulator::new(ball_config())
-        .run(&mut ball, 0.0, &mut x, &mut (), 20.0, &mut rec)
-        .expect_err("the bounces accumulate before t = 20 s");
-
-    let impacts = rec.guard_times("impact");
-    assert!(impacts.len() > 20, "only {} impacts", impacts.len());
-    for (k, &t) in impacts.iter().take(20).enumerate() {
-        let exact = ball.impact_time(k + 1);
-        assert!(
-            (t - exact).abs() <= 1e-9,
-            "impact {}: {t} vs {exact} ({:e})",
-            k + 1,
-            t - exact
-        );
-    }
-
-    let t_inf = ball.accumulation_time();
-    match err {
-        SimError::Zeno {
-            ref surface,
-            time,
-            count,
-            window,
-        } => {
-            assert_eq!(surface, "impact");
-            assert_eq!(count, 11);
-            assert_eq!(window, 1e-5);
-            assert!(
-                (time - t_inf).abs() <= 1e-5,
-                "Zeno at {time}, accumulation at {t_inf} ({:e})",
-                time - t_inf
-            );
-            assert_eq!(err.time(), Some(time));
-            assert_eq!(*impacts.last().unwrap(), time);
-        }
-        other => panic!("expected Zeno, got {other:?}"),
-    }
-
+    // The example's configuration: rtol = atol = 1e-12, more than 10 impacts within 10 us is
+    // Zeno.
+    let run = BallRun::new(Engine::Dp5, tight());
+    run.assert_impacts_within(1e-9);
+    run.assert_zeno_at_the_accumulation();
     // Never through the floor: not at any event, step end or interior point of a step.
-    for (t, xb, xa) in rec.events.iter().map(|e| (e.0, &e.2, &e.3)) {
+    for (t, xb, xa) in run.rec.events.iter().map(|e| (e.0, &e.2, &e.3)) {
         assert!(xb[0] >= -1e-9 && xa[0] >= -1e-9, "x < 0 at event t = {t}");
     }
-    for (t, x) in &rec.points {
-        assert!(x[0] >= -1e-9, "x = {:e} m at t = {t}", x[0]);
-    }
-    assert!(rec.points.len() > 1000);
+    assert!(run.lowest() >= -1e-9, "x = {:e} m", run.lowest());
+    assert!(run.rec.points.len() > 1000);
 }
 
 #[test]

@@ -1,9 +1,41 @@
-//! What the integration tests share: observers, the thermostat's set-up, ulps of a time.
+//! What the integration tests share: observers, either engine behind one call, the
+//! known-answer set-ups of the thermostat and the bouncing ball, ulps of a time.
 #![allow(dead_code)]
 
+pub mod bouncing_ball;
 pub mod thermostat;
 
-use oosim_hybrid::{EventKind, EventRecord, HybridModel, Observer, StepView};
+use oosim_hybrid::{
+    AffineModel, EventKind, EventRecord, HybridModel, Observer, Outcome, SimError, Simulator,
+    StepView,
+};
+
+/// Which engine integrates a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Engine {
+    /// The adaptive DP5 engine ([`Simulator::run`]).
+    Dp5,
+    /// The exact engine for affine models ([`Simulator::run_affine`]).
+    Exact,
+}
+
+impl Engine {
+    /// Runs `model` from `(0, x, mode)` to `t_end` (s) with this engine.
+    pub fn run<M: AffineModel, O: Observer<M>>(
+        self,
+        sim: &mut Simulator,
+        model: &mut M,
+        x: &mut [f64],
+        mode: &mut M::Mode,
+        t_end: f64,
+        observer: &mut O,
+    ) -> Result<Outcome, SimError> {
+        match self {
+            Engine::Dp5 => sim.run(model, 0.0, x, mode, t_end, observer),
+            Engine::Exact => sim.run_affine(model, 0.0, x, mode, t_end, observer),
+        }
+    }
+}
 
 /// `k` ulps of `max(|t|, 1)` (s): the resolution of an event time at `t`.
 pub fn ulps(t: f64, k: f64) -> f64 {

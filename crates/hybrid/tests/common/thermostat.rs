@@ -5,14 +5,7 @@
 use oosim_hybrid::known::{EventLog, Thermostat};
 use oosim_hybrid::{EndReason, EventKind, Outcome, Simulator, SolverConfig};
 
-/// Which engine integrates the run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Engine {
-    /// The adaptive DP5 engine ([`Simulator::run`]).
-    Dp5,
-    /// The exact engine for affine models ([`Simulator::run_affine`]).
-    Exact,
-}
+use super::Engine;
 
 /// The start: `x(0) = 0.75`, between the thresholds, heating.
 pub const X0: f64 = 0.75;
@@ -46,12 +39,16 @@ impl ThermostatRun {
         let (mut x, mut on) = ([X0], true);
         let t_end = th.first_off(X0) + PERIODS as f64 * th.period() - 0.5 * th.off_time();
         let mut log = EventLog::default();
-        let mut sim = Simulator::new(cfg);
-        let out = match engine {
-            Engine::Dp5 => sim.run(&mut th, 0.0, &mut x, &mut on, t_end, &mut log),
-            Engine::Exact => sim.run_affine(&mut th, 0.0, &mut x, &mut on, t_end, &mut log),
-        }
-        .unwrap();
+        let out = engine
+            .run(
+                &mut Simulator::new(cfg),
+                &mut th,
+                &mut x,
+                &mut on,
+                t_end,
+                &mut log,
+            )
+            .unwrap();
         assert_eq!(out.reason, EndReason::ReachedEnd);
         assert_eq!(out.t, t_end);
         let (offs, ons) = (log.times_of("heater_off"), log.times_of("heater_on"));
