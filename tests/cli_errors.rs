@@ -5,13 +5,13 @@
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Command;
 
 use oosim_scenario::Scenario;
 
 mod common;
 
-use common::{oosim, root, BIN};
+use common::{oosim, root, stderr, BIN};
 
 /// (file stem, class, line, column, key path, suggestion): independent of the loader, so a
 /// change in where an error points fails here as well as in the library's table.
@@ -382,10 +382,6 @@ const EXPECTED: &[Row] = &[
 /// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
     common::fresh_dir("cli_errors", name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
 }
 
 /// What a rendered error must show; returns the problems found.

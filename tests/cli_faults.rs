@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 
 mod common;
 
-use common::{oosim, root};
+use common::{names_in, oosim, root, stderr, summary_json};
 
 /// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
@@ -20,26 +20,6 @@ fn run(scenario: &str, out: &Path, extra: &[&str]) -> Output {
     let mut args = vec!["run", scenario, "--out", out.to_str().unwrap()];
     args.extend_from_slice(extra);
     oosim(&args)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-}
-
-fn summary(dir: &Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    serde_json::from_str(&text).expect("summary.json is JSON")
 }
 
 /// The `t` column of a CSV file (first column, after the header).
@@ -145,7 +125,7 @@ fn run_faults_exit_1_with_a_typed_message_and_keep_partial_outputs() {
             problems.push(format!("{stem}: files {names:?}"));
             continue;
         }
-        let s = summary(&out);
+        let s = summary_json(&out);
         let t_end = s["t_end"].as_f64().unwrap();
         if s["status"] != "failed" || !(t_lo..=t_hi).contains(&t_end) {
             problems.push(format!(
@@ -210,7 +190,7 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
             "trajectory.partial.csv"
         ]
     );
-    assert_eq!(summary(&out)["status"], "failed");
+    assert_eq!(summary_json(&out)["status"], "failed");
     // And back: a good run removes the partial files of the failed one.
     let good = run(
         "tests/fixtures/warnings/trigger_above_force.toml",
@@ -227,7 +207,7 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
             "trajectory.csv"
         ]
     );
-    assert_eq!(summary(&out)["status"], "ok");
+    assert_eq!(summary_json(&out)["status"], "ok");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -391,7 +371,7 @@ fn reach_violations_are_events_and_summary_flags() {
     let violations: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "reach_violation").collect();
     let restored: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "reach_restored").collect();
     assert!(!violations.is_empty(), "no reach_violation rows");
-    let s = summary(&out);
+    let s = summary_json(&out);
     assert_eq!(s["within_reach"], false);
     assert_eq!(s["reach"], 3.0);
     assert_eq!(
@@ -432,7 +412,7 @@ fn a_run_within_reach_says_so() {
     let out = fresh_dir("within");
     let o = run("scenarios/paper/fig07_08_sine.toml", &out, &["-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let s = summary(&out);
+    let s = summary_json(&out);
     assert_eq!(s["within_reach"], true);
     assert_eq!(s["reach_violations"], 0);
     let events = std::fs::read_to_string(out.join("events.csv")).unwrap();
@@ -468,7 +448,7 @@ fn same_scenario_same_seed_gives_identical_bytes() {
     for (k, f) in FILES.iter().enumerate() {
         assert!(ba[k] == bb[k], "{f} differs between two identical runs");
     }
-    assert_eq!(summary(&a)["solver_seconds"], 0.0);
+    assert_eq!(summary_json(&a)["solver_seconds"], 0.0);
     // Not vacuous: the noise matters, so another seed gives other bytes.
     let src = std::fs::read_to_string(root().join(scenario)).unwrap();
     assert!(src.contains("seed = 1\n"));
@@ -493,7 +473,7 @@ fn without_reproducible_only_solver_seconds_differ() {
     }
     let (ba, bb) = (bytes(&a), bytes(&b));
     assert!(ba[0] == bb[0] && ba[1] == bb[1]);
-    let (mut sa, mut sb) = (summary(&a), summary(&b));
+    let (mut sa, mut sb) = (summary_json(&a), summary_json(&b));
     assert!(sa["solver_seconds"].as_f64().unwrap() > 0.0);
     sa["solver_seconds"] = 0.0.into();
     sb["solver_seconds"] = 0.0.into();

@@ -2,22 +2,16 @@
 //! would leave the output directory, sweep plans above the limit, files that are not regular
 //! or too large. Each exits 2 and writes nothing.
 
-use std::collections::BTreeSet;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-#[allow(dead_code)] // the helpers other suites use
 mod common;
 
-use common::BIN;
+use common::{names_in, stderr, BIN};
 
 /// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
     common::fresh_dir("cli_input_limits", name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
 }
 
 /// A fresh, existing, empty working directory for a run that must write nothing.
@@ -36,13 +30,6 @@ fn oosim_in(cwd: &std::path::Path, args: &[&str]) -> Output {
         .expect("oosim runs")
 }
 
-fn names_in(dir: &std::path::Path) -> BTreeSet<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect()
-}
-
 #[test]
 fn a_scenario_name_that_leaves_out_is_refused_and_nothing_is_written() {
     for (i, name) in ["..", ".", "../x", "a/b"].iter().enumerate() {
@@ -57,11 +44,7 @@ fn a_scenario_name_that_leaves_out_is_refused_and_nothing_is_written() {
         let o = oosim_in(&cwd, &["run", "s.toml"]);
         assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
         assert!(stderr(&o).contains("s.toml:1:8: `name`"), "{}", stderr(&o));
-        assert_eq!(
-            names_in(&cwd),
-            BTreeSet::from(["s.toml".to_owned()]),
-            "{name}"
-        );
+        assert_eq!(names_in(&cwd), ["s.toml"], "{name}");
     }
 }
 
@@ -86,8 +69,7 @@ fn a_sweep_name_that_leaves_out_sweeps_is_refused_and_nothing_is_written() {
             "{}",
             stderr(&o)
         );
-        let want = BTreeSet::from(["b.toml".to_owned(), "s.toml".to_owned()]);
-        assert_eq!(names_in(&cwd), want, "{name}");
+        assert_eq!(names_in(&cwd), ["b.toml", "s.toml"], "{name}");
         assert!(!cwd.join("../x").exists() && !cwd.parent().unwrap().join("x").exists());
     }
 }

@@ -6,12 +6,12 @@
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{oosim, BIN};
+use common::{names_in, oosim, stderr, summary_json, BIN};
 use oosim_scenario::run::{
     claim, run_to_dir, run_to_dir_on, Layout, RunFailure, RunOptions, Storage, LOCK_FILE,
     RUN_FILES, SUMMARY_RESERVE,
@@ -24,25 +24,8 @@ fn fresh_dir(name: &str) -> PathBuf {
     common::fresh_dir("cli_outdir", name)
 }
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-}
-
 fn status_of(dir: &Path) -> String {
-    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
-    let v: serde_json::Value = serde_json::from_str(&text).expect("JSON");
-    v["status"].as_str().unwrap().to_owned()
+    summary_json(dir)["status"].as_str().unwrap().to_owned()
 }
 
 /// A run of 20000 s sampled every 10 ms, events only: seconds of work, killed long before.

@@ -4,7 +4,6 @@
 
 use std::process::Command;
 
-#[allow(dead_code)] // the helpers other suites use
 mod common;
 
 use common::{fresh_dir, BIN};

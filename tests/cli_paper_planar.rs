@@ -5,7 +5,6 @@
 use std::path::Path;
 use std::process::Command;
 
-#[allow(dead_code)] // the helpers other suites use
 mod common;
 
 use common::{fresh_dir, root, BIN};

@@ -1,19 +1,13 @@
 //! The warnings of `tests/fixtures/warnings/`: `oosim run` prints each (class, file, line,
 //! column, key path) on stderr and the run goes on with status 0, also under `--quiet`.
 
-use std::process::Output;
-
 mod common;
 
-use common::{oosim, root};
+use common::{oosim, root, stderr};
 
 /// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> std::path::PathBuf {
     common::fresh_dir("cli_warnings", name)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
 }
 
 /// (file stem, warning class, line, column, key path)

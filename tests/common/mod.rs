@@ -1,5 +1,6 @@
 //! Helpers shared by the command-line tests (`tests/cli_*.rs`): the binary, the workspace
-//! root, fresh output directories.
+//! root, fresh output directories, and reading what a run printed and wrote.
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -28,4 +29,27 @@ pub fn oosim(args: &[&str]) -> Output {
         .env("NO_COLOR", "1")
         .output()
         .expect("oosim runs")
+}
+
+/// What the binary printed on standard error (panics unless it is UTF-8).
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
+}
+
+/// The names of the entries of `dir`, sorted; none where `dir` does not exist.
+pub fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// The `summary.json` a run wrote into `dir`, parsed.
+pub fn summary_json(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).expect("summary.json");
+    serde_json::from_str(&text).expect("summary.json is JSON")
 }
