@@ -12,12 +12,14 @@
 mod dd;
 #[path = "../tests/support/replay.rs"]
 mod replay;
+#[path = "../tests/support/switchings.rs"]
+mod switchings;
 
 use std::path::Path;
 use std::time::Instant;
 
 use oosim_scenario::config::Method;
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, NullSink, RunOptions};
+use oosim_scenario::run::{simulate, NullSink, RunOptions};
 use oosim_scenario::Scenario;
 
 const FILES: [&str; 3] = [
@@ -40,20 +42,8 @@ fn load(file: &str) -> Scenario {
 }
 
 /// Thruster switchings `(t, thruster, on)`.
-fn switchings(s: &Scenario) -> Vec<(f64, usize, bool)> {
-    let mut sink = MemorySink::default();
-    simulate(s, RunOptions::default(), &mut sink).expect("runs");
-    sink.events
-        .iter()
-        .filter_map(|e| {
-            let on = match e.kind {
-                EventRowKind::ThrusterOn => true,
-                EventRowKind::ThrusterOff => false,
-                _ => return None,
-            };
-            Some((e.t, usize::from(e.actuator == "thruster2"), on))
-        })
-        .collect()
+fn switchings(s: &Scenario) -> Vec<switchings::Switching> {
+    switchings::thruster_switchings(s).0
 }
 
 /// Median seconds per run.
