@@ -109,14 +109,7 @@ fn exact_sliding_block_reaches_the_surface_at_2_and_slides_with_fraction_075() {
         "{}",
         hit[0]
     );
-    let start = rec
-        .events
-        .iter()
-        .find_map(|e| match e.1 {
-            EventKind::SlidingStart { fraction, .. } => Some((e.0, fraction)),
-            _ => None,
-        })
-        .expect("a sliding start");
+    let start = rec.sliding_start();
     assert!((start.0 - 2.0).abs() <= ulps(2.0, 2.0));
     assert!(
         (start.1 - block.fraction()).abs() <= 1e-15,

@@ -6,7 +6,7 @@ use common::bouncing_ball::BallRun;
 use common::thermostat::{ThermostatRun, PERIODS};
 use common::{Engine, Recorder};
 use oosim_hybrid::known::{EventLog, EventWriter, Oscillator, SlidingBlock, Thermostat};
-use oosim_hybrid::{EndReason, EventKind, Simulator, SolverConfig};
+use oosim_hybrid::{EndReason, Simulator, SolverConfig};
 
 fn tight() -> SolverConfig {
     SolverConfig::with_tolerances(1e-12, 1e-12)
@@ -89,14 +89,7 @@ fn sliding_block_reaches_the_surface_at_2_and_slides_with_fraction_075() {
     let hit = rec.guard_times("sign");
     assert_eq!(hit.len(), 1, "{:?}", rec.events);
     assert!((hit[0] - 2.0).abs() <= 1e-12, "{}", hit[0]);
-    let start = rec
-        .events
-        .iter()
-        .find_map(|e| match e.1 {
-            EventKind::SlidingStart { fraction, .. } => Some((e.0, fraction)),
-            _ => None,
-        })
-        .expect("a sliding start");
+    let start = rec.sliding_start();
     assert!((start.0 - 2.0).abs() <= 1e-12);
     assert!((start.1 - 0.75).abs() <= 1e-12, "fraction {}", start.1);
     assert!((start.1 - block.fraction()).abs() <= 1e-12);

@@ -71,6 +71,17 @@ impl Recorder {
             .map(|e| e.0)
             .collect()
     }
+
+    /// The time (s) and fraction (1) of the first sliding start; panics if there is none.
+    pub fn sliding_start(&self) -> (f64, f64) {
+        self.events
+            .iter()
+            .find_map(|e| match e.1 {
+                EventKind::SlidingStart { fraction, .. } => Some((e.0, fraction)),
+                _ => None,
+            })
+            .expect("a sliding start")
+    }
 }
 
 impl<M: HybridModel + ?Sized> Observer<M> for Recorder {
