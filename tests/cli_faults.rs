@@ -9,7 +9,7 @@ use std::process::{Command, Output};
 
 mod common;
 
-use common::{names_in, oosim, root, stderr, summary_json};
+use common::{names_in, oosim, root, stderr, summary_json, FAILED_FILES, FINISHED_FILES};
 
 /// A fresh, not yet existing directory for this suite.
 fn fresh_dir(name: &str) -> PathBuf {
@@ -115,13 +115,7 @@ fn run_faults_exit_1_with_a_typed_message_and_keep_partial_outputs() {
         }
         // Only partial outputs, no file that looks finished, no temporary left behind.
         let names = names_in(&out);
-        let want = [
-            "events.partial.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.partial.csv",
-        ];
-        if names != want {
+        if names != FAILED_FILES {
             problems.push(format!("{stem}: files {names:?}"));
             continue;
         }
@@ -170,26 +164,10 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
         &["-q"],
     );
     assert_eq!(good.status.code(), Some(0), "{}", stderr(&good));
-    assert_eq!(
-        names_in(&out),
-        [
-            "events.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.csv"
-        ]
-    );
+    assert_eq!(names_in(&out), FINISHED_FILES);
     let bad = run("tests/fixtures/faults/too_many_steps.toml", &out, &["-q"]);
     assert_eq!(bad.status.code(), Some(1));
-    assert_eq!(
-        names_in(&out),
-        [
-            "events.partial.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.partial.csv"
-        ]
-    );
+    assert_eq!(names_in(&out), FAILED_FILES);
     assert_eq!(summary_json(&out)["status"], "failed");
     // And back: a good run removes the partial files of the failed one.
     let good = run(
@@ -198,15 +176,7 @@ fn regression_failed_run_removes_the_complete_outputs_of_an_earlier_run() {
         &["-q"],
     );
     assert_eq!(good.status.code(), Some(0));
-    assert_eq!(
-        names_in(&out),
-        [
-            "events.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.csv"
-        ]
-    );
+    assert_eq!(names_in(&out), FINISHED_FILES);
     assert_eq!(summary_json(&out)["status"], "ok");
 }
 
@@ -343,15 +313,7 @@ fn a_finished_run_leaves_only_its_four_files() {
     let out = fresh_dir("clean");
     let o = run(GOOD, &out, &["-q"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    assert_eq!(
-        names_in(&out),
-        [
-            "events.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.csv"
-        ]
-    );
+    assert_eq!(names_in(&out), FINISHED_FILES);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -422,15 +384,8 @@ fn a_run_within_reach_says_so() {
 // ---------------------------------------------------------------------------------------------
 // Determinism
 
-const FILES: [&str; 4] = [
-    "events.csv",
-    "trajectory.csv",
-    "summary.json",
-    "scenario.toml",
-];
-
 fn bytes(dir: &Path) -> Vec<Vec<u8>> {
-    FILES
+    FINISHED_FILES
         .iter()
         .map(|f| std::fs::read(dir.join(f)).unwrap())
         .collect()
@@ -445,7 +400,7 @@ fn same_scenario_same_seed_gives_identical_bytes() {
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     }
     let (ba, bb) = (bytes(&a), bytes(&b));
-    for (k, f) in FILES.iter().enumerate() {
+    for (k, f) in FINISHED_FILES.iter().enumerate() {
         assert!(ba[k] == bb[k], "{f} differs between two identical runs");
     }
     assert_eq!(summary_json(&a)["solver_seconds"], 0.0);

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 mod common;
 
-use common::{names_in, oosim, stderr, summary_json, BIN};
+use common::{names_in, oosim, stderr, summary_json, BIN, FAILED_FILES};
 use oosim_scenario::run::{
     claim, run_to_dir, run_to_dir_on, Layout, RunFailure, RunOptions, Storage, LOCK_FILE,
     RUN_FILES, SUMMARY_RESERVE,
@@ -222,16 +222,7 @@ fn regression_a_full_disk_at_any_write_keeps_partial_outputs_and_no_stale_ok_res
                 assert_eq!(status_of(&dir), "failed", "budget {budget}");
                 let error = r.summary.error.unwrap();
                 assert!(error.contains("No space left on device"), "{error}");
-                assert_eq!(
-                    names_in(&dir),
-                    [
-                        "events.partial.csv",
-                        "scenario.toml",
-                        "summary.json",
-                        "trajectory.partial.csv"
-                    ],
-                    "budget {budget}"
-                );
+                assert_eq!(names_in(&dir), FAILED_FILES, "budget {budget}");
                 // Every byte that reached the disk is the complete run's.
                 let ev = std::fs::read(&out.events).unwrap();
                 let tr = std::fs::read(&out.trajectory).unwrap();
@@ -315,14 +306,6 @@ fn regression_a_run_that_fills_a_small_tmpfs_fails_with_partial_outputs() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(err.contains("No space left on device"), "{err}");
     assert!(err.contains("events.partial.csv"), "{err}");
-    assert_eq!(
-        names_in(&out),
-        [
-            "events.partial.csv",
-            "scenario.toml",
-            "summary.json",
-            "trajectory.partial.csv"
-        ]
-    );
+    assert_eq!(names_in(&out), FAILED_FILES);
     assert_eq!(status_of(&out), "failed");
 }

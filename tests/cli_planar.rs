@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fresh_dir, oosim};
+use common::{fresh_dir, oosim, FINISHED_FILES};
 
 #[test]
 fn planar_run_writes_outputs_and_exact_method_exits_2_naming_the_key() {
@@ -16,12 +16,7 @@ fn planar_run_writes_outputs_and_exact_method_exits_2_naming_the_key() {
         out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for f in [
-        "events.csv",
-        "trajectory.csv",
-        "summary.json",
-        "scenario.toml",
-    ] {
+    for f in FINISHED_FILES {
         assert!(out.join(f).is_file(), "{f}");
     }
     let header = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();

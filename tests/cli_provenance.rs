@@ -10,7 +10,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::{fresh_dir, oosim, root};
+use common::{fresh_dir, oosim, root, FINISHED_FILES};
 
 fn run(scenario: &Path, dir: &Path) -> Value {
     let out = oosim(&[
@@ -98,12 +98,7 @@ fn the_same_input_gives_the_same_bytes() {
     let (a, b) = (fresh_dir("prov", "bytes-a"), fresh_dir("prov", "bytes-b"));
     run(name, &a);
     run(name, &b);
-    for f in [
-        "summary.json",
-        "scenario.toml",
-        "events.csv",
-        "trajectory.csv",
-    ] {
+    for f in FINISHED_FILES {
         assert_eq!(
             fs::read(a.join(f)).unwrap(),
             fs::read(b.join(f)).unwrap(),

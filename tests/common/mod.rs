@@ -31,6 +31,22 @@ pub fn oosim(args: &[&str]) -> Output {
         .expect("oosim runs")
 }
 
+/// The files a finished run leaves in its output directory, in name order.
+pub const FINISHED_FILES: [&str; 4] = [
+    "events.csv",
+    "scenario.toml",
+    "summary.json",
+    "trajectory.csv",
+];
+
+/// The files a run that failed part-way leaves in its output directory, in name order.
+pub const FAILED_FILES: [&str; 4] = [
+    "events.partial.csv",
+    "scenario.toml",
+    "summary.json",
+    "trajectory.partial.csv",
+];
+
 /// What the binary printed on standard error (panics unless it is UTF-8).
 pub fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).expect("stderr is UTF-8")
