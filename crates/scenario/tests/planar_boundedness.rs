@@ -1,5 +1,5 @@
-//! Boundedness of the planar backstepping loop as property tests, and two counter-examples
-//! outside the feasible set (docs/planar.md, "Boundedness").
+//! Boundedness of the planar backstepping loop as property tests, a counter-example outside
+//! the feasible set, and three former counter-examples (docs/planar.md, "Boundedness").
 //!
 //! Every case is `scenarios/planar/slew90_three_robots.toml` with its masses, inertias, gains,
 //! thruster force and the attitude trapezoid changed (three robots 120 degrees apart, the
@@ -20,20 +20,19 @@
 //! for every robot. The robot gains stay in 1.5–3 1/s, around the file's 2.0 (its comment
 //! reports robots losing their thrust directions at 0.8 1/s).
 //!
-//! The thrust condition is not enough: over five other seeds of 40 cases the property found
-//! grasps leaving the reach in slews that satisfy it, all with cruise rates of 0.157 rad/s or
-//! more (`counter_example_fast_slew_within_the_thrust_condition`), while every run at
-//! 0.13 rad/s or less stayed inside. The feasible set therefore also caps the cruise rate
-//! `alpha ramp` at 0.12 rad/s ([`RATE_CAP`]); that cap is empirical, not derived.
+//! The feasible set also caps the cruise rate `alpha ramp` at 0.12 rad/s ([`RATE_CAP`]). The
+//! cap is empirical: it was set when the property found grasps leaving the reach at cruise
+//! rates of 0.157 rad/s or more, runs that turned out to be the allocation's twin-subset
+//! defect (see `fast_slew_within_the_thrust_condition_stays_within_reach`), not a limit of the
+//! law.
 //!
 //! Properties: (a) no grasp crosses its reach (`reach_events` of the run is 0) and the least
 //! reach margin `reach - |p_j - r_j|` over the run is positive; (b) the body's pose error stays
 //! below 1e-6 (m and rad): the body feels only the manipulators, whose wrench the backstepping
 //! law sets exactly, so with the reference started at rest `e0` stays at the solver's error
 //! whatever the thrusters do, as long as the manipulators stay within their force and torque
-//! limits (400 N, 200 N m). That is checked only in runs that crossed no limit: some feasible
-//! slews do cross one, and then the body leaves its reference
-//! (`counter_example_manipulator_limits_break_the_body_bound`). 12 cases per run
+//! limits (400 N, 200 N m). That is checked only in runs that crossed no limit: a crossing
+//! makes the delivered wrench differ from the law's, and the body leaves its reference. 12 cases per run
 //! (`PLANAR_BOUNDEDNESS_CASES=N` changes it), from the workspace's fixed proptest seed.
 
 use oosim_hybrid::{EventKind, EventRecord, Observer, Simulator, StepView};
@@ -258,7 +257,7 @@ proptest! {
             as_toml(&s)
         );
         // (b) holds while the manipulators stay within their limits: a limit crossing makes
-        // the delivered wrench differ from the law's (see the counter-example below).
+        // the delivered wrench differ from the law's.
         prop_assert!(
             b.limit_events > 0 || b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
             "body pose error {:?} >= {POSE_ERROR_BOUND}\n--- scenario ---\n{}",
@@ -294,45 +293,50 @@ fn counter_example_too_aggressive_slew_leaves_the_reach() {
     assert!(b.reach_events > 0 && b.min_reach_margin < 0.0, "{b:?}");
 }
 
-/// Too weak thrusters on heavier robots: 15 N (trigger 11.25 N, capacity 18.75 N) on 120 kg
-/// robots asked for 41 N at 0.05 rad/s^2 for 8 s. The grasps leave the reach by metres.
-#[test]
-fn counter_example_too_weak_thrusters_leave_the_reach() {
-    let s = slew(120.0, 15.0, 0.05, 8.0);
-    assert!(!thrust_suffices(&s));
-    let b = run(&s).unwrap();
-    assert!(b.reach_events > 0 && b.min_reach_margin < -1.0, "{b:?}");
-}
-
-/// Inside the feasible set, property (b) needs the manipulators within their limits: a slow
-/// slew (0.0079 rad/s^2 for 6 s) crosses the force or torque limit and the body's attitude
-/// leaves its reference by more than 0.1 rad (the robots stay within reach); the same case
-/// with the limits lifted to 1e6 keeps the body on its reference to 1e-6.
-#[test]
-fn counter_example_manipulator_limits_break_the_body_bound() {
-    let s = slew(90.0, 20.0, 0.0079, 6.0);
-    assert!(feasible(&s));
-    let b = run(&s).unwrap();
-    assert!(b.limit_events > 0 && b.max_pose_error[2] > 0.1, "{b:?}");
-    assert!(b.reach_events == 0 && b.min_reach_margin > 0.0, "{b:?}");
-    let mut free = s.clone();
-    for r in &mut free.plant.robots {
-        r.force_limit = 1e6;
-        r.torque_limit = Some(1e6);
-    }
-    let b = run(&free).unwrap();
+/// Former counter-examples: these three cases left the reach (or crossed the manipulator
+/// limits) while each robot's allocation had twin subsets (two subsets with the same summed
+/// wrench, as `{face +x upper, face +y right}` and `{face +x lower, face +y left}` in the
+/// default layout): the gap to the twin is zero for every command, so the margin of the chosen
+/// one stayed `<= 0` and its guard never fired again; the thrusters stayed on until the next
+/// reference corner. With twins left out of the margin they stay bounded. Each would fail
+/// with twins among the competitors.
+fn assert_bounded(b: &Bounds) {
     assert!(
-        b.limit_events == 0 && b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
+        b.reach_events == 0 && b.limit_events == 0 && b.min_reach_margin > 1.5,
+        "{b:?}"
+    );
+    assert!(
+        b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND),
         "{b:?}"
     );
 }
 
-/// The thrust condition alone does not bound the robots: a case the property found (shrunk)
-/// with thrust to spare (capacity 40.4 N) but a cruise rate of 0.264 rad/s, above
-/// [`RATE_CAP`]. No manipulator limit is crossed and the body stays on its reference, yet a
-/// grasp leaves the reach (least margin -1.16 m).
+/// Weaker thrusters on heavier robots than the thrust condition asks for: 15 N (trigger
+/// 11.25 N, capacity 18.75 N) on 120 kg robots asked for 41 N at 0.05 rad/s^2 for 8 s. It
+/// left the reach by 5.6 m; its least reach margin is now 1.98 m (2 m in the nominal
+/// configuration): the condition is sufficient, not necessary.
 #[test]
-fn counter_example_fast_slew_within_the_thrust_condition() {
+fn weak_thrusters_below_the_thrust_condition_stay_within_reach() {
+    let s = slew(120.0, 15.0, 0.05, 8.0);
+    assert!(!thrust_suffices(&s));
+    assert_bounded(&run(&s).unwrap());
+}
+
+/// A slow slew (0.0079 rad/s^2 for 6 s): it crossed the manipulator limits 18 times and the
+/// body's attitude left its reference by 0.55 rad; it now crosses none and keeps the body on
+/// its reference.
+#[test]
+fn slow_slew_stays_within_the_manipulator_limits() {
+    let s = slew(90.0, 20.0, 0.0079, 6.0);
+    assert!(feasible(&s));
+    assert_bounded(&run(&s).unwrap());
+}
+
+/// A case the property had found (shrunk) with thrust to spare (capacity 40.4 N) and a cruise
+/// rate of 0.264 rad/s, above [`RATE_CAP`]: a grasp left the reach by 1.16 m; it now stays
+/// inside.
+#[test]
+fn fast_slew_within_the_thrust_condition_stays_within_reach() {
     let s = scenario(&Case {
         body_mass: 629.3459567644452,
         robot_masses: [60.0, 79.85209545651098, 116.50057791573532],
@@ -344,7 +348,5 @@ fn counter_example_fast_slew_within_the_thrust_condition() {
         cruise: 2.8417793461457954,
     });
     assert!(thrust_suffices(&s) && !feasible(&s));
-    let b = run(&s).unwrap();
-    assert!(b.limit_events == 0 && b.max_pose_error.iter().all(|e| *e < POSE_ERROR_BOUND));
-    assert!(b.reach_events > 0 && b.min_reach_margin < -1.0, "{b:?}");
+    assert_bounded(&run(&s).unwrap());
 }

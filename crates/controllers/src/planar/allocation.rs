@@ -27,6 +27,17 @@
 //! switches to the competitor that reached zero, so switching instants are located like the
 //! one-dimensional valves' (docs/model.md).
 //!
+//! Subsets with the same summed wrench (twins: in the default layout, for instance, one
+//! thruster of face `+x` with one of face `+y` gives the same force and torque as the other two
+//! of those faces) have gaps that do not depend on the command: `J(S') - J(S) + H(S xor S')`
+//! with `w~_S' = w~_S` is a constant, and it is `>= 0` for a subset the allocation chose (the
+//! choice took the cheaper twin, and `H` obeys the triangle inequality). A twin can therefore
+//! never take over by a change of the command, and it is left out of the margin: without
+//! hysteresis its gap is `0` for every command, the margin would be `<= 0` everywhere, and a
+//! falling guard on it could never fire again (the subset stayed on whatever the command did).
+//! Wrenches are twins when they agree to [`TWIN_TOLERANCE`] of the sum of the thrusters'
+//! `|w~_k|` in every component.
+//!
 //! Everything per subset is precomputed at construction: `2^n` subsets for `n <= 12` enabled
 //! thrusters (4096 at most).
 
@@ -36,6 +47,10 @@ use crate::error::{check, ControllerError};
 
 /// Largest number of enabled thrusters per robot the exhaustive allocation accepts.
 pub const MAX_ALLOCATED: usize = 12;
+
+/// Relative tolerance (of the sum of the thrusters' scaled wrench lengths) within which two
+/// subsets' summed wrenches count as the same (twins, left out of each other's margin).
+pub const TWIN_TOLERANCE: f64 = 1e-9;
 
 /// One enabled thruster as the allocation sees it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -88,6 +103,8 @@ pub struct Allocation {
     toggle: Vec<f64>,
     /// Raw (unscaled) summed wrench per mask (N, N, N m).
     raw: Vec<[f64; 3]>,
+    /// Per mask: the smallest mask with the same scaled summed wrench (its twin class).
+    class: Vec<u16>,
 }
 
 /// The allocation's decision relative to the current subset.
@@ -155,6 +172,7 @@ impl Allocation {
             constant: vec![0.0; size],
             toggle: vec![0.0; size],
             raw: vec![[0.0; 3]; size],
+            class: Vec::new(),
         };
         for mask in 0..size {
             let (mut w, mut raw, mut c, mut h) = ([0.0; 3], [0.0; 3], 0.0, 0.0);
@@ -174,7 +192,14 @@ impl Allocation {
             out.constant[mask] = c + dot3(&w, &w);
             out.toggle[mask] = h;
         }
+        let scale: f64 = scaled.iter().map(norm3).sum();
+        out.class = twin_classes(&out.wrench, TWIN_TOLERANCE * scale);
         Ok(out)
+    }
+
+    /// Whether the subsets `a` and `b` have the same summed wrench (to [`TWIN_TOLERANCE`]).
+    pub fn twins(&self, a: u16, b: u16) -> bool {
+        self.class[a as usize] == self.class[b as usize]
     }
 
     /// Number of thrusters allocated over.
@@ -220,13 +245,15 @@ impl Allocation {
         best as u16
     }
 
-    /// The nearest competitor of `current` and the margin (N^2); `None` with no thruster.
+    /// The nearest competitor of `current` and the margin (N^2) over the subsets that are not
+    /// its twins (same summed wrench, see the module docs); `None` with no such subset.
     pub fn competitor(&self, current: u16, command: [f64; 3]) -> Option<Competitor> {
         let c = self.scale(command);
         let cur = current as usize;
         let base = self.reduced(cur, &c);
+        let class = self.class[cur];
         let mut best: Option<Competitor> = None;
-        for m in (0..self.wrench.len()).filter(|&m| m != cur) {
+        for m in (0..self.wrench.len()).filter(|&m| self.class[m] != class) {
             let gap = self.reduced(m, &c) + self.toggle[m ^ cur] - base;
             if best.is_none_or(|b| gap < b.margin) {
                 best = Some(Competitor {
@@ -238,7 +265,7 @@ impl Allocation {
         best
     }
 
-    /// The margin of `current` (N^2; `+inf` with no thruster): the guard value.
+    /// The margin of `current` (N^2; `+inf` without a competitor): the guard value.
     pub fn margin(&self, current: u16, command: [f64; 3]) -> f64 {
         self.competitor(current, command)
             .map_or(f64::INFINITY, |c| c.margin)
@@ -254,10 +281,102 @@ impl Allocation {
     }
 }
 
+/// Per mask, the smallest mask whose wrench agrees with its own to `tol` in every component.
+/// The masks are sorted by their projection on a generic direction; twins differ by at most
+/// `2 tol` there, so they fall in one run of neighbours less than `3 tol` apart, and only
+/// masks of one run are compared component by component.
+fn twin_classes(wrench: &[[f64; 3]], tol: f64) -> Vec<u16> {
+    const DIRECTION: [f64; 3] = [1.0, 0.618_033_988_749_895, 0.381_966_011_250_105];
+    let key = |m: usize| dot3(&wrench[m], &DIRECTION);
+    let mut order: Vec<usize> = (0..wrench.len()).collect();
+    order.sort_by(|&a, &b| key(a).total_cmp(&key(b)));
+    let mut class = vec![0u16; wrench.len()];
+    let same = |a: usize, b: usize| (0..3).all(|j| (wrench[a][j] - wrench[b][j]).abs() <= tol);
+    let mut start = 0;
+    while start < order.len() {
+        let mut end = start + 1;
+        while end < order.len() && key(order[end]) - key(order[end - 1]) <= 3.0 * tol {
+            end += 1;
+        }
+        let run = &order[start..end];
+        for &a in run {
+            class[a] = run
+                .iter()
+                .copied()
+                .filter(|&b| same(a, b))
+                .min()
+                .unwrap_or(a) as u16;
+        }
+        start = end;
+    }
+    class
+}
+
 fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 fn norm3(a: &[f64; 3]) -> f64 {
     dot3(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two faces of the default layout (half-side `a`, offsets `+-a/2`): face `+x` pushing
+    /// `-x` and face `+y` pushing `-y`, 20 N each, trigger 15 N, no hysteresis.
+    fn two_faces() -> Allocation {
+        let (a, b) = (
+            0.4 / std::f64::consts::SQRT_2,
+            0.2 / std::f64::consts::SQRT_2,
+        );
+        let mounts = [
+            ([a, b], [-1.0, 0.0]),
+            ([a, -b], [-1.0, 0.0]),
+            ([b, a], [0.0, -1.0]),
+            ([-b, a], [0.0, -1.0]),
+        ];
+        let thrusters: Vec<AllocatedThruster> = mounts
+            .iter()
+            .map(|&(p, d): &([f64; 2], [f64; 2])| {
+                let f = [20.0 * d[0], 20.0 * d[1]];
+                AllocatedThruster {
+                    wrench: [f[0], f[1], p[0] * f[1] - p[1] * f[0]],
+                    force: 20.0,
+                    trigger: 15.0,
+                    hysteresis: 0.0,
+                }
+            })
+            .collect();
+        Allocation::new(&thrusters, AllocationConfig::default()).unwrap()
+    }
+
+    /// One thruster of each face gives `(-20, -20, 0)` two ways (masks `0b0101` and `0b1010`):
+    /// twins. Deep in their cell the chosen one keeps a positive margin (its twin, whose gap
+    /// is 0 whatever the command, is not a competitor), which falls through zero where doing
+    /// nothing becomes cheaper, as for a subset without a twin.
+    #[test]
+    fn a_twin_subset_is_not_its_twins_competitor() {
+        let alloc = two_faces();
+        assert!(alloc.twins(0b0101, 0b1010));
+        assert!(!alloc.twins(0b0101, 0b0001));
+        let deep = [-20.0, -20.0, 0.0];
+        let chosen = alloc.choose(0, deep);
+        assert_eq!(chosen, 0b0101);
+        // Brute force over the subsets with another summed wrench: the least gap.
+        let c = deep;
+        let base = alloc.cost(chosen, c);
+        let want = (0..16u16)
+            .filter(|&m| alloc.wrench(m) != alloc.wrench(chosen))
+            .map(|m| alloc.cost(m, c) - base)
+            .fold(f64::INFINITY, f64::min);
+        let got = alloc.margin(chosen, c);
+        assert!(got > 10.0 && (got - want).abs() < 1e-9, "{got} {want}");
+        assert!(alloc.cost(0b1010, c) - base == 0.0);
+        // Towards zero command the margin falls through zero: {} takes over.
+        assert!(alloc.margin(chosen, [-1.0, -1.0, 0.0]) < 0.0);
+        let c = alloc.competitor(chosen, [-1.0, -1.0, 0.0]).unwrap();
+        assert_eq!(c.mask, 0);
+    }
 }

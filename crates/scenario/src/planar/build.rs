@@ -269,6 +269,7 @@ impl PlanarLoop {
         let mode = PlanarMode {
             subsets: vec![0; groups.len()],
             slots: vec![0; groups.len()],
+            flipped: vec![false; groups.len()],
             valves,
             segment_end: f64::INFINITY,
         };

@@ -63,6 +63,11 @@ pub struct PlanarMode {
     /// Per allocation group: which of its two guard slots watches the margin (0 or 1; see
     /// [`PlanarGuard::Allocation`]).
     pub slots: Vec<u8>,
+    /// Per allocation group without a minimum on-time: whether its guard watches the
+    /// negated margin, rising, rather than the margin, falling. It flips at every change of
+    /// subset, so that the guard is one signed switching function on both sides of the
+    /// surface just crossed (see [`PlanarGuard::Allocation`]).
+    pub flipped: Vec<bool>,
     /// Per robot: one valve per enabled thruster, commanded 1 or 0 by the allocation.
     pub valves: Vec<Vec<Thruster>>,
     /// The next reference corner (s) of any axis; the references are evaluated from the left
@@ -180,7 +185,12 @@ impl PlanarLoop {
     fn guard_value(&self, i: usize, z: &[f64], mode: &PlanarMode, s: &Signals) -> f64 {
         match self.guards[i] {
             PlanarGuard::Allocation(g, _) => {
-                self.allocations[g].margin(mode.subsets[g], s.group_commands[g])
+                let margin = self.allocations[g].margin(mode.subsets[g], s.group_commands[g]);
+                if mode.flipped[g] {
+                    -margin
+                } else {
+                    margin
+                }
             }
             PlanarGuard::ManipulatorPower(j) => {
                 let u = &s.inputs[j];
@@ -209,8 +219,12 @@ impl PlanarLoop {
 
     /// Sets group `g`'s subset to `mask` and commands its valves accordingly at `t`.
     fn command(&self, t: f64, g: usize, mask: u16, mode: &mut PlanarMode) {
-        if mask != mode.subsets[g] && self.holds_on(g) {
-            mode.slots[g] ^= 1;
+        if mask != mode.subsets[g] {
+            if self.holds_on(g) {
+                mode.slots[g] ^= 1;
+            } else {
+                mode.flipped[g] = !mode.flipped[g];
+            }
         }
         mode.subsets[g] = mask;
         for (i, &(j, k)) in self.groups[g].iter().enumerate() {
@@ -320,7 +334,12 @@ impl HybridModel for PlanarLoop {
                 if mode.slots[g] != slot {
                     return None;
                 }
-                let spec = GuardSpec::new(name, Direction::Falling, GuardKind::Jump);
+                let direction = if mode.flipped[g] {
+                    Direction::Rising
+                } else {
+                    Direction::Falling
+                };
+                let spec = GuardSpec::new(name, direction, GuardKind::Jump);
                 // A valve with a minimum on-time holds its force whatever the command does.
                 if self.groups[g]
                     .iter()
