@@ -2,6 +2,12 @@
 //! short form of docs/scenarios.md). `oosim init` puts each above its key; keys that are
 //! absent by default (absence is their value) are listed as comments at the end of their
 //! section, so a new user sees that they exist.
+//!
+//! Planar files (`[plant] kind = "planar"`) share the top-level, `[solver]`, `[controller]`
+//! and reference keys where their meaning is the same; a key whose planar meaning differs has
+//! its own line (`of("planar", ...)`), and a 1-D key the planar schema does not have is marked
+//! `unless("planar")`. A planar file's `[reference.x]`, `[reference.y]` and
+//! `[reference.theta]` take the lines of `[reference]` (on `theta` in radians).
 
 /// The documentation of one key.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -11,6 +17,8 @@ pub struct KeyDoc {
     /// Only where this kind is in the file (a section's `kind`: `free_flyers`,
     /// `backstepping`, ...); `None`: everywhere the key appears.
     pub only: Option<&'static str>,
+    /// Not where this kind is in the file (a key the schema of that kind does not have).
+    pub unless: Option<&'static str>,
     /// Absent by default (its absence means "none"): listed, commented out.
     pub optional: bool,
     /// What it is, unit, allowed values: one line.
@@ -21,6 +29,7 @@ const fn key(path: &'static str, doc: &'static str) -> KeyDoc {
     KeyDoc {
         path,
         only: None,
+        unless: None,
         optional: false,
         doc,
     }
@@ -30,6 +39,7 @@ const fn of(kind: &'static str, path: &'static str, doc: &'static str) -> KeyDoc
     KeyDoc {
         path,
         only: Some(kind),
+        unless: None,
         optional: false,
         doc,
     }
@@ -39,12 +49,36 @@ const fn optional(kind: Option<&'static str>, path: &'static str, doc: &'static 
     KeyDoc {
         path,
         only: kind,
+        unless: None,
         optional: true,
         doc,
     }
 }
 
-/// Every key of a scenario file.
+impl KeyDoc {
+    /// The same line, not used where `kind` is in the file.
+    const fn unless(self, kind: &'static str) -> KeyDoc {
+        KeyDoc {
+            unless: Some(kind),
+            ..self
+        }
+    }
+
+    /// Whether the line applies in a file with the kinds `kinds`.
+    fn applies(&self, kinds: &[String]) -> bool {
+        self.only.is_none_or(|k| kinds.iter().any(|s| s == k))
+            && self.unless.is_none_or(|k| kinds.iter().all(|s| s != k))
+    }
+}
+
+mod planar;
+
+/// Every line of both tables: the 1-D and shared keys, then the planar ones.
+fn all_docs() -> impl Iterator<Item = &'static KeyDoc> {
+    KEY_DOCS.iter().chain(planar::PLANAR_KEY_DOCS)
+}
+
+/// Every key of a scenario file (the planar-only lines are in [`planar::PLANAR_KEY_DOCS`]).
 pub const KEY_DOCS: &[KeyDoc] = &[
     key(
         "name",
@@ -54,7 +88,7 @@ pub const KEY_DOCS: &[KeyDoc] = &[
     optional(None, "description", "free text about the scenario"),
     key(
         "plant.kind",
-        "\"free_flyers\" (body held by two robots) or \"rigid_body\" (one rigid assembly)",
+        "\"free_flyers\" (body held by two robots), \"rigid_body\" (one rigid assembly) or \"planar\" (a body and 1 to 6 robots in the plane, docs/planar.md)",
     ),
     of(
         "free_flyers",
@@ -242,11 +276,6 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         "waypoint velocities, m/s; finite, as many as times; absent = estimated",
     ),
     optional(
-        Some("waypoints"),
-        "reference.file",
-        "CSV of waypoints (header t,x or t,x,v), relative to the scenario, instead of times/positions",
-    ),
-    optional(
         None,
         "initial.x0",
         "initial body position, m; finite; absent = 0",
@@ -312,44 +341,87 @@ pub const KEY_DOCS: &[KeyDoc] = &[
         None,
         "output.settling_band",
         "settling band of the body error, m; > 0; absent = 2 % of the step, or 0.01 m",
-    ),
+    )
+    .unless("planar"),
 ];
+
+/// The sections of a planar file's references, one per axis: their keys are those of
+/// `[reference]`, with radians in place of metres on `theta`.
+const AXES: [&str; 3] = ["reference.x.", "reference.y.", "reference.theta."];
+
+/// The path whose documentation applies to `path`: a planar axis's reference key is
+/// documented as the `[reference]` key.
+fn documented_path(path: &str) -> std::borrow::Cow<'_, str> {
+    match AXES.iter().find_map(|a| path.strip_prefix(a)) {
+        Some(rest) => format!("reference.{rest}").into(),
+        None => path.into(),
+    }
+}
 
 /// The documentation of `path` where the file has the kinds `kinds`.
 pub fn doc_of(path: &str, kinds: &[String]) -> Option<&'static KeyDoc> {
-    let fits = |d: &&KeyDoc| d.path == path && d.only.is_none_or(|k| kinds.iter().any(|s| s == k));
-    KEY_DOCS
-        .iter()
+    let path = documented_path(path);
+    let fits = |d: &&KeyDoc| d.path == path && d.applies(kinds);
+    all_docs()
         .filter(fits)
         .find(|d| d.only.is_some())
-        .or_else(|| KEY_DOCS.iter().find(fits))
+        .or_else(|| all_docs().find(fits))
 }
 
-/// `toml` (as the serialiser of scenario.toml writes it: `[section]` headers and `key =
-/// value` lines) with each key's documentation on the line above it, and the optional keys
-/// a section does not set listed as comments at its end. A key without documentation is
-/// left bare (the tests check that none is).
+/// The `[reference]` section an axis section of a planar file stands for (`reference.x` and
+/// the others), or the section itself.
+fn documented_section(section: &str) -> &str {
+    if AXES.iter().any(|a| a.strip_suffix('.') == Some(section)) {
+        "reference"
+    } else {
+        section
+    }
+}
+
+/// The comment line of `doc` for a key of `section`.
+fn doc_line(section: &str, doc: &str) -> String {
+    if section == "reference.theta" {
+        format!("# (theta: rad in place of m) {doc}\n")
+    } else {
+        format!("# {doc}\n")
+    }
+}
+
+/// `toml` (as the serialiser of scenario.toml writes it: `[section]` and `[[array]]` headers
+/// and `key = value` lines) with each key's documentation on the line above it, and the
+/// optional keys a section does not set listed as comments at its end. A key without
+/// documentation is left bare (the tests check that none is). Each `[[array]]` element is a
+/// section of its own (its optional keys are listed per element); a reference axis's kind
+/// counts for its own section only.
 pub fn commented(toml: &str) -> String {
     let mut out = String::new();
     let mut section = String::new();
     let mut kinds: Vec<String> = Vec::new();
     let mut seen: Vec<String> = Vec::new();
+    // Where the kinds stood when the current reference axis section began.
+    let mut axis_mark: Option<usize> = None;
     let close = |section: &str, seen: &[String], kinds: &[String], out: &mut String| {
-        let prefix = if section.is_empty() {
+        let prefix = match documented_section(section) {
+            "" => String::new(),
+            s => format!("{s}."),
+        };
+        let own = if section.is_empty() {
             String::new()
         } else {
             format!("{section}.")
         };
-        let missing: Vec<&KeyDoc> = KEY_DOCS
-            .iter()
+        let missing: Vec<&KeyDoc> = all_docs()
             .filter(|d| {
                 d.optional
                     && d.path
                         .strip_prefix(&prefix)
                         .is_some_and(|k| !k.contains('.'))
             })
-            .filter(|d| !seen.iter().any(|s| s == d.path))
-            .filter(|d| d.only.is_none_or(|k| kinds.iter().any(|s| s == k)))
+            .filter(|d| {
+                let key = &d.path[prefix.len()..];
+                !seen.iter().any(|s| *s == format!("{own}{key}"))
+            })
+            .filter(|d| d.applies(kinds))
             .collect();
         for d in missing {
             let key = &d.path[prefix.len()..];
@@ -358,7 +430,19 @@ pub fn commented(toml: &str) -> String {
     };
     for line in toml.lines() {
         let trimmed = line.trim();
-        if let Some(name) = trimmed.strip_prefix('[').and_then(|s| s.strip_suffix(']')) {
+        let header = trimmed
+            .strip_prefix("[[")
+            .and_then(|s| s.strip_suffix("]]"))
+            .map(|n| (n, true))
+            .or_else(|| {
+                trimmed
+                    .strip_prefix('[')
+                    .and_then(|s| s.strip_suffix(']'))
+                    .map(|n| (n, false))
+            });
+        if let Some((name, array)) = header {
+            // A sub-table is its parent's key: present.
+            seen.push(name.to_owned());
             // The blank line the serialiser puts before a header stays before it.
             let blank = out.ends_with("\n\n");
             if blank {
@@ -367,6 +451,16 @@ pub fn commented(toml: &str) -> String {
             close(&section, &seen, &kinds, &mut out);
             if blank {
                 out.push('\n');
+            }
+            if let Some(n) = axis_mark.take() {
+                kinds.truncate(n);
+            }
+            if documented_section(name) != name {
+                axis_mark = Some(kinds.len());
+            }
+            if array {
+                let inner = format!("{name}.");
+                seen.retain(|p| !p.starts_with(&inner));
             }
             section = name.to_owned();
             out.push_str(line);
@@ -383,7 +477,7 @@ pub fn commented(toml: &str) -> String {
                 kinds.push(v.trim_matches('"').to_owned());
             }
             if let Some(d) = doc_of(&path, &kinds) {
-                out.push_str(&format!("# {}\n", d.doc));
+                out.push_str(&doc_line(&section, d.doc));
             }
             seen.push(path);
         }
@@ -395,57 +489,4 @@ pub fn commented(toml: &str) -> String {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Every key of every scenario shipped (all plant, controller and reference kinds), as
-    /// the serialiser of scenario.toml writes it, has a line in the table.
-    #[test]
-    fn every_key_of_the_shipped_scenarios_is_documented() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
-        let mut files = 0;
-        for dir in ["paper", "examples"] {
-            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
-                let path = entry.unwrap().path();
-                if path.extension().is_none_or(|e| e != "toml") {
-                    continue;
-                }
-                files += 1;
-                let loaded = oosim_scenario::Scenario::from_path(&path).unwrap();
-                let toml = oosim_scenario::run::resolved_toml(&loaded.scenario);
-                let text = commented(&toml);
-                let lines: Vec<&str> = text.lines().collect();
-                for (i, line) in lines.iter().enumerate() {
-                    if line.contains(" = ") && !line.starts_with('#') {
-                        assert!(
-                            i > 0 && lines[i - 1].starts_with("# "),
-                            "{}: `{line}` has no comment",
-                            path.display()
-                        );
-                    }
-                }
-            }
-        }
-        assert!(files >= 10, "{files}");
-    }
-
-    /// A kind-specific line wins over the general one, and a key of another kind has none.
-    #[test]
-    fn the_documentation_follows_the_kinds_of_the_file() {
-        let rigid = ["rigid_body".to_owned()];
-        let free = ["free_flyers".to_owned()];
-        assert!(doc_of("plant.body_mass", &rigid)
-            .unwrap()
-            .doc
-            .contains("whole assembly"));
-        assert!(doc_of("plant.body_mass", &free)
-            .unwrap()
-            .doc
-            .contains("passive body"));
-        assert!(doc_of("initial.x1", &rigid).is_none());
-        assert!(doc_of("thrusters.nonsense", &free).is_none());
-        let text = commented("[initial]\n");
-        assert!(!text.contains("x1"), "{text}");
-        assert!(text.contains("# x0 (optional"), "{text}");
-    }
-}
+mod tests;
