@@ -20,11 +20,11 @@
 //! for every robot. The robot gains stay in 1.5–3 1/s, around the file's 2.0 (its comment
 //! reports robots losing their thrust directions at 0.8 1/s).
 //!
-//! The feasible set also caps the cruise rate `alpha ramp` at 0.12 rad/s ([`RATE_CAP`]). The
-//! cap is empirical: it was set when the property found grasps leaving the reach at cruise
-//! rates of 0.157 rad/s or more, runs that turned out to be the allocation's twin-subset
-//! defect (see `fast_slew_within_the_thrust_condition_stays_within_reach`), not a limit of the
-//! law.
+//! The feasible set is the thrust condition alone. It used to cap the cruise rate
+//! `alpha ramp` at 0.12 rad/s, an empirical cap set when the property found grasps leaving
+//! the reach at cruise rates of 0.157 rad/s or more; those runs were the allocation's
+//! twin-subset defect (see `fast_slew_within_the_thrust_condition_stays_within_reach`), not a
+//! limit of the law, and without the cap 280 cases (40 from each of seven seeds) pass.
 //!
 //! Properties: (a) no grasp crosses its reach (`reach_events` of the run is 0) and the least
 //! reach margin `reach - |p_j - r_j|` over the run is positive; (b) the body's pose error stays
@@ -134,10 +134,6 @@ fn required_thrust(s: &PlanarScenario, j: usize) -> f64 {
     tangential.hypot(centripetal)
 }
 
-/// The largest cruise rate of the feasible set (rad/s): found by this property, not derived
-/// (module doc).
-const RATE_CAP: f64 = 0.12;
-
 /// The thrust condition of the module doc: `2 fm - ft >= 1.5 required_thrust` for every
 /// robot.
 fn thrust_suffices(s: &PlanarScenario) -> bool {
@@ -145,10 +141,9 @@ fn thrust_suffices(s: &PlanarScenario) -> bool {
     (0..s.plant.robots.len()).all(|j| capacity >= 1.5 * required_thrust(s, j))
 }
 
-/// The feasible set of the module doc: the thrust condition and a cruise rate of at most
-/// [`RATE_CAP`].
+/// The feasible set of the module doc: the thrust condition.
 fn feasible(s: &PlanarScenario) -> bool {
-    thrust_suffices(s) && slew_peaks(s).1 <= RATE_CAP
+    thrust_suffices(s)
 }
 
 /// What a run showed: reach events, manipulator force and torque limit crossings, the least reach margin (m) and the largest body pose
@@ -333,7 +328,8 @@ fn slow_slew_stays_within_the_manipulator_limits() {
 }
 
 /// A case the property had found (shrunk) with thrust to spare (capacity 40.4 N) and a cruise
-/// rate of 0.264 rad/s, above [`RATE_CAP`]: a grasp left the reach by 1.16 m; it now stays
+/// rate of 0.264 rad/s, above the former rate cap of 0.12 rad/s: a grasp left the reach by
+/// 1.16 m; it now stays
 /// inside.
 #[test]
 fn fast_slew_within_the_thrust_condition_stays_within_reach() {
@@ -347,6 +343,6 @@ fn fast_slew_within_the_thrust_condition_stays_within_reach() {
         ramp: 6.383369834475157,
         cruise: 2.8417793461457954,
     });
-    assert!(thrust_suffices(&s) && !feasible(&s));
+    assert!(feasible(&s) && slew_peaks(&s).1 > 0.25);
     assert_bounded(&run(&s).unwrap());
 }
