@@ -40,7 +40,8 @@ enum Command {
     Init {
         /// The file to write (refused if it exists, unless --force).
         file: PathBuf,
-        /// The plant: "free_flyers" (body and two robots) or "rigid_body".
+        /// The plant: "free_flyers" (body and two robots), "rigid_body" or "planar" (a disc
+        /// and two robots in the plane).
         #[arg(long, default_value = "free_flyers")]
         kind: String,
         /// Overwrite an existing file.

@@ -158,7 +158,7 @@ pub fn run_planar_to_dir(
         },
     };
     let mut resolved = provenance.header.clone();
-    resolved.push_str(&toml::to_string(scenario).expect("scenario serializes"));
+    resolved.push_str(&resolved_toml(scenario));
     write("scenario.toml", resolved.as_bytes())?;
     Ok((summary, files))
 }
@@ -235,4 +235,11 @@ fn summarize(
         rhs_evals: stats.rhs_evals,
         events: stats.events,
     }
+}
+
+/// The planar scenario as resolved, every key written out with its value (defaults included),
+/// as TOML that the planar loader reads back to an equal [`PlanarScenario`]: the one
+/// serialiser of a planar `scenario.toml` (`oosim run`, `oosim init --kind planar`).
+pub fn resolved_toml(scenario: &PlanarScenario) -> String {
+    toml::to_string(scenario).expect("a validated planar scenario always serialises")
 }
