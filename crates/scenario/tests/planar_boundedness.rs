@@ -35,11 +35,15 @@
 //! makes the delivered wrench differ from the law's, and the body leaves its reference. 12 cases per run
 //! (`PLANAR_BOUNDEDNESS_CASES=N` changes it), from the workspace's fixed proptest seed.
 
-use oosim_hybrid::{EventKind, EventRecord, Observer, Simulator, StepView};
 use oosim_scenario::config::{ReferenceConfig, TrapezoidConfig};
-use oosim_scenario::planar::{PlanarGuard, PlanarLoop, PlanarScenario};
+use oosim_scenario::planar::PlanarScenario;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError};
+
+#[path = "support/planar_watch.rs"]
+mod planar_watch;
+
+use planar_watch::{run, Bounds};
 
 /// The base file, loaded and checked.
 fn base() -> PlanarScenario {
@@ -144,83 +148,6 @@ fn thrust_suffices(s: &PlanarScenario) -> bool {
 /// The feasible set of the module doc: the thrust condition.
 fn feasible(s: &PlanarScenario) -> bool {
     thrust_suffices(s)
-}
-
-/// What a run showed: reach events, manipulator force and torque limit crossings, the least reach margin (m) and the largest body pose
-/// error (m for x and y, rad for theta) over every accepted step's end and midpoint.
-#[derive(Debug, Clone, Default)]
-struct Bounds {
-    reach_events: u64,
-    limit_events: u64,
-    min_reach_margin: f64,
-    max_pose_error: [f64; 3],
-    t_end: f64,
-}
-
-struct Watch {
-    reach: Vec<f64>,
-    bounds: Bounds,
-    buf: Vec<f64>,
-}
-
-impl Watch {
-    fn look(&mut self, model: &PlanarLoop, t: f64, x: &[f64]) {
-        for (j, reach) in self.reach.iter().enumerate() {
-            let lever = model.plant().grasp_lever(x, j);
-            let margin = reach - lever[0].hypot(lever[1]);
-            self.bounds.min_reach_margin = self.bounds.min_reach_margin.min(margin);
-        }
-        let d = model.desired_at(t, x);
-        for (e, (xi, di)) in self.bounds.max_pose_error.iter_mut().zip(x.iter().zip(d)) {
-            *e = e.max((xi - di).abs());
-        }
-    }
-}
-
-impl Observer<PlanarLoop> for Watch {
-    fn on_step(&mut self, s: &StepView<'_, PlanarLoop>) {
-        let mut buf = std::mem::take(&mut self.buf);
-        for t in [0.5 * (s.t0() + s.t1()), s.t1()] {
-            s.state_at(t, &mut buf);
-            self.look(s.model(), t, &buf);
-        }
-        self.buf = buf;
-    }
-
-    fn on_event(&mut self, e: &EventRecord<'_, PlanarLoop>) {
-        if let EventKind::Guard { guard, .. } = e.kind {
-            match e.model.guard_ids()[guard] {
-                PlanarGuard::Reach(_) => self.bounds.reach_events += 1,
-                PlanarGuard::ForceLimit(_) | PlanarGuard::TorqueLimit(_) => {
-                    self.bounds.limit_events += 1
-                }
-                _ => {}
-            }
-        }
-        self.look(e.model, e.t, e.x_after);
-    }
-}
-
-/// Runs `s` to its end (or to the solver's failure) and reports what [`Watch`] saw.
-fn run(s: &PlanarScenario) -> Result<Bounds, String> {
-    let (mut model, mut mode) = PlanarLoop::new(s.to_setup()).expect("assembles");
-    let mut z = model.initial_state(0.0);
-    let mut watch = Watch {
-        reach: s.plant.robots.iter().map(|r| r.reach).collect(),
-        bounds: Bounds {
-            min_reach_margin: f64::INFINITY,
-            ..Bounds::default()
-        },
-        buf: vec![0.0; z.len()],
-    };
-    let mut sim = Simulator::new(s.solver_config());
-    let out = sim.run(&mut model, 0.0, &mut z, &mut mode, s.duration, &mut watch);
-    watch.bounds.t_end = match out {
-        Ok(o) => o.t,
-        Err(e) => return Err(format!("{e}")),
-    };
-
-    Ok(watch.bounds)
 }
 
 /// The bound of property (b) on every component of the body's pose error (m, m, rad).
