@@ -61,6 +61,7 @@ fn robot(grasp: [f64; 2], base_offset: [f64; 2]) -> PlanarRobot {
         reach: 3.0,
         force_limit: 200.0,
         torque_limit: None,
+        wheel: None,
     }
 }
 

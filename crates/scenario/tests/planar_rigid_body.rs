@@ -19,6 +19,7 @@ fn robot(grasp: [f64; 2], base_offset: [f64; 2], attitude: f64) -> PlanarRobot {
         reach: 3.0,
         force_limit: 500.0,
         torque_limit: Some(100.0),
+        wheel: None,
     }
 }
 

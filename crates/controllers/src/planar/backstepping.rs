@@ -320,6 +320,7 @@ mod tests {
                 reach: 3.0,
                 force_limit: 1e4,
                 torque_limit: if i == 2 { None } else { Some(1e3) },
+                wheel: None,
             })
             .collect();
         PlanarPlant::new(
@@ -381,6 +382,7 @@ mod tests {
                 torque: o.thrust[2],
                 grasp_force: o.grasp_force,
                 grasp_torque: o.grasp_torque,
+                wheel_torque: 0.0,
             })
             .collect();
         let mut dx = vec![0.0; p.dim()];

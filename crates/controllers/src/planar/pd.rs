@@ -140,6 +140,7 @@ mod tests {
                 reach: 3.0,
                 force_limit: 1e4,
                 torque_limit: None,
+                wheel: None,
             })
             .collect();
         let plant = PlanarPlant::new(

@@ -1,22 +1,24 @@
 //! The planar equations of motion (docs/planar.md).
 //!
 //! Robot `i` (mass `mi`, inertia `Ii`, centre of mass `ri`, attitude `theta_i`) feels its
-//! thrusters' force `R(theta_i) Fi` (robot-frame `Fi`, N) and torque `Ti` (N m, thrusters and
-//! reaction wheel) and the manipulator's force `fi` (inertial, N) and torque `taui` (N m). The
+//! thrusters' force `R(theta_i) Fi` (robot-frame `Fi`, N) and torque `Ti` (N m), the reaction
+//! `-tau_wi` of its wheel if it has one (`hi' = tau_wi`, [`super::wheel`]) and the
+//! manipulator's force `fi` (inertial, N) and torque `taui` (N m). The
 //! manipulator is a massless arm from the robot's centre of mass to the grasp point
 //! `pi = r0 + R(theta0) gi`; it applies `-fi` at `pi` and `-taui` to the body, so its moment
 //! about the robot's centre of mass is `taui + (pi - ri) x fi`:
 //!
 //! ```text
 //! mi ri''      = R(theta_i) Fi + fi
-//! Ii theta_i'' = Ti + taui + (pi - ri) x fi
+//! Ii theta_i'' = Ti - tau_wi + taui + (pi - ri) x fi
+//! hi'          = tau_wi
 //! m0 r0''      = - sum_i fi
 //! I0 theta_0'' = - sum_i ( R(theta0) gi x fi + taui )
 //! ```
 //!
 //! The manipulator forces are internal: the total linear momentum changes only by the
-//! thrusters' forces and the total angular momentum about the origin only by their moments
-//! and the wheels' torques ([`PlanarPlant::angular_momentum`]).
+//! thrusters' forces and the total angular momentum about the origin (wheels included) only
+//! by their moments ([`PlanarPlant::angular_momentum`]): the wheels' torques are internal too.
 
 use super::geometry::PlanarPlant;
 use super::{add, block, cross, dot, rotate, spin, sub, OMEGA, THETA, VX, VY, X, Y};
@@ -26,9 +28,12 @@ use super::{add, block, cross, dot, rotate, spin, sub, OMEGA, THETA, VX, VY, X, 
 pub struct RobotInput {
     /// Sum of the thrusters' forces `Fi` in the robot frame (N).
     pub thrust: [f64; 2],
-    /// Torque of the thrusters about the robot's centre of mass plus the reaction wheel's
-    /// torque on the robot `Ti` (N m, counter-clockwise positive).
+    /// Torque of the thrusters about the robot's centre of mass `Ti` (N m, counter-clockwise
+    /// positive).
     pub torque: f64,
+    /// The wheel torque `tau_w` (N m): the rate of the robot's wheel momentum; the robot gets
+    /// `-tau_w`. Ignored for a robot without a wheel.
+    pub wheel_torque: f64,
     /// Manipulator force on the robot `fi` (N, inertial frame); the body gets `-fi` at the
     /// grasp point.
     pub grasp_force: [f64; 2],
@@ -38,14 +43,15 @@ pub struct RobotInput {
 }
 
 impl PlanarPlant {
-    /// The flow: writes `dx[0..dim()]` (m/s, rad/s, m/s^2, rad/s^2) from `x[0..dim()]` and one
-    /// [`RobotInput`] per robot. Components beyond [`PlanarPlant::dim`] are left alone.
-    /// Panics if a slice is too short.
+    /// The flow: writes `dx[0..dim()]` (m/s, rad/s, m/s^2, rad/s^2, and N m for the wheels'
+    /// momenta) from `x[0..dim()]` and one [`RobotInput`] per robot. Components beyond
+    /// [`PlanarPlant::dim`] are left alone. Panics if a slice is too short.
     pub fn flow(&self, x: &[f64], inputs: &[RobotInput], dx: &mut [f64]) {
         let body = &self.body;
         let theta0 = x[THETA];
         let mut force0 = [0.0; 2];
         let mut torque0 = 0.0;
+        let mut wheel = self.rigid_dim();
         for (i, (robot, u)) in self.robots.iter().zip(inputs).enumerate() {
             let k = block(i + 1);
             let arm0 = rotate(theta0, robot.grasp);
@@ -58,7 +64,15 @@ impl PlanarPlant {
             dx[k + THETA] = x[k + OMEGA];
             dx[k + VX] = (thrust[0] + f[0]) / robot.mass;
             dx[k + VY] = (thrust[1] + f[1]) / robot.mass;
-            dx[k + OMEGA] = (u.torque + u.grasp_torque + cross(lever, f)) / robot.inertia;
+            let reaction = if robot.wheel.is_some() {
+                dx[wheel] = u.wheel_torque;
+                wheel += 1;
+                u.wheel_torque
+            } else {
+                0.0
+            };
+            dx[k + OMEGA] =
+                (u.torque - reaction + u.grasp_torque + cross(lever, f)) / robot.inertia;
             force0 = sub(force0, f);
             torque0 -= cross(arm0, f) + u.grasp_torque;
         }
@@ -86,16 +100,20 @@ impl PlanarPlant {
         })
     }
 
-    /// Total angular momentum about the inertial origin `sum (m r x v + I omega)` (kg m^2/s).
+    /// Total angular momentum about the inertial origin `sum (m r x v + I omega) + sum h`
+    /// (kg m^2/s), the wheels' momenta `h` included.
     pub fn angular_momentum(&self, x: &[f64]) -> f64 {
-        self.bodies()
+        let bodies: f64 = self
+            .bodies()
             .map(|(k, m, inertia)| {
                 m * cross([x[k + X], x[k + Y]], [x[k + VX], x[k + VY]]) + inertia * x[k + OMEGA]
             })
-            .sum()
+            .sum();
+        bodies + x[self.rigid_dim()..self.dim()].iter().sum::<f64>()
     }
 
-    /// Total kinetic energy `sum (m |v|^2 + I omega^2) / 2` (J).
+    /// Total kinetic energy of the rigid bodies `sum (m |v|^2 + I omega^2) / 2` (J), the
+    /// wheels' spin relative to their robots left out.
     pub fn kinetic_energy(&self, x: &[f64]) -> f64 {
         self.bodies()
             .map(|(k, m, inertia)| {
@@ -125,7 +143,7 @@ impl PlanarPlant {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{PlanarBody, PlanarRobot, Shape};
+    use super::super::{PlanarBody, PlanarRobot, ReactionWheel, Shape};
     use super::*;
 
     fn plant() -> PlanarPlant {
@@ -139,6 +157,7 @@ mod tests {
             reach: 3.0,
             force_limit: 200.0,
             torque_limit: Some(50.0),
+            wheel: None,
         };
         PlanarPlant::new(
             PlanarBody {
@@ -149,10 +168,15 @@ mod tests {
                     height: 1.0,
                 },
             },
-            vec![
-                robot([-1.0, 0.2], [-1.4, 0.3]),
-                robot([0.4, 0.5], [0.2, 1.4]),
-            ],
+            vec![robot([-1.0, 0.2], [-1.4, 0.3]), {
+                let mut r = robot([0.4, 0.5], [0.2, 1.4]);
+                r.wheel = Some(ReactionWheel {
+                    torque_limit: 5.0,
+                    inertia: None,
+                    momentum_limit: None,
+                });
+                r
+            }],
         )
         .unwrap()
     }
@@ -164,22 +188,24 @@ mod tests {
     }
 
     #[test]
-    fn manipulator_forces_conserve_both_momenta() {
-        // d/dt of the momenta from the flow: only thrusters' forces and moments change them.
+    fn manipulator_forces_and_wheels_conserve_both_momenta() {
+        // d/dt of the momenta from the flow: only thrusters' forces and moments change them
+        // (robot 2's wheel torque is internal: the robot gets -tau_w, the wheel +tau_w).
         let p = plant();
         let x = state(&p);
         let inputs = [
             RobotInput {
-                thrust: [0.0; 2],
-                torque: 0.0,
                 grasp_force: [30.0, -12.0],
                 grasp_torque: 4.0,
+                // No wheel on robot 1: ignored.
+                wheel_torque: 7.0,
+                ..Default::default()
             },
             RobotInput {
-                thrust: [0.0; 2],
-                torque: 0.0,
                 grasp_force: [-7.0, 25.0],
                 grasp_torque: -9.0,
+                wheel_torque: -3.5,
+                ..Default::default()
             },
         ];
         let mut dx = vec![0.0; p.dim()];
@@ -192,8 +218,19 @@ mod tests {
             dl +=
                 m * cross([x[k + X], x[k + Y]], [dx[k + VX], dx[k + VY]]) + inertia * dx[k + OMEGA];
         }
+        let w = p.wheel_index(1).unwrap();
+        assert_eq!((w, p.dim(), p.wheel_index(0)), (18, 19, None));
+        assert_eq!(dx[w], -3.5);
+        dl += dx[w];
         assert!(dp[0].abs() < 1e-12 && dp[1].abs() < 1e-12, "{dp:?}");
         assert!(dl.abs() < 1e-11, "{dl}");
+        // The wheel's reaction alone: robot 2's rate changes by +3.5 / I.
+        let mut alone = inputs;
+        alone[1].grasp_force = [0.0; 2];
+        alone[1].grasp_torque = 0.0;
+        alone[0] = RobotInput::default();
+        p.flow(&x, &alone, &mut dx);
+        assert_eq!(dx[12 + OMEGA], 3.5 / 12.0);
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::{check, PlanarError};
+use super::wheel::ReactionWheel;
 use super::{add, block, norm, rotate, sub, BODY_DIM, MAX_ROBOTS, OMEGA, THETA, VX, VY, X, Y};
 
 /// Relative tolerance for "on the boundary" (of the body's size).
@@ -114,6 +115,9 @@ pub struct PlanarRobot {
     /// With a firm grasp, the largest manipulator torque magnitude (N m), > 0; `None` for a
     /// point grasp that transmits no torque.
     pub torque_limit: Option<f64>,
+    /// The robot's reaction wheel, if it has one (docs/planar.md, "Reaction wheels").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<ReactionWheel>,
 }
 
 /// The passive body and its robots.
@@ -206,6 +210,9 @@ impl PlanarPlant {
                 reach,
                 "of length in (0, reach) m",
             )?;
+            if let Some(w) = &r.wheel {
+                w.validate(i)?;
+            }
         }
         Ok(())
     }
@@ -215,9 +222,9 @@ impl PlanarPlant {
         self.robots.len()
     }
 
-    /// Number of state components, `6 (N + 1)`.
+    /// Number of state components, `6 (N + 1)` plus one momentum per reaction wheel.
     pub fn dim(&self) -> usize {
-        BODY_DIM * (self.robots.len() + 1)
+        self.rigid_dim() + self.wheel_count()
     }
 
     /// The total mass `m0 + sum mi` (kg).
@@ -250,7 +257,7 @@ impl PlanarPlant {
     }
 
     /// The nominal configuration at rest with the body at `pose0` (m, m, rad): every robot
-    /// at its nominal pose, every rate zero. Length [`PlanarPlant::dim`].
+    /// at its nominal pose, every rate and wheel momentum zero. Length [`PlanarPlant::dim`].
     pub fn nominal_state(&self, pose0: [f64; 3]) -> Vec<f64> {
         let mut x = vec![0.0; self.dim()];
         x[X] = pose0[0];
@@ -285,6 +292,7 @@ mod tests {
             reach: 3.0,
             force_limit: 200.0,
             torque_limit: Some(50.0),
+            wheel: None,
         }
     }
 

@@ -12,7 +12,8 @@
 //! - [`dynamics`]: the equations of motion, momenta, energy and manipulator power;
 //! - [`thrusters`]: thruster mounts (position, direction, force) and the default layout;
 //! - [`plume`]: exhaust cones and the plume-safety rule that disables thrusters;
-//! - [`rigid`]: the body and robots locked into one rigid assembly (the PD baseline's plant).
+//! - [`rigid`]: the body and robots locked into one rigid assembly (the PD baseline's plant);
+//! - [`wheel`]: the robots' optional reaction wheels and their momenta in the state.
 //!
 //! Like the one-dimensional plants it knows no controller and no integrator.
 
@@ -22,6 +23,7 @@ pub mod geometry;
 pub mod plume;
 pub mod rigid;
 pub mod thrusters;
+pub mod wheel;
 
 pub use dynamics::RobotInput;
 pub use error::PlanarError;
@@ -29,6 +31,7 @@ pub use geometry::{PlanarBody, PlanarPlant, PlanarRobot, Shape};
 pub use plume::{plume_check, Disabled, PlumeCone, PlumeHit};
 pub use rigid::RigidAssembly;
 pub use thrusters::{default_layout, ThrusterMount};
+pub use wheel::ReactionWheel;
 
 /// Number of state components per rigid body: `[x, y, theta, vx, vy, omega]`.
 pub const BODY_DIM: usize = 6;

@@ -137,6 +137,7 @@ mod tests {
                 reach: 3.0,
                 force_limit: 1e4,
                 torque_limit: Some(1e3),
+                wheel: None,
             })
             .collect();
         PlanarPlant::new(

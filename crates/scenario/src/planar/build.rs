@@ -136,6 +136,11 @@ impl PlanarLoop {
             )));
         }
         let ctl_err = |source| SetupError::Controller { robot: 0, source };
+        if matches!(controller, PlanarControl::Pd(_)) && plant.wheel_count() > 0 {
+            return Err(SetupError::Layout(
+                "reaction wheels need the backstepping controller (the on-off PD baseline allocates over thrusters only)".into(),
+            ));
+        }
         match &controller {
             PlanarControl::Backstepping(c) => c.validate(n).map_err(ctl_err)?,
             PlanarControl::Pd(c) => c.validate().map_err(ctl_err)?,
@@ -266,11 +271,21 @@ impl PlanarLoop {
                 guards.push(PlanarGuard::Reach(j));
             }
         }
+        for (j, r) in plant.robots.iter().enumerate() {
+            if let Some(w) = r.wheel {
+                guards.push(PlanarGuard::WheelTorqueLimit(j));
+                if w.momentum_limit.is_some() {
+                    guards.push(PlanarGuard::WheelFull(j));
+                    guards.push(PlanarGuard::WheelUnloads(j));
+                }
+            }
+        }
         let mode = PlanarMode {
             subsets: vec![0; groups.len()],
             slots: vec![0; groups.len()],
             valves,
             segment_end: f64::INFINITY,
+            wheels_full: vec![0; n],
         };
         let lp = Self {
             plant,

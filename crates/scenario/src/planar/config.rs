@@ -97,6 +97,40 @@ pub struct RobotSection {
     /// `[thrusters] force`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrusters: Option<Vec<MountSection>>,
+    /// The robot's reaction wheel (`[plant.robots.wheel]`); absent: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel: Option<WheelSection>,
+}
+
+/// `[plant.robots.wheel]`: a robot's reaction wheel (docs/planar.md, "Reaction wheels").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WheelSection {
+    /// Largest wheel torque (N m), > 0.
+    pub torque_limit: f64,
+    /// The rotor's inertia about its axis (kg m^2), > 0. (default none)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inertia: Option<f64>,
+    /// Largest wheel momentum relative to the robot (N m s), > 0. (default none: unlimited)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub momentum_limit: Option<f64>,
+    /// Largest wheel speed relative to the robot (rad/s), > 0: the momentum limit
+    /// `inertia x speed_limit`; needs `inertia`, excludes `momentum_limit`. (default none)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_limit: Option<f64>,
+}
+
+impl WheelSection {
+    /// The plant's wheel: the momentum limit given, or the speed limit times the inertia.
+    pub fn to_wheel(&self) -> oosim_plants::planar::ReactionWheel {
+        oosim_plants::planar::ReactionWheel {
+            torque_limit: self.torque_limit,
+            inertia: self.inertia,
+            momentum_limit: self
+                .momentum_limit
+                .or_else(|| self.speed_limit.zip(self.inertia).map(|(s, i)| s * i)),
+        }
+    }
 }
 
 /// One thruster of a robot.

@@ -20,4 +20,4 @@ pub use build::{PlanarControl, PlanarLoop, PlanarSetup, RobotThrusters, SetupErr
 pub use config::PlanarScenario;
 pub use load::is_planar;
 pub use model::{PlanarGuard, PlanarMode};
-pub use run::{run_planar_to_dir, DisabledRecord, PlanarSummary, ThrusterRecord};
+pub use run::{run_planar_to_dir, DisabledRecord, PlanarSummary, ThrusterRecord, WheelRecord};

@@ -1,6 +1,6 @@
 //! The planar closed loop as a hybrid system: flow, guards, reset map, time events.
 
-use oosim_controllers::planar::RobotCommand;
+use oosim_controllers::planar::{wheel_torque, RobotCommand};
 use oosim_controllers::Thruster;
 use oosim_hybrid::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
 use oosim_plants::planar::{
@@ -38,6 +38,16 @@ pub enum PlanarGuard {
     ThrusterPower(usize, usize),
     /// `reach - |pj - rj|` (m) of robot `j`: observed (an event where the grasp leaves reach).
     Reach(usize),
+    /// `L - |Tc|` (N m) of robot `j`'s torque command against its wheel's torque limit: a
+    /// kink (the wheel's share saturates).
+    WheelTorqueLimit(usize),
+    /// `H - |h|` (N m s) of robot `j`'s wheel momentum against its momentum limit, watched
+    /// while the wheel is not full: a jump (falling) that makes it full.
+    WheelFull(usize),
+    /// `-s Tc` (N m) of robot `j`'s torque command, watched while its wheel is full on side
+    /// `s`: a jump (falling) where the command turns to unloading the wheel, which is free
+    /// again.
+    WheelUnloads(usize),
 }
 
 impl PlanarGuard {
@@ -50,6 +60,9 @@ impl PlanarGuard {
             PlanarGuard::TorqueLimit(_) => "torque_limit",
             PlanarGuard::ThrusterPower(..) => "thruster_power",
             PlanarGuard::Reach(_) => "reach",
+            PlanarGuard::WheelTorqueLimit(_) => "wheel_torque_limit",
+            PlanarGuard::WheelFull(_) => "wheel_full",
+            PlanarGuard::WheelUnloads(_) => "wheel_unloads",
         }
     }
 }
@@ -68,6 +81,9 @@ pub struct PlanarMode {
     /// The next reference corner (s) of any axis; the references are evaluated from the left
     /// there.
     pub segment_end: f64,
+    /// Per robot: `0` if it has no wheel or its wheel is free, `+1` (`-1`) while its wheel is
+    /// full at `+H` (`-H`) and may only unload (docs/planar.md, "Reaction wheels").
+    pub wheels_full: Vec<i8>,
 }
 
 /// The controller's commands and what the actuators deliver, at one point.
@@ -76,7 +92,8 @@ pub(super) struct Signals {
     pub(super) inputs: [RobotInput; MAX_ROBOTS],
     pub(super) desired: [Desired; 3],
     /// Per allocation group: its command `(Fx, Fy, T)` (N, N, N m) in the frame its
-    /// allocation's wrenches are given in.
+    /// allocation's wrenches are given in (for a robot with a wheel, `T` is the part of its
+    /// torque command the wheel does not give).
     pub(super) group_commands: [[f64; 3]; MAX_ROBOTS],
 }
 
@@ -109,11 +126,18 @@ impl PlanarLoop {
         let n = self.plant.robot_count();
         let mut commands = [RobotCommand::default(); MAX_ROBOTS];
         let mut group_commands = [[0.0; 3]; MAX_ROBOTS];
+        let mut wheel = [0.0; MAX_ROBOTS];
         match &self.law {
             Law::Backstepping(c) => {
                 c.output(&self.plant, z, &desired, &mut commands[..n]);
-                for (g, c) in group_commands.iter_mut().zip(&commands[..n]) {
+                for (j, (g, c)) in group_commands.iter_mut().zip(&commands[..n]).enumerate() {
                     *g = c.thrust;
+                    // The wheel takes the torque it can; the thrusters get the rest.
+                    if let Some(w) = &self.plant.robots[j].wheel {
+                        let q = wheel_torque(c.thrust[2], w.torque_limit, mode.wheels_full[j]);
+                        g[2] -= q;
+                        wheel[j] = -q;
+                    }
                 }
             }
             Law::Pd(p) => {
@@ -155,6 +179,7 @@ impl PlanarLoop {
                 torque: w[2],
                 grasp_force: [scale * f[0], scale * f[1]],
                 grasp_torque: torque,
+                wheel_torque: wheel[j],
             };
         }
         Signals {
@@ -204,6 +229,21 @@ impl PlanarLoop {
             PlanarGuard::Reach(j) => {
                 self.plant.robots[j].reach - norm(self.plant.grasp_lever(z, j))
             }
+            PlanarGuard::WheelTorqueLimit(j) => {
+                let limit = self.plant.robots[j]
+                    .wheel
+                    .map_or(f64::INFINITY, |w| w.torque_limit);
+                limit - s.commands[j].thrust[2].abs()
+            }
+            PlanarGuard::WheelFull(j) => {
+                let w = &self.plant.robots[j].wheel;
+                let h = self.plant.wheel_index(j).map_or(0.0, |i| z[i]);
+                w.and_then(|w| w.momentum_limit)
+                    .map_or(f64::INFINITY, |limit| limit - h.abs())
+            }
+            PlanarGuard::WheelUnloads(j) => {
+                -f64::from(mode.wheels_full[j]) * s.commands[j].thrust[2]
+            }
         }
     }
 
@@ -248,11 +288,17 @@ impl PlanarLoop {
     /// Every group's allocation decided anew from its command (at `t = 0` and at corners,
     /// where the commands jump with the reference's acceleration).
     fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
-        let s = self.signals(t, z, mode);
         for g in 0..self.groups.len() {
-            let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
-            self.command(t, g, mask, mode);
+            self.reallocate_group(t, z, g, mode);
         }
+    }
+
+    /// Group `g`'s allocation decided anew from its command (also where a wheel becomes full
+    /// and the torque it gave jumps to the thrusters).
+    fn reallocate_group(&self, t: f64, z: &[f64], g: usize, mode: &mut PlanarMode) {
+        let s = self.signals(t, z, mode);
+        let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
+        self.command(t, g, mask, mode);
     }
 }
 
@@ -338,6 +384,23 @@ impl HybridModel for PlanarLoop {
                 GuardSpec::new(name, Direction::Either, GuardKind::Kink)
             }
             PlanarGuard::Reach(_) => GuardSpec::new(name, Direction::Either, GuardKind::Observe),
+            PlanarGuard::WheelTorqueLimit(_) => {
+                GuardSpec::new(name, Direction::Either, GuardKind::Kink)
+            }
+            PlanarGuard::WheelFull(j) => {
+                if mode.wheels_full[j] != 0 {
+                    return None;
+                }
+                GuardSpec::new(name, Direction::Falling, GuardKind::Jump)
+                    .with_sliding(SlidingPolicy::Never)
+            }
+            PlanarGuard::WheelUnloads(j) => {
+                if mode.wheels_full[j] == 0 {
+                    return None;
+                }
+                GuardSpec::new(name, Direction::Falling, GuardKind::Jump)
+                    .with_sliding(SlidingPolicy::Never)
+            }
         })
     }
 
@@ -359,8 +422,8 @@ impl HybridModel for PlanarLoop {
                 mode.segment_end = self.next_corner(t);
                 self.reallocate(t, z, mode);
             }
-            Jump::Guard(i) => {
-                if let PlanarGuard::Allocation(g, _) = self.guards[i] {
+            Jump::Guard(i) => match self.guards[i] {
+                PlanarGuard::Allocation(g, _) => {
                     // The competitor that reached the current subset takes over.
                     let s = self.signals(t, z, mode);
                     if let Some(c) =
@@ -369,7 +432,22 @@ impl HybridModel for PlanarLoop {
                         self.command(t, g, c.mask, mode);
                     }
                 }
-            }
+                PlanarGuard::WheelFull(j) => {
+                    // Full on the side it reached (held exactly at the limit): its torque
+                    // towards that side jumps to the thrusters.
+                    let (Some(w), Some(h)) =
+                        (self.plant.robots[j].wheel, self.plant.wheel_index(j))
+                    else {
+                        return JumpAction::Continue;
+                    };
+                    let side: i8 = if z[h] >= 0.0 { 1 } else { -1 };
+                    mode.wheels_full[j] = side;
+                    z[h] = f64::from(side) * w.momentum_limit.unwrap_or(f64::INFINITY);
+                    self.reallocate_group(t, z, j, mode);
+                }
+                PlanarGuard::WheelUnloads(j) => mode.wheels_full[j] = 0,
+                _ => {}
+            },
             Jump::Time => {
                 let tiny = TIME_EPS * t.abs().max(1.0);
                 let corner = t + tiny >= mode.segment_end;

@@ -16,6 +16,11 @@ pub(super) struct PlanarRecorder {
     pub(super) events: String,
     pub(super) firings: Vec<Vec<u64>>,
     pub(super) reach_events: u64,
+    /// Per robot with a wheel (robot order): the largest `|h|` (N m s) seen at a step's end,
+    /// a step's midpoint or an event.
+    pub(super) peak_wheel_momentum: Vec<f64>,
+    /// Per robot with a wheel: the times it became full.
+    pub(super) wheel_full_events: Vec<u64>,
     step: f64,
     next_k: u64,
     duration: f64,
@@ -32,6 +37,11 @@ pub(super) struct PlanarRecorder {
 pub const WRENCH_COLUMNS: [&str; 6] = [
     "cmd_fx", "cmd_fy", "cmd_tz", "alloc_fx", "alloc_fy", "alloc_tz",
 ];
+
+/// The wheel columns of `trajectory.csv` per robot with a wheel (`robot<j>_` before each):
+/// its momentum relative to the robot `h` (N m s) and the wheel torque `tau_w = h'` (N m; the
+/// robot feels `-tau_w`).
+pub const WHEEL_COLUMNS: [&str; 2] = ["wheel_momentum", "wheel_torque"];
 
 /// The prefix of allocation group `members`' wrench columns: `robot<j>` (1-based) when every
 /// member is robot `j`'s thruster, `assembly` otherwise.
@@ -65,6 +75,11 @@ impl PlanarRecorder {
                 let _ = write!(trajectory, ",{prefix}_{n}");
             }
         }
+        for (j, _, _) in model.plant().wheels() {
+            for n in WHEEL_COLUMNS {
+                let _ = write!(trajectory, ",robot{}_{n}", j + 1);
+            }
+        }
         for members in model.allocation_groups() {
             let prefix = group_prefix(members);
             for n in WRENCH_COLUMNS {
@@ -82,6 +97,8 @@ impl PlanarRecorder {
             events: "t,kind,actuator,value,body_x,body_y,body_theta\n".to_owned(),
             firings: model.enabled().iter().map(|on| vec![0; on.len()]).collect(),
             reach_events: 0,
+            peak_wheel_momentum: vec![0.0; model.plant().wheel_count()],
+            wheel_full_events: vec![0; model.plant().wheel_count()],
             step,
             next_k: 0,
             duration,
@@ -91,10 +108,15 @@ impl PlanarRecorder {
 
     fn row(&mut self, model: &PlanarLoop, t: f64, x: &[f64], mode: &PlanarMode) {
         let _ = write!(self.trajectory, "{}", num(t));
-        for v in &x[..model.plant().dim()] {
+        let plant = model.plant();
+        for v in &x[..plant.rigid_dim()] {
             let _ = write!(self.trajectory, ",{}", num(*v));
         }
         let signals = model.signals(t, x, mode);
+        for (j, _, i) in plant.wheels() {
+            let tau = signals.inputs[j].wheel_torque;
+            let _ = write!(self.trajectory, ",{},{}", num(x[i]), num(tau));
+        }
         for g in 0..model.allocation_groups().len() {
             let command = signals.group_commands[g];
             // The subset the allocation chose (what its valves are commanded to); a valve's
@@ -126,11 +148,28 @@ impl PlanarRecorder {
     fn grid(&self, k: u64) -> f64 {
         (k as f64 * self.step).min(self.duration)
     }
+
+    /// Raises the wheels' peak momenta to those of the state `x`.
+    fn wheel_peaks(&mut self, model: &PlanarLoop, x: &[f64]) {
+        for (peak, (_, _, i)) in self
+            .peak_wheel_momentum
+            .iter_mut()
+            .zip(model.plant().wheels())
+        {
+            *peak = peak.max(x[i].abs());
+        }
+    }
 }
 
 impl Observer<PlanarLoop> for PlanarRecorder {
     fn on_step(&mut self, s: &StepView<'_, PlanarLoop>) {
         let mut buf = std::mem::take(&mut self.buf);
+        if !self.peak_wheel_momentum.is_empty() {
+            for t in [0.5 * (s.t0() + s.t1()), s.t1()] {
+                s.state_at(t, &mut buf);
+                self.wheel_peaks(s.model(), &buf);
+            }
+        }
         while self.grid(self.next_k) <= s.t1() && self.grid(self.next_k) >= s.t0() {
             let t = self.grid(self.next_k);
             s.state_at(t, &mut buf);
@@ -170,12 +209,27 @@ impl Observer<PlanarLoop> for PlanarRecorder {
                 }
             }
         }
+        self.wheel_peaks(model, e.x_after);
         if let EventKind::Guard { guard, .. } = e.kind {
-            if let PlanarGuard::Reach(j) = model.guard_ids()[guard] {
-                self.reach_events += 1;
-                let lever = model.plant().grasp_lever(e.x_after, j);
-                let d = lever[0].hypot(lever[1]);
-                self.event(e.t, "reach", &format!("robot{}", j + 1), d, e.x_after);
+            let plant = model.plant();
+            match model.guard_ids()[guard] {
+                PlanarGuard::Reach(j) => {
+                    self.reach_events += 1;
+                    let lever = plant.grasp_lever(e.x_after, j);
+                    let d = lever[0].hypot(lever[1]);
+                    self.event(e.t, "reach", &format!("robot{}", j + 1), d, e.x_after);
+                }
+                PlanarGuard::WheelFull(j) | PlanarGuard::WheelUnloads(j) => {
+                    let full = e.mode_after.wheels_full[j] != 0;
+                    let w = plant.wheels().position(|(r, _, _)| r == j);
+                    if let (true, Some(w)) = (full, w) {
+                        self.wheel_full_events[w] += 1;
+                    }
+                    let h = plant.wheel_index(j).map_or(0.0, |i| e.x_after[i]);
+                    let kind = if full { "wheel_full" } else { "wheel_free" };
+                    self.event(e.t, kind, &format!("robot{}.wheel", j + 1), h, e.x_after);
+                }
+                _ => {}
             }
         }
     }

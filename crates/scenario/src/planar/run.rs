@@ -39,6 +39,23 @@ pub struct ThrusterRecord {
     pub firings: u64,
 }
 
+/// One reaction wheel's figures, in `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelRecord {
+    /// `robot<j>` (1-based): the robot the wheel is on.
+    pub robot: String,
+    /// The largest `|h|` (N m s) of its momentum relative to the robot, sampled at every
+    /// step's end and midpoint and at events.
+    pub peak_momentum: f64,
+    /// Its momentum at the end (N m s).
+    pub final_momentum: f64,
+    /// The peak momentum as a speed relative to the robot (rad/s), where its inertia is given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_speed: Option<f64>,
+    /// Times it reached its momentum limit and became full (events of kind `wheel_full`).
+    pub full_events: u64,
+}
+
 /// `summary.json` of a planar run (docs/outputs.md, "Planar runs").
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PlanarSummary {
@@ -85,6 +102,9 @@ pub struct PlanarSummary {
     pub final_body_error: [f64; 3],
     /// Times a grasp crossed its robot's reach (events of kind `reach`).
     pub reach_events: u64,
+    /// Every reaction wheel (absent without wheels).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub wheels: Vec<WheelRecord>,
     /// Always `"dp5"`.
     pub engine: &'static str,
     /// Accepted steps.
@@ -208,6 +228,21 @@ fn summarize(
         }
     };
     let d = model.desired_at(t_end, z);
+    let wheels = model
+        .plant()
+        .wheels()
+        .enumerate()
+        .map(|(n, (j, w, i))| {
+            let peak = recorder.peak_wheel_momentum[n].max(z[i].abs());
+            WheelRecord {
+                robot: format!("robot{}", j + 1),
+                peak_momentum: peak,
+                final_momentum: z[i],
+                peak_speed: w.speed(peak),
+                full_events: recorder.wheel_full_events[n],
+            }
+        })
+        .collect();
     PlanarSummary {
         name: scenario.name.clone(),
         plant: "planar",
@@ -229,6 +264,7 @@ fn summarize(
         rms_attitude_error: rms(z[w + 4]),
         final_body_error: [z[0] - d[0], z[1] - d[1], z[2] - d[2]],
         reach_events: recorder.reach_events,
+        wheels,
         engine: "dp5",
         steps: stats.steps,
         rejected_steps: stats.rejected_steps,
