@@ -67,25 +67,24 @@ pub struct RobotCommand {
 /// deliver as forces) rather than into moments the robots' thrusters would have to cancel.
 pub const MOMENT_LENGTH: f64 = 0.1;
 
-/// `Gi Gi^T` of one grasp with arm `a` (m), moment column if `firm`.
-pub(super) fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
-    let w2 = if firm {
-        MOMENT_LENGTH * MOMENT_LENGTH
-    } else {
-        0.0
-    };
+/// The moment length `w` (m) of a firm grasp whose robot has a reaction wheel: the wheel
+/// gives the moment without propellant, so the split puts a body torque mostly into the
+/// wheeled robots' moments (a moment weighs like a force at 10 m) rather than into forces at
+/// their lever arms, which their thrusters would have to deliver.
+pub const WHEEL_MOMENT_LENGTH: f64 = 10.0;
+
+/// `Gi Gi^T` of one grasp with arm `a` (m) and moment length `w` (m; 0 for a point grasp,
+/// which has no moment column).
+pub(super) fn grasp_gram(a: [f64; 2], w: f64) -> [[f64; 3]; 3] {
+    let w2 = w * w;
     let t = a[0] * a[0] + a[1] * a[1] + w2;
     [[1.0, 0.0, -a[1]], [0.0, 1.0, a[0]], [-a[1], a[0], t]]
 }
 
-/// `Gi^T lambda` (with the moment column's weight): the wrench `(fx, fy, m)` of one grasp
-/// (`m = 0` for a point grasp).
-pub(super) fn grasp_transpose(a: [f64; 2], firm: bool, l: [f64; 3]) -> [f64; 3] {
-    let w2 = if firm {
-        MOMENT_LENGTH * MOMENT_LENGTH
-    } else {
-        0.0
-    };
+/// `Gi^T lambda` (with the moment column's weight `w^2`, m^2; `w = 0` for a point grasp):
+/// the wrench `(fx, fy, m)` of one grasp (`m = 0` for a point grasp).
+pub(super) fn grasp_transpose(a: [f64; 2], w: f64, l: [f64; 3]) -> [f64; 3] {
+    let w2 = w * w;
     [l[0] - a[1] * l[2], l[1] + a[0] * l[2], w2 * l[2]]
 }
 
@@ -159,7 +158,7 @@ impl PlanarBackstepping {
             if Some(i) == without {
                 continue;
             }
-            let g = grasp_gram(Self::arm(plant, x, i), r.torque_limit.is_some());
+            let g = grasp_gram(Self::arm(plant, x, i), Self::moment_length(r));
             for a in 0..3 {
                 for b in 0..3 {
                     m[a][b] += g[a][b];
@@ -167,6 +166,17 @@ impl PlanarBackstepping {
             }
         }
         m
+    }
+
+    /// The moment length `w` (m) of a robot's grasp in the distribution: 0 for a point grasp
+    /// (no moment column), [`WHEEL_MOMENT_LENGTH`] for a firm grasp by a robot with a
+    /// reaction wheel, [`MOMENT_LENGTH`] for other firm grasps.
+    fn moment_length(r: &oosim_plants::planar::PlanarRobot) -> f64 {
+        match (r.torque_limit, r.wheel) {
+            (None, _) => 0.0,
+            (Some(_), Some(_)) => WHEEL_MOMENT_LENGTH,
+            (Some(_), None) => MOMENT_LENGTH,
+        }
     }
 
     /// The arm of robot `i`'s grasp in the distribution (m): for a firm grasp the robot's
@@ -217,11 +227,12 @@ impl PlanarBackstepping {
             .iter()
             .map(|r| r.torque_limit.is_some())
             .collect();
+        let lengths: Vec<f64> = plant.robots.iter().map(Self::moment_length).collect();
         // u = -G+ W0.
         let lambda =
             solve3(Self::gram(plant, x, None), [-w0[0], -w0[1], -w0[2]]).unwrap_or([0.0; 3]);
         let mut u: Vec<[f64; 3]> = (0..n)
-            .map(|i| grasp_transpose(arms[i], firm[i], lambda))
+            .map(|i| grasp_transpose(arms[i], lengths[i], lambda))
             .collect();
         // Corrections Tj and the internal term.
         let mut corr = vec![[0.0; 3]; n];
@@ -255,7 +266,7 @@ impl PlanarBackstepping {
                 ) {
                     add3(&mut u[j], own);
                     for i in (0..n).filter(|&i| i != j) {
-                        add3(&mut u[i], grasp_transpose(arms[i], firm[i], l));
+                        add3(&mut u[i], grasp_transpose(arms[i], lengths[i], l));
                     }
                 }
             }

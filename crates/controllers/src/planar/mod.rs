@@ -7,6 +7,6 @@ pub mod pd;
 pub mod wheel;
 
 pub use allocation::{AllocatedThruster, Allocation, AllocationConfig, Competitor, MAX_ALLOCATED};
-pub use backstepping::{PlanarBackstepping, RobotCommand, MOMENT_LENGTH};
+pub use backstepping::{PlanarBackstepping, RobotCommand, MOMENT_LENGTH, WHEEL_MOMENT_LENGTH};
 pub use pd::{PlanarPd, WrenchShare};
-pub use wheel::wheel_torque;
+pub use wheel::{wheel_torque, WheelLaw};

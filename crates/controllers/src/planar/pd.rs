@@ -17,7 +17,7 @@ use oosim_plants::planar::{rotate, RigidAssembly, OMEGA, THETA, VX, VY, X, Y};
 use oosim_plants::Desired;
 use serde::{Deserialize, Serialize};
 
-use super::backstepping::{grasp_gram, grasp_transpose, solve3};
+use super::backstepping::{grasp_gram, grasp_transpose, solve3, MOMENT_LENGTH};
 use crate::error::{check, ControllerError};
 
 /// Gains of the planar on-off PD, per inertial axis `(x, y, theta)`.
@@ -88,7 +88,7 @@ impl WrenchShare {
     pub fn new(assembly: &RigidAssembly) -> Self {
         let mut gram = [[0.0; 3]; 3];
         for s in &assembly.offsets {
-            let g = grasp_gram(*s, true);
+            let g = grasp_gram(*s, MOMENT_LENGTH);
             for a in 0..3 {
                 for b in 0..3 {
                     gram[a][b] += g[a][b];
@@ -110,7 +110,7 @@ impl WrenchShare {
     /// allocation.
     pub fn share(&self, j: usize, w: [f64; 3]) -> [f64; 3] {
         let l: [f64; 3] = std::array::from_fn(|r| (0..3).map(|c| self.inverse[c][r] * w[c]).sum());
-        let g = grasp_transpose(self.offsets[j], true, l);
+        let g = grasp_transpose(self.offsets[j], MOMENT_LENGTH, l);
         let f = rotate(-self.attitudes[j], [g[0], g[1]]);
         [f[0], f[1], g[2]]
     }
@@ -119,7 +119,6 @@ impl WrenchShare {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::planar::MOMENT_LENGTH;
     use oosim_plants::planar::{cross, PlanarBody, PlanarPlant, PlanarRobot, Shape};
 
     fn assembly() -> RigidAssembly {

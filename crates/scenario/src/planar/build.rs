@@ -1,8 +1,8 @@
 //! Building the planar closed loop from its parts: plume rule, allocations, valves, guards.
 
 use oosim_controllers::planar::{
-    AllocatedThruster, Allocation, AllocationConfig, PlanarBackstepping, PlanarPd, WrenchShare,
-    MAX_ALLOCATED,
+    AllocatedThruster, Allocation, AllocationConfig, PlanarBackstepping, PlanarPd, WheelLaw,
+    WrenchShare, MAX_ALLOCATED,
 };
 use oosim_controllers::{ControllerError, Reference, Side, Thruster, ThrusterConfig};
 use oosim_plants::planar::{
@@ -37,6 +37,9 @@ pub struct PlanarSetup {
     pub controller: PlanarControl,
     /// The body's references for `x`, `y` and `theta` (m, m, rad).
     pub references: [Reference; 3],
+    /// Per robot: its wheel's unloading gain `ku` (1/s, >= 0; ignored without a wheel). Empty:
+    /// every gain 0.
+    pub wheel_unload_gains: Vec<f64>,
 }
 
 /// The planar control laws (docs/planar.md).
@@ -112,6 +115,8 @@ pub struct PlanarLoop {
     pub(super) thruster_total: usize,
     /// Valve configs of the enabled thrusters, robot by robot, as given.
     pub(super) valve_configs: Vec<Vec<ThrusterConfig>>,
+    /// Per robot: its wheel's law (torque limit and unloading gain), `None` without a wheel.
+    pub(super) wheel_laws: Vec<Option<WheelLaw>>,
 }
 
 impl PlanarLoop {
@@ -125,6 +130,7 @@ impl PlanarLoop {
             allocation,
             controller,
             references,
+            wheel_unload_gains,
         } = setup;
         plant.validate()?;
         plume.validate()?;
@@ -140,6 +146,18 @@ impl PlanarLoop {
             return Err(SetupError::Layout(
                 "reaction wheels need the backstepping controller (the on-off PD baseline allocates over thrusters only)".into(),
             ));
+        }
+        let mut wheel_laws = Vec::with_capacity(n);
+        for (j, r) in plant.robots.iter().enumerate() {
+            let law = r.wheel.map(|w| WheelLaw {
+                torque_limit: w.torque_limit,
+                unload_gain: wheel_unload_gains.get(j).copied().unwrap_or(0.0),
+            });
+            if let Some(l) = &law {
+                l.validate()
+                    .map_err(|source| SetupError::Controller { robot: j, source })?;
+            }
+            wheel_laws.push(law);
         }
         match &controller {
             PlanarControl::Backstepping(c) => c.validate(n).map_err(ctl_err)?,
@@ -300,6 +318,7 @@ impl PlanarLoop {
             first_thruster,
             thruster_total: total,
             valve_configs,
+            wheel_laws,
         };
         Ok((lp, mode))
     }

@@ -118,6 +118,14 @@ pub struct WheelSection {
     /// `inertia x speed_limit`; needs `inertia`, excludes `momentum_limit`. (default none)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_limit: Option<f64>,
+    /// Unloading gain `ku` (1/s), >= 0: the wheel is commanded the robot's torque plus
+    /// `ku h`, the thrusters the rest. (default 0.1)
+    #[serde(default = "default_unload_gain")]
+    pub unload_gain: f64,
+}
+
+fn default_unload_gain() -> f64 {
+    0.1
 }
 
 impl WheelSection {

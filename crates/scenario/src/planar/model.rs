@@ -1,6 +1,6 @@
 //! The planar closed loop as a hybrid system: flow, guards, reset map, time events.
 
-use oosim_controllers::planar::{wheel_torque, RobotCommand};
+use oosim_controllers::planar::{RobotCommand, WheelLaw};
 use oosim_controllers::Thruster;
 use oosim_hybrid::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
 use oosim_plants::planar::{
@@ -126,17 +126,14 @@ impl PlanarLoop {
         let n = self.plant.robot_count();
         let mut commands = [RobotCommand::default(); MAX_ROBOTS];
         let mut group_commands = [[0.0; 3]; MAX_ROBOTS];
-        let mut wheel = [0.0; MAX_ROBOTS];
         match &self.law {
             Law::Backstepping(c) => {
                 c.output(&self.plant, z, &desired, &mut commands[..n]);
                 for (j, (g, c)) in group_commands.iter_mut().zip(&commands[..n]).enumerate() {
                     *g = c.thrust;
                     // The wheel takes the torque it can; the thrusters get the rest.
-                    if let Some(w) = &self.plant.robots[j].wheel {
-                        let q = wheel_torque(c.thrust[2], w.torque_limit, mode.wheels_full[j]);
-                        g[2] -= q;
-                        wheel[j] = -q;
+                    if let Some((law, h)) = self.wheel(j, z) {
+                        g[2] = law.allocated(c.thrust[2], h, mode.wheels_full[j]);
                     }
                 }
             }
@@ -174,12 +171,16 @@ impl PlanarLoop {
                     }
                 }
             }
+            // The wheel makes up what the firing thrusters' torque leaves of the command.
+            let wheel = self.wheel_laws[j].as_ref().map_or(0.0, |law| {
+                -law.torque(c.thrust[2], w[2], mode.wheels_full[j])
+            });
             inputs[j] = RobotInput {
                 thrust: [w[0], w[1]],
                 torque: w[2],
                 grasp_force: [scale * f[0], scale * f[1]],
                 grasp_torque: torque,
-                wheel_torque: wheel[j],
+                wheel_torque: wheel,
             };
         }
         Signals {
@@ -188,6 +189,12 @@ impl PlanarLoop {
             desired,
             group_commands,
         }
+    }
+
+    /// Robot `j`'s wheel law and momentum `h` (N m s) in `z`, if it has a wheel.
+    fn wheel(&self, j: usize, z: &[f64]) -> Option<(&WheelLaw, f64)> {
+        let law = self.wheel_laws[j].as_ref()?;
+        Some((law, z[self.plant.wheel_index(j)?]))
     }
 
     /// The power (W) of robot `j`'s `k`-th enabled thruster when open:
@@ -229,20 +236,18 @@ impl PlanarLoop {
             PlanarGuard::Reach(j) => {
                 self.plant.robots[j].reach - norm(self.plant.grasp_lever(z, j))
             }
-            PlanarGuard::WheelTorqueLimit(j) => {
-                let limit = self.plant.robots[j]
-                    .wheel
-                    .map_or(f64::INFINITY, |w| w.torque_limit);
-                limit - s.commands[j].thrust[2].abs()
-            }
+            PlanarGuard::WheelTorqueLimit(j) => self.wheel_laws[j].map_or(f64::INFINITY, |w| {
+                w.torque_limit - (s.commands[j].thrust[2] - s.inputs[j].torque).abs()
+            }),
             PlanarGuard::WheelFull(j) => {
-                let w = &self.plant.robots[j].wheel;
-                let h = self.plant.wheel_index(j).map_or(0.0, |i| z[i]);
-                w.and_then(|w| w.momentum_limit)
-                    .map_or(f64::INFINITY, |limit| limit - h.abs())
+                let limit = self.plant.robots[j].wheel.and_then(|w| w.momentum_limit);
+                match (limit, self.wheel(j, z)) {
+                    (Some(limit), Some((_, h))) => limit - h.abs(),
+                    _ => f64::INFINITY,
+                }
             }
             PlanarGuard::WheelUnloads(j) => {
-                -f64::from(mode.wheels_full[j]) * s.commands[j].thrust[2]
+                -f64::from(mode.wheels_full[j]) * (s.commands[j].thrust[2] - s.inputs[j].torque)
             }
         }
     }
@@ -259,6 +264,39 @@ impl PlanarLoop {
             if on != valve.is_commanded_on() {
                 valve.reevaluate(t, f64::from(u8::from(on)));
             }
+        }
+    }
+
+    /// Makes robot `j`'s wheel full or free, after a jump, as its momentum `h` and what it is
+    /// asked to give, `u = Tc - Tt`, say: a free wheel whose `|h|` has reached the limit `H`
+    /// (`reached`: its guard just fired) and would load further (`u h < 0`) becomes full on
+    /// the side `sign h`, held exactly at `+-H`; a full wheel asked to unload (`s u > 0`) is
+    /// free again. Each change re-allocates the robot's thrusters (the torque the allocation
+    /// is asked for jumps), which may change `Tt`: hence the repetition (at most four
+    /// passes).
+    fn settle_wheel(&self, t: f64, z: &mut [f64], j: usize, mode: &mut PlanarMode, reached: bool) {
+        let limit = self.plant.robots[j].wheel.and_then(|w| w.momentum_limit);
+        let (Some(limit), Some(i)) = (limit, self.plant.wheel_index(j)) else {
+            return;
+        };
+        for pass in 0..4 {
+            let s = self.signals(t, z, mode);
+            let u = s.commands[j].thrust[2] - s.inputs[j].torque;
+            let (h, full) = (z[i], mode.wheels_full[j]);
+            if full == 0 {
+                let at_limit = (reached && pass == 0) || h.abs() >= limit;
+                if !(at_limit && u * h < 0.0) {
+                    return;
+                }
+                let side: i8 = if h > 0.0 { 1 } else { -1 };
+                mode.wheels_full[j] = side;
+                z[i] = f64::from(side) * limit;
+            } else if f64::from(full) * u > 0.0 {
+                mode.wheels_full[j] = 0;
+            } else {
+                return;
+            }
+            self.reallocate_group(t, z, j, mode);
         }
     }
 
@@ -422,8 +460,8 @@ impl HybridModel for PlanarLoop {
                 mode.segment_end = self.next_corner(t);
                 self.reallocate(t, z, mode);
             }
-            Jump::Guard(i) => match self.guards[i] {
-                PlanarGuard::Allocation(g, _) => {
+            Jump::Guard(i) => {
+                if let PlanarGuard::Allocation(g, _) = self.guards[i] {
                     // The competitor that reached the current subset takes over.
                     let s = self.signals(t, z, mode);
                     if let Some(c) =
@@ -432,22 +470,7 @@ impl HybridModel for PlanarLoop {
                         self.command(t, g, c.mask, mode);
                     }
                 }
-                PlanarGuard::WheelFull(j) => {
-                    // Full on the side it reached (held exactly at the limit): its torque
-                    // towards that side jumps to the thrusters.
-                    let (Some(w), Some(h)) =
-                        (self.plant.robots[j].wheel, self.plant.wheel_index(j))
-                    else {
-                        return JumpAction::Continue;
-                    };
-                    let side: i8 = if z[h] >= 0.0 { 1 } else { -1 };
-                    mode.wheels_full[j] = side;
-                    z[h] = f64::from(side) * w.momentum_limit.unwrap_or(f64::INFINITY);
-                    self.reallocate_group(t, z, j, mode);
-                }
-                PlanarGuard::WheelUnloads(j) => mode.wheels_full[j] = 0,
-                _ => {}
-            },
+            }
             Jump::Time => {
                 let tiny = TIME_EPS * t.abs().max(1.0);
                 let corner = t + tiny >= mode.segment_end;
@@ -464,6 +487,18 @@ impl HybridModel for PlanarLoop {
                     self.reallocate(t, z, mode);
                 }
             }
+        }
+        // A wheel becomes full or free where its momentum and the robot's need say so: at its
+        // own guards, and after any switch that changes the thrusters' torque.
+        let reached = match cause {
+            Jump::Guard(i) => match self.guards[i] {
+                PlanarGuard::WheelFull(j) => Some(j),
+                _ => None,
+            },
+            Jump::Initial | Jump::Time => None,
+        };
+        for j in 0..self.plant.robot_count() {
+            self.settle_wheel(t, z, j, mode, reached == Some(j));
         }
         JumpAction::Continue
     }

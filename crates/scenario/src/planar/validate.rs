@@ -358,6 +358,7 @@ fn check_wheels(s: &PlanarScenario, f: &mut Findings) {
     {
         let p = |k: &str| format!("plant.robots[{i}].wheel.{k}");
         f.positive(&p("torque_limit"), w.torque_limit, "N m");
+        f.non_negative(&p("unload_gain"), w.unload_gain, "1/s");
         for (key, value, unit) in [
             ("inertia", w.inertia, "kg m^2"),
             ("momentum_limit", w.momentum_limit, "N m s"),
@@ -525,6 +526,12 @@ fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
         },
         controller: super::controller::control_of(&s.controller)?,
         references: [x, y, theta],
+        wheel_unload_gains: s
+            .plant
+            .robots
+            .iter()
+            .map(|r| r.wheel.as_ref().map_or(0.0, |w| w.unload_gain))
+            .collect(),
     })
 }
 
