@@ -15,9 +15,11 @@ mod model;
 mod record;
 mod run;
 mod validate;
+mod wheels;
 
 pub use build::{PlanarControl, PlanarLoop, PlanarSetup, RobotThrusters, SetupError};
 pub use config::PlanarScenario;
 pub use load::is_planar;
 pub use model::{PlanarGuard, PlanarMode};
 pub use run::{run_planar_to_dir, DisabledRecord, PlanarSummary, ThrusterRecord, WheelRecord};
+pub use wheels::TorqueSplit;

@@ -1,6 +1,6 @@
 //! The planar closed loop as a hybrid system: flow, guards, reset map, time events.
 
-use oosim_controllers::planar::{RobotCommand, WheelLaw};
+use oosim_controllers::planar::RobotCommand;
 use oosim_controllers::Thruster;
 use oosim_hybrid::{Direction, GuardKind, GuardSpec, HybridModel, Jump, JumpAction, SlidingPolicy};
 use oosim_plants::planar::{
@@ -191,12 +191,6 @@ impl PlanarLoop {
         }
     }
 
-    /// Robot `j`'s wheel law and momentum `h` (N m s) in `z`, if it has a wheel.
-    fn wheel(&self, j: usize, z: &[f64]) -> Option<(&WheelLaw, f64)> {
-        let law = self.wheel_laws[j].as_ref()?;
-        Some((law, z[self.plant.wheel_index(j)?]))
-    }
-
     /// The power (W) of robot `j`'s `k`-th enabled thruster when open:
     /// `R(theta_j) F d . (v_j + omega_j x R(theta_j) rho_k)`.
     fn thruster_power(&self, z: &[f64], j: usize, k: usize) -> f64 {
@@ -267,39 +261,6 @@ impl PlanarLoop {
         }
     }
 
-    /// Makes robot `j`'s wheel full or free, after a jump, as its momentum `h` and what it is
-    /// asked to give, `u = Tc - Tt`, say: a free wheel whose `|h|` has reached the limit `H`
-    /// (`reached`: its guard just fired) and would load further (`u h < 0`) becomes full on
-    /// the side `sign h`, held exactly at `+-H`; a full wheel asked to unload (`s u > 0`) is
-    /// free again. Each change re-allocates the robot's thrusters (the torque the allocation
-    /// is asked for jumps), which may change `Tt`: hence the repetition (at most four
-    /// passes).
-    fn settle_wheel(&self, t: f64, z: &mut [f64], j: usize, mode: &mut PlanarMode, reached: bool) {
-        let limit = self.plant.robots[j].wheel.and_then(|w| w.momentum_limit);
-        let (Some(limit), Some(i)) = (limit, self.plant.wheel_index(j)) else {
-            return;
-        };
-        for pass in 0..4 {
-            let s = self.signals(t, z, mode);
-            let u = s.commands[j].thrust[2] - s.inputs[j].torque;
-            let (h, full) = (z[i], mode.wheels_full[j]);
-            if full == 0 {
-                let at_limit = (reached && pass == 0) || h.abs() >= limit;
-                if !(at_limit && u * h < 0.0) {
-                    return;
-                }
-                let side: i8 = if h > 0.0 { 1 } else { -1 };
-                mode.wheels_full[j] = side;
-                z[i] = f64::from(side) * limit;
-            } else if f64::from(full) * u > 0.0 {
-                mode.wheels_full[j] = 0;
-            } else {
-                return;
-            }
-            self.reallocate_group(t, z, j, mode);
-        }
-    }
-
     /// Whether a valve of group `g` has a minimum on-time: its guard slots alternate (an
     /// ideal group keeps slot 0, so that the integrator's sliding check, which looks at the
     /// guard that fired in the new mode, sees the surface).
@@ -333,7 +294,7 @@ impl PlanarLoop {
 
     /// Group `g`'s allocation decided anew from its command (also where a wheel becomes full
     /// and the torque it gave jumps to the thrusters).
-    fn reallocate_group(&self, t: f64, z: &[f64], g: usize, mode: &mut PlanarMode) {
+    pub(super) fn reallocate_group(&self, t: f64, z: &[f64], g: usize, mode: &mut PlanarMode) {
         let s = self.signals(t, z, mode);
         let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
         self.command(t, g, mask, mode);

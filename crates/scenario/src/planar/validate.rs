@@ -277,7 +277,7 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
             }
         }
     }
-    check_wheels(s, &mut f);
+    super::wheels::check(s, &mut f);
     let th = &s.thrusters;
     f.positive("thrusters.force", th.force, "N");
     f.non_negative("thrusters.trigger", th.trigger, "N");
@@ -344,58 +344,6 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
         plant_level(s, &mut f);
     }
     f.0
-}
-
-/// The robots' `[plant.robots.wheel]` tables: positive limits and inertia, a speed limit only
-/// with the inertia and not beside a momentum limit, and the backstepping controller.
-fn check_wheels(s: &PlanarScenario, f: &mut Findings) {
-    for (i, w) in s
-        .plant
-        .robots
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| r.wheel.as_ref().map(|w| (i, w)))
-    {
-        let p = |k: &str| format!("plant.robots[{i}].wheel.{k}");
-        f.positive(&p("torque_limit"), w.torque_limit, "N m");
-        f.non_negative(&p("unload_gain"), w.unload_gain, "1/s");
-        for (key, value, unit) in [
-            ("inertia", w.inertia, "kg m^2"),
-            ("momentum_limit", w.momentum_limit, "N m s"),
-            ("speed_limit", w.speed_limit, "rad/s"),
-        ] {
-            if let Some(v) = value {
-                f.positive(&p(key), v, unit);
-            }
-        }
-        if w.speed_limit.is_some() {
-            let why = if w.momentum_limit.is_some() {
-                Some("`{}` and `momentum_limit` both limit the momentum: give one")
-            } else if w.inertia.is_none() {
-                Some("`{}` needs the wheel's `inertia` (the momentum limit is inertia x speed)")
-            } else {
-                None
-            };
-            if let Some(why) = why {
-                f.push(
-                    ErrorClass::Conflict,
-                    p("speed_limit"),
-                    why.replace("{}", &p("speed_limit")),
-                    "speed_limit".into(),
-                    "a speed limit (rad/s) with `inertia` and without `momentum_limit`",
-                );
-            }
-        }
-        if s.controller.kind == "pd_on_off" {
-            f.push(
-                ErrorClass::Conflict,
-                format!("plant.robots[{i}].wheel"),
-                format!("`plant.robots[{i}].wheel`: reaction wheels need kind = \"backstepping\" (the on-off PD baseline allocates its wrench over thrusters only)"),
-                "wheel".into(),
-                "no wheel under controller.kind = \"pd_on_off\"",
-            );
-        }
-    }
 }
 
 /// Checks that need the whole plant: the grasp matrix's rank, the enabled thrusters' count.
