@@ -363,7 +363,12 @@ fn a_full_wheel_holds_its_momentum_at_the_limit_until_it_unloads() {
         }
         fn on_event(&mut self, e: &oosim_hybrid::EventRecord<'_, PlanarLoop>) {
             if e.mode_before.wheels_full != e.mode_after.wheels_full {
-                let h = e.model.plant().wheels().map(|(_, _, i)| e.x_after[i]).collect();
+                let h = e
+                    .model
+                    .plant()
+                    .wheels()
+                    .map(|(_, _, i)| e.x_after[i])
+                    .collect();
                 let (before, after) = (&e.mode_before.wheels_full, &e.mode_after.wheels_full);
                 self.0.push((e.t, before.clone(), after.clone(), h));
             }
@@ -416,7 +421,10 @@ fn bad_wheel_tables_are_located_with_what_is_allowed() {
             "plant.robots[0].wheel.inertia",
         ),
         (
-            first("speed_limit = 200.0", "speed_limit = 200.0\nunload_gain = -1.0"),
+            first(
+                "speed_limit = 200.0",
+                "speed_limit = 200.0\nunload_gain = -1.0",
+            ),
             ErrorClass::OutOfRange,
             "plant.robots[0].wheel.unload_gain",
         ),
@@ -426,7 +434,10 @@ fn bad_wheel_tables_are_located_with_what_is_allowed() {
             "plant.robots[0].wheel.speed_limit",
         ),
         (
-            first("speed_limit = 200.0", "speed_limit = 200.0\nmomentum_limit = 30.0"),
+            first(
+                "speed_limit = 200.0",
+                "speed_limit = 200.0\nmomentum_limit = 30.0",
+            ),
             ErrorClass::Conflict,
             "plant.robots[0].wheel.speed_limit",
         ),
@@ -436,7 +447,10 @@ fn bad_wheel_tables_are_located_with_what_is_allowed() {
             "plant.robots[0].wheel.rpm",
         ),
         (
-            first("[plant.robots.wheel]\ntorque_limit = 5.0", "[plant.robots.wheel]"),
+            first(
+                "[plant.robots.wheel]\ntorque_limit = 5.0",
+                "[plant.robots.wheel]",
+            ),
             ErrorClass::MissingKey,
             "plant.robots[0].wheel.torque_limit",
         ),

@@ -149,16 +149,26 @@ impl PlanarBackstepping {
     /// true with one firm grasp, or two point grasps at distinct points.
     pub fn distributable(plant: &PlanarPlant) -> bool {
         let x = plant.nominal_state([0.0; 3]);
-        solve3(Self::gram(plant, &x, None), [1.0, 1.0, 1.0]).is_some()
+        let lengths: Vec<f64> = plant
+            .robots
+            .iter()
+            .map(|r| Self::moment_length(r, true))
+            .collect();
+        solve3(Self::gram(plant, &x, &lengths, None), [1.0, 1.0, 1.0]).is_some()
     }
 
-    fn gram(plant: &PlanarPlant, x: &[f64], without: Option<usize>) -> [[f64; 3]; 3] {
+    fn gram(
+        plant: &PlanarPlant,
+        x: &[f64],
+        lengths: &[f64],
+        without: Option<usize>,
+    ) -> [[f64; 3]; 3] {
         let mut m = [[0.0; 3]; 3];
-        for (i, r) in plant.robots.iter().enumerate() {
+        for (i, &w) in lengths.iter().enumerate().take(plant.robot_count()) {
             if Some(i) == without {
                 continue;
             }
-            let g = grasp_gram(Self::arm(plant, x, i), Self::moment_length(r));
+            let g = grasp_gram(Self::arm(plant, x, i), w);
             for a in 0..3 {
                 for b in 0..3 {
                     m[a][b] += g[a][b];
@@ -169,13 +179,14 @@ impl PlanarBackstepping {
     }
 
     /// The moment length `w` (m) of a robot's grasp in the distribution: 0 for a point grasp
-    /// (no moment column), [`WHEEL_MOMENT_LENGTH`] for a firm grasp by a robot with a
-    /// reaction wheel, [`MOMENT_LENGTH`] for other firm grasps.
-    fn moment_length(r: &oosim_plants::planar::PlanarRobot) -> f64 {
-        match (r.torque_limit, r.wheel) {
+    /// (no moment column), [`WHEEL_MOMENT_LENGTH`] for a firm grasp by a robot whose reaction
+    /// wheel can take torque (`wheel_free`: it is not full), [`MOMENT_LENGTH`] for other firm
+    /// grasps (a full wheel's robot is split like one without a wheel).
+    fn moment_length(r: &oosim_plants::planar::PlanarRobot, wheel_free: bool) -> f64 {
+        match (r.torque_limit, r.wheel.is_some() && wheel_free) {
             (None, _) => 0.0,
-            (Some(_), Some(_)) => WHEEL_MOMENT_LENGTH,
-            (Some(_), None) => MOMENT_LENGTH,
+            (Some(_), true) => WHEEL_MOMENT_LENGTH,
+            (Some(_), false) => MOMENT_LENGTH,
         }
     }
 
@@ -193,12 +204,25 @@ impl PlanarBackstepping {
 
     /// The controller's outputs for every robot into `out` (length `N`), from the plant
     /// (true masses), the state `x` (plant layout) and the body's desired `x`, `y`, `theta`
-    /// motion (m, rad and their rates).
+    /// motion (m, rad and their rates), every wheel free.
     pub fn output(
         &self,
         plant: &PlanarPlant,
         x: &[f64],
         desired: &[Desired; 3],
+        out: &mut [RobotCommand],
+    ) {
+        self.output_with_wheels(plant, x, desired, |_| true, out);
+    }
+
+    /// [`PlanarBackstepping::output`] with `wheel_free(j)` telling whether robot `j`'s wheel
+    /// (if any) can take torque; a full one's grasp is split with [`MOMENT_LENGTH`].
+    pub fn output_with_wheels(
+        &self,
+        plant: &PlanarPlant,
+        x: &[f64],
+        desired: &[Desired; 3],
+        wheel_free: impl Fn(usize) -> bool,
         out: &mut [RobotCommand],
     ) {
         let k0 = self.body_gain;
@@ -227,10 +251,18 @@ impl PlanarBackstepping {
             .iter()
             .map(|r| r.torque_limit.is_some())
             .collect();
-        let lengths: Vec<f64> = plant.robots.iter().map(Self::moment_length).collect();
+        let lengths: Vec<f64> = plant
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(j, r)| Self::moment_length(r, wheel_free(j)))
+            .collect();
         // u = -G+ W0.
-        let lambda =
-            solve3(Self::gram(plant, x, None), [-w0[0], -w0[1], -w0[2]]).unwrap_or([0.0; 3]);
+        let lambda = solve3(
+            Self::gram(plant, x, &lengths, None),
+            [-w0[0], -w0[1], -w0[2]],
+        )
+        .unwrap_or([0.0; 3]);
         let mut u: Vec<[f64; 3]> = (0..n)
             .map(|i| grasp_transpose(arms[i], lengths[i], lambda))
             .collect();
@@ -261,7 +293,7 @@ impl PlanarBackstepping {
                 };
                 let load = grasp_apply(arms[j], firm[j], own);
                 if let Some(l) = solve3(
-                    Self::gram(plant, x, Some(j)),
+                    Self::gram(plant, x, &lengths, Some(j)),
                     [-load[0], -load[1], -load[2]],
                 ) {
                     add3(&mut u[j], own);

@@ -9,4 +9,4 @@ pub mod wheel;
 pub use allocation::{AllocatedThruster, Allocation, AllocationConfig, Competitor, MAX_ALLOCATED};
 pub use backstepping::{PlanarBackstepping, RobotCommand, MOMENT_LENGTH, WHEEL_MOMENT_LENGTH};
 pub use pd::{PlanarPd, WrenchShare};
-pub use wheel::{wheel_torque, WheelLaw};
+pub use wheel::WheelLaw;

@@ -27,16 +27,12 @@
 //! right-hand side (guards that cut the step, like the manipulators' force limits); `Ta`
 //! enters only the allocation's margin, which is a guard, not the flow.
 //!
-//! With a momentum limit `H`, a wheel whose `|h|` has reached `H` is **full** on the side
-//! `s = sign h`: it may only unload, `q` keeps the sign of `s` (`h' = -q` moves `h` back
-//! towards zero), in both clamps,
-//!
-//! ```text
-//! clamp(u, 0, L)   (full at +H),    clamp(u, -L, 0)   (full at -H)
-//! ```
-//!
-//! so the torque the wheel can no longer give goes to the thrusters, and the wheel is free
-//! again where `s (Tc - Tt)` rises through zero (the robot's need turns to unloading it).
+//! With a momentum limit `H`, a wheel whose `|h|` has reached `H` while loading is **full**:
+//! it gives no torque (`q = 0`, `h` held at `+-H`), the allocation is asked for the whole
+//! `Tc`, and the grasp split treats its robot as one without a wheel
+//! ([`super::PlanarBackstepping::output_with_wheels`]), so the thrusters take over. It is free
+//! again where, were it free, it would unload: `s (Tc - Tt)` rising through zero, `s = sign h`
+//! and `Tc` the command of the split with the wheel free.
 
 use serde::{Deserialize, Serialize};
 
@@ -69,32 +65,27 @@ impl WheelLaw {
         )
     }
 
-    /// The torque `Ta = Tc - clamp(Tc + ku h)` (N m) the allocation is asked for, for the
-    /// robot's torque command `torque` (N m), the wheel's momentum `momentum` (N m s) and
-    /// `full` (see [`wheel_torque`]).
+    /// The torque `Ta = Tc - clamp(Tc + ku h, -L, L)` (N m) the allocation is asked for, for
+    /// the robot's torque command `torque` (N m) and the wheel's momentum `momentum`
+    /// (N m s); the whole `Tc` while the wheel is `full`.
     #[inline]
-    pub fn allocated(&self, torque: f64, momentum: f64, full: i8) -> f64 {
+    pub fn allocated(&self, torque: f64, momentum: f64, full: bool) -> f64 {
+        if full {
+            return torque;
+        }
         let share = torque + self.unload_gain * momentum;
-        torque - wheel_torque(share, self.torque_limit, full)
+        torque - share.clamp(-self.torque_limit, self.torque_limit)
     }
 
-    /// The wheel's torque on the robot `q = clamp(Tc - Tt)` (N m) for the robot's torque
-    /// command `torque` (N m), the firing thrusters' torque `thrusters` (N m) and `full`.
+    /// The wheel's torque on the robot `q = clamp(Tc - Tt, -L, L)` (N m) for the robot's
+    /// torque command `torque` (N m) and the firing thrusters' torque `thrusters` (N m); 0
+    /// while the wheel is `full`.
     #[inline]
-    pub fn torque(&self, torque: f64, thrusters: f64, full: i8) -> f64 {
-        wheel_torque(torque - thrusters, self.torque_limit, full)
-    }
-}
-
-/// `command` (N m) clamped to the wheel's torque limit `limit` (N m) as `full` allows: `0`
-/// for a wheel that may turn either way (`[-L, L]`), `+1` (`-1`) for one full at `+H` (`-H`)
-/// that may only unload (`[0, L]`, `[-L, 0]`).
-#[inline]
-pub fn wheel_torque(command: f64, limit: f64, full: i8) -> f64 {
-    match full {
-        0 => command.clamp(-limit, limit),
-        s if s > 0 => command.clamp(0.0, limit),
-        _ => command.clamp(-limit, 0.0),
+    pub fn torque(&self, torque: f64, thrusters: f64, full: bool) -> f64 {
+        if full {
+            return 0.0;
+        }
+        (torque - thrusters).clamp(-self.torque_limit, self.torque_limit)
     }
 }
 
@@ -103,29 +94,21 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_wheel_gives_the_command_within_its_limit_and_only_unloads_when_full() {
-        assert_eq!(wheel_torque(0.3, 0.5, 0), 0.3);
-        assert_eq!(wheel_torque(-0.8, 0.5, 0), -0.5);
-        assert_eq!(wheel_torque(0.8, 0.5, 0), 0.5);
-        // Full at +H: h' = -q may not be positive, so q >= 0.
-        assert_eq!(wheel_torque(-0.3, 0.5, 1), 0.0);
-        assert_eq!(wheel_torque(0.3, 0.5, 1), 0.3);
-        assert_eq!(wheel_torque(0.9, 0.5, 1), 0.5);
-        assert_eq!(wheel_torque(0.3, 0.5, -1), 0.0);
-        assert_eq!(wheel_torque(-0.9, 0.5, -1), -0.5);
-        // The allocation's share: h = 2 N m s at 0.25 1/s shifts the wheel's share by 0.5 N m.
+    fn the_wheel_gives_what_the_thrusters_leave_within_its_limit_and_nothing_when_full() {
         let law = WheelLaw {
             torque_limit: 1.0,
             unload_gain: 0.25,
         };
-        assert_eq!(law.allocated(0.2, 2.0, 0), -0.5);
-        // Above the limit the allocation gets the excess.
-        assert_eq!(law.allocated(1.8, 0.0, 0), 0.8);
-        assert_eq!(law.allocated(-0.8, 2.0, 1), -0.8);
+        // The allocation's share: h = 2 N m s at 0.25 1/s shifts the wheel's share by 0.5 N m.
+        assert_eq!(law.allocated(0.2, 2.0, false), -0.5);
+        // Above the limit the allocation gets the excess; a full wheel leaves it everything.
+        assert_eq!(law.allocated(1.8, 0.0, false), 0.8);
+        assert_eq!(law.allocated(-1.8, 0.0, false), -0.8);
+        assert_eq!(law.allocated(-0.8, 2.0, true), -0.8);
         // The wheel makes up what the thrusters' torque leaves, within its limit.
-        assert_eq!(law.torque(0.5, 2.0, 0), -1.0);
-        assert_eq!(law.torque(0.5, -0.25, 0), 0.75);
-        assert_eq!(law.torque(0.5, 2.0, 1), 0.0);
+        assert_eq!(law.torque(0.5, 2.0, false), -1.0);
+        assert_eq!(law.torque(0.5, -0.25, false), 0.75);
+        assert_eq!(law.torque(0.5, 0.0, true), 0.0);
         assert!(law.validate().is_ok());
         assert!(WheelLaw {
             unload_gain: -1.0,

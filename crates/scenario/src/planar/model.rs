@@ -9,6 +9,7 @@ use oosim_plants::planar::{
 use oosim_plants::Desired;
 
 use super::build::{Law, PlanarLoop};
+use super::wheels::UNLOAD_MARGIN;
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
@@ -44,9 +45,10 @@ pub enum PlanarGuard {
     /// `H - |h|` (N m s) of robot `j`'s wheel momentum against its momentum limit, watched
     /// while the wheel is not full: a jump (falling) that makes it full.
     WheelFull(usize),
-    /// `-s Tc` (N m) of robot `j`'s torque command, watched while its wheel is full on side
-    /// `s`: a jump (falling) where the command turns to unloading the wheel, which is free
-    /// again.
+    /// `d - s (Tc - Tt)` (N m), watched while robot `j`'s wheel is full on side `s`, with `Tc`
+    /// the torque command of the grasp split with that wheel free, `Tt` the firing thrusters'
+    /// torque and `d` a margin of 1% of the torque limit: a jump (falling) where the free
+    /// wheel would unload, and is free again.
     WheelUnloads(usize),
 }
 
@@ -128,12 +130,13 @@ impl PlanarLoop {
         let mut group_commands = [[0.0; 3]; MAX_ROBOTS];
         match &self.law {
             Law::Backstepping(c) => {
-                c.output(&self.plant, z, &desired, &mut commands[..n]);
+                let free = |j: usize| mode.wheels_full[j] == 0;
+                c.output_with_wheels(&self.plant, z, &desired, free, &mut commands[..n]);
                 for (j, (g, c)) in group_commands.iter_mut().zip(&commands[..n]).enumerate() {
                     *g = c.thrust;
                     // The wheel takes the torque it can; the thrusters get the rest.
                     if let Some((law, h)) = self.wheel(j, z) {
-                        g[2] = law.allocated(c.thrust[2], h, mode.wheels_full[j]);
+                        g[2] = law.allocated(c.thrust[2], h, mode.wheels_full[j] != 0);
                     }
                 }
             }
@@ -173,7 +176,7 @@ impl PlanarLoop {
             }
             // The wheel makes up what the firing thrusters' torque leaves of the command.
             let wheel = self.wheel_laws[j].as_ref().map_or(0.0, |law| {
-                -law.torque(c.thrust[2], w[2], mode.wheels_full[j])
+                -law.torque(c.thrust[2], w[2], mode.wheels_full[j] != 0)
             });
             inputs[j] = RobotInput {
                 thrust: [w[0], w[1]],
@@ -240,9 +243,10 @@ impl PlanarLoop {
                     _ => f64::INFINITY,
                 }
             }
-            PlanarGuard::WheelUnloads(j) => {
-                -f64::from(mode.wheels_full[j]) * (s.commands[j].thrust[2] - s.inputs[j].torque)
-            }
+            PlanarGuard::WheelUnloads(j) => self.wheel_laws[j].map_or(f64::INFINITY, |w| {
+                let u = self.free_wheel_command(z, mode, &s.desired, j) - s.inputs[j].torque;
+                UNLOAD_MARGIN * w.torque_limit - f64::from(mode.wheels_full[j]) * u
+            }),
         }
     }
 
@@ -286,7 +290,7 @@ impl PlanarLoop {
 
     /// Every group's allocation decided anew from its command (at `t = 0` and at corners,
     /// where the commands jump with the reference's acceleration).
-    fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
+    pub(super) fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
         for g in 0..self.groups.len() {
             self.reallocate_group(t, z, g, mode);
         }
@@ -451,15 +455,12 @@ impl HybridModel for PlanarLoop {
         }
         // A wheel becomes full or free where its momentum and the robot's need say so: at its
         // own guards, and after any switch that changes the thrusters' torque.
-        let reached = match cause {
-            Jump::Guard(i) => match self.guards[i] {
-                PlanarGuard::WheelFull(j) => Some(j),
-                _ => None,
-            },
+        let fired = match cause {
+            Jump::Guard(i) => Some(self.guards[i]),
             Jump::Initial | Jump::Time => None,
         };
         for j in 0..self.plant.robot_count() {
-            self.settle_wheel(t, z, j, mode, reached == Some(j));
+            self.settle_wheel(t, z, j, mode, fired);
         }
         JumpAction::Continue
     }

@@ -210,26 +210,26 @@ impl Observer<PlanarLoop> for PlanarRecorder {
             }
         }
         self.wheel_peaks(model, e.x_after);
+        // A wheel becomes full or free at its own guards and after any switch (docs/planar.md).
+        let plant = model.plant();
+        for (w, (j, _, i)) in plant.wheels().enumerate() {
+            let (before, after) = (e.mode_before.wheels_full[j], e.mode_after.wheels_full[j]);
+            if before != after {
+                let full = after != 0;
+                if full {
+                    self.wheel_full_events[w] += 1;
+                }
+                let kind = if full { "wheel_full" } else { "wheel_free" };
+                let name = format!("robot{}.wheel", j + 1);
+                self.event(e.t, kind, &name, e.x_after[i], e.x_after);
+            }
+        }
         if let EventKind::Guard { guard, .. } = e.kind {
-            let plant = model.plant();
-            match model.guard_ids()[guard] {
-                PlanarGuard::Reach(j) => {
-                    self.reach_events += 1;
-                    let lever = plant.grasp_lever(e.x_after, j);
-                    let d = lever[0].hypot(lever[1]);
-                    self.event(e.t, "reach", &format!("robot{}", j + 1), d, e.x_after);
-                }
-                PlanarGuard::WheelFull(j) | PlanarGuard::WheelUnloads(j) => {
-                    let full = e.mode_after.wheels_full[j] != 0;
-                    let w = plant.wheels().position(|(r, _, _)| r == j);
-                    if let (true, Some(w)) = (full, w) {
-                        self.wheel_full_events[w] += 1;
-                    }
-                    let h = plant.wheel_index(j).map_or(0.0, |i| e.x_after[i]);
-                    let kind = if full { "wheel_full" } else { "wheel_free" };
-                    self.event(e.t, kind, &format!("robot{}.wheel", j + 1), h, e.x_after);
-                }
-                _ => {}
+            if let PlanarGuard::Reach(j) = model.guard_ids()[guard] {
+                self.reach_events += 1;
+                let lever = plant.grasp_lever(e.x_after, j);
+                let d = lever[0].hypot(lever[1]);
+                self.event(e.t, "reach", &format!("robot{}", j + 1), d, e.x_after);
             }
         }
     }

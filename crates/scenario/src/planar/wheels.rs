@@ -2,11 +2,13 @@
 //! `[plant.robots.wheel]`, the wheel's law as the loop reads it, and the full/free rule at
 //! the momentum limit applied after every jump.
 
-use oosim_controllers::planar::WheelLaw;
+use oosim_controllers::planar::{RobotCommand, WheelLaw};
+use oosim_plants::planar::MAX_ROBOTS;
+use oosim_plants::Desired;
 
-use super::build::PlanarLoop;
+use super::build::{Law, PlanarLoop};
 use super::config::PlanarScenario;
-use super::model::PlanarMode;
+use super::model::{PlanarGuard, PlanarMode};
 use super::validate::Findings;
 use crate::diagnostic::ErrorClass;
 
@@ -62,6 +64,12 @@ pub(super) fn check(s: &PlanarScenario, f: &mut Findings) {
     }
 }
 
+/// The margin `d / L` (of the torque limit `L`) by which a full wheel must be asked to unload
+/// before it is free again: it then leaves its limit at a non-zero rate, so that the guard
+/// watching the limit is armed again (a guard that starts on its surface at zero rate waits
+/// until it has left it), and a need that turns back at once is caught there.
+pub const UNLOAD_MARGIN: f64 = 1e-2;
+
 /// How robot `j`'s torque is shared at one point ([`PlanarLoop::torque_split`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueSplit {
@@ -101,43 +109,70 @@ impl PlanarLoop {
         })
     }
 
-    /// Makes robot `j`'s wheel full or free, after a jump, as its momentum `h` and what it is
-    /// asked to give, `u = Tc - Tt`, say: a free wheel whose `|h|` has reached the limit `H`
-    /// (`reached`: its guard just fired) and would load further (`u h < 0`) becomes full on
-    /// the side `sign h`, held exactly at `+-H`; a full wheel asked to unload (`s u > 0`) is
-    /// free again. Each change re-allocates the robot's thrusters (the torque the allocation
-    /// is asked for jumps), which may change `Tt`: hence the repetition (at most four
-    /// passes).
+    /// Robot `j`'s torque command `Tc` (N m) at the state `z` for the body's desired motion
+    /// `desired`, from the grasp split with its wheel free (the other wheels as `mode` has
+    /// them): what decides whether a full wheel would unload.
+    pub(super) fn free_wheel_command(
+        &self,
+        z: &[f64],
+        mode: &PlanarMode,
+        desired: &[Desired; 3],
+        j: usize,
+    ) -> f64 {
+        let Law::Backstepping(c) = &self.law else {
+            return 0.0;
+        };
+        let n = self.plant.robot_count();
+        let mut out = [RobotCommand::default(); MAX_ROBOTS];
+        let free = |i: usize| i == j || mode.wheels_full[i] == 0;
+        c.output_with_wheels(&self.plant, z, desired, free, &mut out[..n]);
+        out[j].thrust[2]
+    }
+
+    /// Makes robot `j`'s wheel full or free, after a jump, as its momentum `h` and the torque
+    /// it would give if free, `u = Tc - Tt` (the split with the wheel free), say: a free wheel
+    /// whose `|h|` has reached the limit `H` and would load further (`u h < 0`) becomes full
+    /// on the side `s = sign h`, held exactly at `s H`; a full wheel that would unload by more
+    /// than [`UNLOAD_MARGIN`] (`s u > d`) is free again. `fired` is the guard that fired, if
+    /// any: at its own guard the wheel changes whatever the rounding of the located crossing.
+    /// Each change re-allocates every robot's thrusters (the grasp split and the torque the
+    /// allocation is asked for jump), which may change `Tt`: hence the repetition (at most
+    /// four passes).
     pub(super) fn settle_wheel(
         &self,
         t: f64,
         z: &mut [f64],
         j: usize,
         mode: &mut PlanarMode,
-        reached: bool,
+        fired: Option<PlanarGuard>,
     ) {
-        let limit = self.plant.robots[j].wheel.and_then(|w| w.momentum_limit);
-        let (Some(limit), Some(i)) = (limit, self.plant.wheel_index(j)) else {
+        let Some(w) = self.plant.robots[j].wheel else {
             return;
         };
+        let (Some(limit), Some(i)) = (w.momentum_limit, self.plant.wheel_index(j)) else {
+            return;
+        };
+        let margin = UNLOAD_MARGIN * w.torque_limit;
         for pass in 0..4 {
             let s = self.signals(t, z, mode);
-            let u = s.commands[j].thrust[2] - s.inputs[j].torque;
+            let u = self.free_wheel_command(z, mode, &s.desired, j) - s.inputs[j].torque;
             let (h, full) = (z[i], mode.wheels_full[j]);
+            let at = |g: PlanarGuard| pass == 0 && fired == Some(g);
             if full == 0 {
-                let at_limit = (reached && pass == 0) || h.abs() >= limit;
+                let at_limit = at(PlanarGuard::WheelFull(j)) || h.abs() >= limit;
                 if !(at_limit && u * h < 0.0) {
                     return;
                 }
                 let side: i8 = if h > 0.0 { 1 } else { -1 };
                 mode.wheels_full[j] = side;
                 z[i] = f64::from(side) * limit;
-            } else if f64::from(full) * u > 0.0 {
+            } else if at(PlanarGuard::WheelUnloads(j)) || f64::from(full) * u > margin {
                 mode.wheels_full[j] = 0;
             } else {
                 return;
             }
-            self.reallocate_group(t, z, j, mode);
+            // The grasp split changes with the wheel's state: every robot's command jumps.
+            self.reallocate(t, z, mode);
         }
     }
 }
