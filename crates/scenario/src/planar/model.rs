@@ -175,8 +175,20 @@ impl PlanarLoop {
                 }
             }
             // The wheel makes up what the firing thrusters' torque leaves of the command.
-            let wheel = self.wheel_laws[j].as_ref().map_or(0.0, |law| {
-                -law.torque(c.thrust[2], w[2], mode.wheels_full[j] != 0)
+            let wheel = self.wheel(j, z).map_or(0.0, |(law, h)| {
+                let tau_w = -law.torque(c.thrust[2], w[2], mode.wheels_full[j] != 0);
+                // A free wheel past its limit gives no torque that loads it further: the
+                // bound holds even where the integrator missed the `wheel_full` crossing
+                // (the next jump then makes it full).
+                let past = self.plant.robots[j]
+                    .wheel
+                    .and_then(|w| w.momentum_limit)
+                    .is_some_and(|limit| h.abs() > limit && tau_w * h > 0.0);
+                if past {
+                    0.0
+                } else {
+                    tau_w
+                }
             });
             inputs[j] = RobotInput {
                 thrust: [w[0], w[1]],
