@@ -350,7 +350,9 @@ fn a_full_wheel_holds_its_momentum_at_the_limit_until_it_unloads() {
     let (mut model, mut mode) = PlanarLoop::new(s.to_setup()).unwrap();
     let limit = 0.2 * 50.0;
     let mut z = model.initial_state(0.0);
-    struct Events(Vec<(f64, Vec<i8>, Vec<i8>, Vec<f64>)>, f64);
+    /// A change of the wheels' state: time, before, after, the momenta after.
+    type Change = (f64, Vec<i8>, Vec<i8>, Vec<f64>);
+    struct Events(Vec<Change>, f64);
     impl oosim_hybrid::Observer<PlanarLoop> for Events {
         fn on_step(&mut self, s: &oosim_hybrid::StepView<'_, PlanarLoop>) {
             let mut z = vec![0.0; s.dim()];

@@ -71,7 +71,7 @@ impl PlanarPd {
 ///
 /// Robot `j`'s wrench `(fj, mj)` (body frame, N, and N m about its centre of mass) adds
 /// `Gj (fj, mj / w) = (fj, sj x fj + mj)` to the assembly's wrench about the combined centre
-/// of mass (`sj` its offset, `w` = [`MOMENT_LENGTH`](super::MOMENT_LENGTH)). The split minimises
+/// of mass (`sj` its offset, `w` = [`MOMENT_LENGTH`]). The split minimises
 /// `sum_j |fj|^2 + (mj / w)^2` subject to `sum_j Gj (fj, mj / w) = W`, i.e.
 /// `(fj, mj / w) = Gj^T (sum_i Gi Gi^T)^-1 W`: a torque goes mostly into forces at the robots'
 /// lever arms. Every `Gj` is invertible (`det = w`), so the sum is always invertible.
