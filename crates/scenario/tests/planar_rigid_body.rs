@@ -2,11 +2,15 @@
 //! by conservative arms keeps its angular momentum and energy over 1000 s, and one thruster's
 //! firing gives the closed-form translation and rotation.
 
+#[path = "support/planar_springs.rs"]
+mod planar_springs;
+
 use oosim_hybrid::{HybridModel, Jump, JumpAction, Simulator, SolverConfig, Tolerance};
 use oosim_plants::planar::{
-    add, block, cross, rotate, sub, PlanarBody, PlanarPlant, PlanarRobot, RobotInput, Shape,
-    ThrusterMount, OMEGA, THETA, VX, VY, X, Y,
+    block, PlanarBody, PlanarPlant, PlanarRobot, RobotInput, Shape, ThrusterMount, OMEGA, THETA,
+    VX, VY, X, Y,
 };
+use planar_springs::SpringArms;
 
 fn robot(grasp: [f64; 2], base_offset: [f64; 2], attitude: f64) -> PlanarRobot {
     PlanarRobot {
@@ -20,57 +24,6 @@ fn robot(grasp: [f64; 2], base_offset: [f64; 2], attitude: f64) -> PlanarRobot {
         force_limit: 500.0,
         torque_limit: Some(100.0),
         wheel: None,
-    }
-}
-
-/// The plant with every manipulator a linear spring of stiffness `k` (N/m) between the
-/// robot's centre of mass and its nominal base point `qi = r0 + R(theta0)(gi + bi)` on the
-/// body: force `fi = -k (ri - qi)` on the robot at its centre of mass (hence the arm torque
-/// `taui = -(pi - ri) x fi` that cancels its lever moment), its reaction at `qi`. Potential
-/// `k |ri - qi|^2 / 2`: the total energy and angular momentum are invariants.
-struct SpringArms {
-    plant: PlanarPlant,
-    k: f64,
-}
-
-impl SpringArms {
-    fn inputs(&self, x: &[f64]) -> Vec<RobotInput> {
-        (0..self.plant.robot_count())
-            .map(|i| {
-                let r = &self.plant.robots[i];
-                let q = add([x[X], x[Y]], rotate(x[THETA], add(r.grasp, r.base_offset)));
-                let b = block(i + 1);
-                let stretch = sub([x[b + X], x[b + Y]], q);
-                let f = [-self.k * stretch[0], -self.k * stretch[1]];
-                RobotInput {
-                    grasp_force: f,
-                    grasp_torque: -cross(self.plant.grasp_lever(x, i), f),
-                    ..Default::default()
-                }
-            })
-            .collect()
-    }
-
-    fn energy(&self, x: &[f64]) -> f64 {
-        let potential: f64 = self
-            .inputs(x)
-            .iter()
-            .map(|u| 0.5 * (u.grasp_force[0].powi(2) + u.grasp_force[1].powi(2)) / self.k)
-            .sum();
-        self.plant.kinetic_energy(x) + potential
-    }
-}
-
-impl HybridModel for SpringArms {
-    type Mode = ();
-    fn dim(&self) -> usize {
-        self.plant.dim()
-    }
-    fn flow(&self, _t: f64, x: &[f64], _m: &(), dx: &mut [f64]) {
-        self.plant.flow(x, &self.inputs(x), dx);
-    }
-    fn jump(&mut self, _c: Jump, _t: f64, _x: &mut [f64], _m: &mut ()) -> JumpAction {
-        JumpAction::Continue
     }
 }
 

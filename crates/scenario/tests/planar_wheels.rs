@@ -3,13 +3,17 @@
 //! loop's torque split saturates at the wheel's limit, the wheeled slew against the wheel-less
 //! one, the full/free rule at a momentum limit, and located errors for bad wheel tables.
 
+#[path = "support/planar_springs.rs"]
+mod planar_springs;
+
 use oosim_hybrid::{HybridModel, Jump, JumpAction, Simulator, SolverConfig, Tolerance};
 use oosim_plants::planar::{
-    add, block, rotate, sub, PlanarBody, PlanarPlant, PlanarRobot, ReactionWheel, RobotInput,
-    Shape, OMEGA, THETA, VX, VY, X, Y,
+    block, PlanarBody, PlanarPlant, PlanarRobot, ReactionWheel, RobotInput, Shape, OMEGA, THETA,
+    VX, VY, X, Y,
 };
 use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
 use oosim_scenario::ErrorClass;
+use planar_springs::SpringArms;
 
 fn robot(grasp: [f64; 2], base_offset: [f64; 2], wheel: Option<ReactionWheel>) -> PlanarRobot {
     PlanarRobot {
@@ -32,53 +36,6 @@ fn wheel() -> Option<ReactionWheel> {
         inertia: None,
         momentum_limit: None,
     })
-}
-
-/// Springs from each robot's centre of mass to its nominal point on the body (as in
-/// `planar_rigid_body.rs`) and, on the wheeled robots, a wheel torque that is any smooth
-/// function of the state: `tau_w = 0.8 sin(theta_j - theta0 - phi_j) + 0.3 omega_j - 0.05 h`.
-/// Nothing external acts: the total angular momentum, wheels included, is an invariant.
-struct WheeledSprings {
-    plant: PlanarPlant,
-    k: f64,
-}
-
-impl WheeledSprings {
-    fn inputs(&self, x: &[f64]) -> Vec<RobotInput> {
-        (0..self.plant.robot_count())
-            .map(|i| {
-                let r = &self.plant.robots[i];
-                let q = add([x[X], x[Y]], rotate(x[THETA], add(r.grasp, r.base_offset)));
-                let b = block(i + 1);
-                let stretch = sub([x[b + X], x[b + Y]], q);
-                let f = [-self.k * stretch[0], -self.k * stretch[1]];
-                let lever = self.plant.grasp_lever(x, i);
-                let wheel_torque = self.plant.wheel_index(i).map_or(0.0, |w| {
-                    0.8 * (x[b + THETA] - x[THETA] - r.attitude).sin() + 0.3 * x[b + OMEGA]
-                        - 0.05 * x[w]
-                });
-                RobotInput {
-                    grasp_force: f,
-                    grasp_torque: -(lever[0] * f[1] - lever[1] * f[0]),
-                    wheel_torque,
-                    ..Default::default()
-                }
-            })
-            .collect()
-    }
-}
-
-impl HybridModel for WheeledSprings {
-    type Mode = ();
-    fn dim(&self) -> usize {
-        self.plant.dim()
-    }
-    fn flow(&self, _t: f64, x: &[f64], _m: &(), dx: &mut [f64]) {
-        self.plant.flow(x, &self.inputs(x), dx);
-    }
-    fn jump(&mut self, _c: Jump, _t: f64, _x: &mut [f64], _m: &mut ()) -> JumpAction {
-        JumpAction::Continue
-    }
 }
 
 fn tight() -> SolverConfig {
@@ -120,7 +77,7 @@ fn wheels_keep_the_total_angular_momentum_over_1000_s() {
     }
     x[24] = 1.5; // robot 1's wheel
     x[25] = -0.7; // robot 3's wheel
-    let mut model = WheeledSprings { plant, k: 10.0 };
+    let mut model = SpringArms { plant, k: 10.0 };
     let l0 = model.plant.angular_momentum(&x);
     let (h0, w0) = (x[24], x[25]);
     let mut sim = Simulator::new(tight());

@@ -100,7 +100,7 @@ mod tests {
             unload_gain: 0.25,
         };
         // The allocation's share: h = 2 N m s at 0.25 1/s shifts the wheel's share by 0.5 N m.
-        assert_eq!(law.allocated(0.2, 2.0, false), -0.5);
+        assert_eq!(law.allocated(0.25, 2.0, false), -0.5);
         // Above the limit the allocation gets the excess; a full wheel leaves it everything.
         assert_eq!(law.allocated(1.8, 0.0, false), 0.8);
         assert_eq!(law.allocated(-1.8, 0.0, false), -0.8);

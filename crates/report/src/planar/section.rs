@@ -292,6 +292,7 @@ fn scenario(d: &mut Document, run: &PlanarRun) {
         ]);
     }
     d.table(t);
+    wheels(d, run);
     let (ep, ea) = worst_body_errors(run);
     d.para(format!(
         "Propellant from the impulse with {how}. Body: worst position error {} m, worst attitude error {} deg over the output rows; RMS {} m and {} rad (quadratures); thruster work {} J, manipulator energy {} J.",
@@ -312,6 +313,37 @@ fn scenario(d: &mut Document, run: &PlanarRun) {
         ),
         animation::animation(run),
     );
+}
+
+/// The reaction wheels' table, where the scenario has any: limits, the peak momentum and speed
+/// over the run (summary.json) and how often a wheel filled.
+fn wheels(d: &mut Document, run: &PlanarRun) {
+    if run.summary.wheels.is_empty() {
+        return;
+    }
+    let mut t = Table::new(&[
+        "wheel",
+        "torque limit (N m)",
+        "momentum limit (N m s)",
+        "peak momentum (N m s)",
+        "peak speed (rad/s)",
+        "final momentum (N m s)",
+        "times full",
+    ]);
+    for (w, (_, wheel, _)) in run.summary.wheels.iter().zip(run.setup.plant.wheels()) {
+        let limit = wheel.momentum_limit.map_or("none".to_owned(), num);
+        let speed = w.peak_speed.map_or("(no inertia)".to_owned(), num);
+        t.row(&[
+            format!("`{}.wheel`", w.robot),
+            num(wheel.torque_limit),
+            limit,
+            num(w.peak_momentum),
+            speed,
+            num(w.final_momentum),
+            w.full_events.to_string(),
+        ]);
+    }
+    d.table(t);
 }
 
 /// The planar section: an overview table, then per scenario its figures, tables and
