@@ -195,6 +195,7 @@ fn pairs(events: &str, t_end: f64) -> BTreeSet<(String, u64, u64)> {
 
 #[test]
 fn raster_bars_are_the_events_on_off_pairs() {
+    let mut fired = 0;
     for run in runs() {
         let (_, events) = files_of(&run.scenario);
         let t_end = run.summary.t_end;
@@ -220,9 +221,17 @@ fn raster_bars_are_the_events_on_off_pairs() {
             }
         }
         let expected = pairs(&events, t_end);
-        assert!(!expected.is_empty(), "{}", run.summary.name);
+        // A run without firings (the wheeled slew) has no bars, and must show none.
+        assert_eq!(
+            expected.is_empty(),
+            run.summary.firings == 0,
+            "{}",
+            run.summary.name
+        );
+        fired += usize::from(!expected.is_empty());
         assert_eq!(bars, expected, "{}", run.summary.name);
     }
+    assert!(fired >= 5, "{fired} planar runs with firings");
 }
 
 /// `(key times, values)` of the first `animateTransform` of `type` after `from` in `svg`.
