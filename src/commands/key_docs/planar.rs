@@ -83,6 +83,36 @@ pub const PLANAR_KEY_DOCS: &[KeyDoc] = &[
         "plant.robots.thrusters",
         "the robot's thrusters, [[plant.robots.thrusters]] tables (robot frame); absent = the default eight at thrusters.force",
     ),
+    optional(
+        Some("planar"),
+        "plant.robots.wheel",
+        "the robot's reaction wheel, a [plant.robots.wheel] table; absent = no wheel",
+    ),
+    of(
+        "planar",
+        "plant.robots.wheel.torque_limit",
+        "largest wheel torque L, N m; > 0",
+    ),
+    optional(
+        Some("planar"),
+        "plant.robots.wheel.inertia",
+        "rotor inertia about its axis, kg m^2; > 0; needed by speed_limit; absent = not modelled",
+    ),
+    optional(
+        Some("planar"),
+        "plant.robots.wheel.momentum_limit",
+        "largest wheel momentum relative to the robot, N m s; > 0; absent = unlimited; not with speed_limit",
+    ),
+    optional(
+        Some("planar"),
+        "plant.robots.wheel.speed_limit",
+        "largest wheel speed relative to the robot, rad/s; > 0; the momentum limit is inertia x speed_limit",
+    ),
+    optional(
+        Some("planar"),
+        "plant.robots.wheel.unload_gain",
+        "unloading gain ku, 1/s; >= 0; default 0.1: the wheel is commanded the robot's torque plus ku h",
+    ),
     of(
         "planar",
         "plant.robots.thrusters.position",

@@ -67,25 +67,24 @@ pub struct RobotCommand {
 /// deliver as forces) rather than into moments the robots' thrusters would have to cancel.
 pub const MOMENT_LENGTH: f64 = 0.1;
 
-/// `Gi Gi^T` of one grasp with arm `a` (m), moment column if `firm`.
-pub(super) fn grasp_gram(a: [f64; 2], firm: bool) -> [[f64; 3]; 3] {
-    let w2 = if firm {
-        MOMENT_LENGTH * MOMENT_LENGTH
-    } else {
-        0.0
-    };
+/// The moment length `w` (m) of a firm grasp whose robot has a reaction wheel: the wheel
+/// gives the moment without propellant, so the split puts a body torque mostly into the
+/// wheeled robots' moments (a moment weighs like a force at 10 m) rather than into forces at
+/// their lever arms, which their thrusters would have to deliver.
+pub const WHEEL_MOMENT_LENGTH: f64 = 10.0;
+
+/// `Gi Gi^T` of one grasp with arm `a` (m) and moment length `w` (m; 0 for a point grasp,
+/// which has no moment column).
+pub(super) fn grasp_gram(a: [f64; 2], w: f64) -> [[f64; 3]; 3] {
+    let w2 = w * w;
     let t = a[0] * a[0] + a[1] * a[1] + w2;
     [[1.0, 0.0, -a[1]], [0.0, 1.0, a[0]], [-a[1], a[0], t]]
 }
 
-/// `Gi^T lambda` (with the moment column's weight): the wrench `(fx, fy, m)` of one grasp
-/// (`m = 0` for a point grasp).
-pub(super) fn grasp_transpose(a: [f64; 2], firm: bool, l: [f64; 3]) -> [f64; 3] {
-    let w2 = if firm {
-        MOMENT_LENGTH * MOMENT_LENGTH
-    } else {
-        0.0
-    };
+/// `Gi^T lambda` (with the moment column's weight `w^2`, m^2; `w = 0` for a point grasp):
+/// the wrench `(fx, fy, m)` of one grasp (`m = 0` for a point grasp).
+pub(super) fn grasp_transpose(a: [f64; 2], w: f64, l: [f64; 3]) -> [f64; 3] {
+    let w2 = w * w;
     [l[0] - a[1] * l[2], l[1] + a[0] * l[2], w2 * l[2]]
 }
 
@@ -150,16 +149,26 @@ impl PlanarBackstepping {
     /// true with one firm grasp, or two point grasps at distinct points.
     pub fn distributable(plant: &PlanarPlant) -> bool {
         let x = plant.nominal_state([0.0; 3]);
-        solve3(Self::gram(plant, &x, None), [1.0, 1.0, 1.0]).is_some()
+        let lengths: Vec<f64> = plant
+            .robots
+            .iter()
+            .map(|r| Self::moment_length(r, true))
+            .collect();
+        solve3(Self::gram(plant, &x, &lengths, None), [1.0, 1.0, 1.0]).is_some()
     }
 
-    fn gram(plant: &PlanarPlant, x: &[f64], without: Option<usize>) -> [[f64; 3]; 3] {
+    fn gram(
+        plant: &PlanarPlant,
+        x: &[f64],
+        lengths: &[f64],
+        without: Option<usize>,
+    ) -> [[f64; 3]; 3] {
         let mut m = [[0.0; 3]; 3];
-        for (i, r) in plant.robots.iter().enumerate() {
+        for (i, &w) in lengths.iter().enumerate().take(plant.robot_count()) {
             if Some(i) == without {
                 continue;
             }
-            let g = grasp_gram(Self::arm(plant, x, i), r.torque_limit.is_some());
+            let g = grasp_gram(Self::arm(plant, x, i), w);
             for a in 0..3 {
                 for b in 0..3 {
                     m[a][b] += g[a][b];
@@ -167,6 +176,18 @@ impl PlanarBackstepping {
             }
         }
         m
+    }
+
+    /// The moment length `w` (m) of a robot's grasp in the distribution: 0 for a point grasp
+    /// (no moment column), [`WHEEL_MOMENT_LENGTH`] for a firm grasp by a robot whose reaction
+    /// wheel can take torque (`wheel_free`: it is not full), [`MOMENT_LENGTH`] for other firm
+    /// grasps (a full wheel's robot is split like one without a wheel).
+    fn moment_length(r: &oosim_plants::planar::PlanarRobot, wheel_free: bool) -> f64 {
+        match (r.torque_limit, r.wheel.is_some() && wheel_free) {
+            (None, _) => 0.0,
+            (Some(_), true) => WHEEL_MOMENT_LENGTH,
+            (Some(_), false) => MOMENT_LENGTH,
+        }
     }
 
     /// The arm of robot `i`'s grasp in the distribution (m): for a firm grasp the robot's
@@ -183,12 +204,25 @@ impl PlanarBackstepping {
 
     /// The controller's outputs for every robot into `out` (length `N`), from the plant
     /// (true masses), the state `x` (plant layout) and the body's desired `x`, `y`, `theta`
-    /// motion (m, rad and their rates).
+    /// motion (m, rad and their rates), every wheel free.
     pub fn output(
         &self,
         plant: &PlanarPlant,
         x: &[f64],
         desired: &[Desired; 3],
+        out: &mut [RobotCommand],
+    ) {
+        self.output_with_wheels(plant, x, desired, |_| true, out);
+    }
+
+    /// [`PlanarBackstepping::output`] with `wheel_free(j)` telling whether robot `j`'s wheel
+    /// (if any) can take torque; a full one's grasp is split with [`MOMENT_LENGTH`].
+    pub fn output_with_wheels(
+        &self,
+        plant: &PlanarPlant,
+        x: &[f64],
+        desired: &[Desired; 3],
+        wheel_free: impl Fn(usize) -> bool,
         out: &mut [RobotCommand],
     ) {
         let k0 = self.body_gain;
@@ -217,11 +251,20 @@ impl PlanarBackstepping {
             .iter()
             .map(|r| r.torque_limit.is_some())
             .collect();
+        let lengths: Vec<f64> = plant
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(j, r)| Self::moment_length(r, wheel_free(j)))
+            .collect();
         // u = -G+ W0.
-        let lambda =
-            solve3(Self::gram(plant, x, None), [-w0[0], -w0[1], -w0[2]]).unwrap_or([0.0; 3]);
+        let lambda = solve3(
+            Self::gram(plant, x, &lengths, None),
+            [-w0[0], -w0[1], -w0[2]],
+        )
+        .unwrap_or([0.0; 3]);
         let mut u: Vec<[f64; 3]> = (0..n)
-            .map(|i| grasp_transpose(arms[i], firm[i], lambda))
+            .map(|i| grasp_transpose(arms[i], lengths[i], lambda))
             .collect();
         // Corrections Tj and the internal term.
         let mut corr = vec![[0.0; 3]; n];
@@ -250,12 +293,12 @@ impl PlanarBackstepping {
                 };
                 let load = grasp_apply(arms[j], firm[j], own);
                 if let Some(l) = solve3(
-                    Self::gram(plant, x, Some(j)),
+                    Self::gram(plant, x, &lengths, Some(j)),
                     [-load[0], -load[1], -load[2]],
                 ) {
                     add3(&mut u[j], own);
                     for i in (0..n).filter(|&i| i != j) {
-                        add3(&mut u[i], grasp_transpose(arms[i], firm[i], l));
+                        add3(&mut u[i], grasp_transpose(arms[i], lengths[i], l));
                     }
                 }
             }
@@ -320,6 +363,7 @@ mod tests {
                 reach: 3.0,
                 force_limit: 1e4,
                 torque_limit: if i == 2 { None } else { Some(1e3) },
+                wheel: None,
             })
             .collect();
         PlanarPlant::new(
@@ -381,6 +425,7 @@ mod tests {
                 torque: o.thrust[2],
                 grasp_force: o.grasp_force,
                 grasp_torque: o.grasp_torque,
+                wheel_torque: 0.0,
             })
             .collect();
         let mut dx = vec![0.0; p.dim()];

@@ -9,6 +9,7 @@ use oosim_plants::planar::{
 use oosim_plants::Desired;
 
 use super::build::{Law, PlanarLoop};
+use super::wheels::UNLOAD_MARGIN;
 
 const TIME_EPS: f64 = 4.0 * f64::EPSILON;
 
@@ -38,6 +39,17 @@ pub enum PlanarGuard {
     ThrusterPower(usize, usize),
     /// `reach - |pj - rj|` (m) of robot `j`: observed (an event where the grasp leaves reach).
     Reach(usize),
+    /// `L - |Tc|` (N m) of robot `j`'s torque command against its wheel's torque limit: a
+    /// kink (the wheel's share saturates).
+    WheelTorqueLimit(usize),
+    /// `H - |h|` (N m s) of robot `j`'s wheel momentum against its momentum limit, watched
+    /// while the wheel is not full: a jump (falling) that makes it full.
+    WheelFull(usize),
+    /// `d - s (Tc - Tt)` (N m), watched while robot `j`'s wheel is full on side `s`, with `Tc`
+    /// the torque command of the grasp split with that wheel free, `Tt` the firing thrusters'
+    /// torque and `d` a margin of 1% of the torque limit: a jump (falling) where the free
+    /// wheel would unload, and is free again.
+    WheelUnloads(usize),
 }
 
 impl PlanarGuard {
@@ -50,6 +62,9 @@ impl PlanarGuard {
             PlanarGuard::TorqueLimit(_) => "torque_limit",
             PlanarGuard::ThrusterPower(..) => "thruster_power",
             PlanarGuard::Reach(_) => "reach",
+            PlanarGuard::WheelTorqueLimit(_) => "wheel_torque_limit",
+            PlanarGuard::WheelFull(_) => "wheel_full",
+            PlanarGuard::WheelUnloads(_) => "wheel_unloads",
         }
     }
 }
@@ -73,6 +88,9 @@ pub struct PlanarMode {
     /// The next reference corner (s) of any axis; the references are evaluated from the left
     /// there.
     pub segment_end: f64,
+    /// Per robot: `0` if it has no wheel or its wheel is free, `+1` (`-1`) while its wheel is
+    /// full at `+H` (`-H`) and may only unload (docs/planar.md, "Reaction wheels").
+    pub wheels_full: Vec<i8>,
 }
 
 /// The controller's commands and what the actuators deliver, at one point.
@@ -81,7 +99,8 @@ pub(super) struct Signals {
     pub(super) inputs: [RobotInput; MAX_ROBOTS],
     pub(super) desired: [Desired; 3],
     /// Per allocation group: its command `(Fx, Fy, T)` (N, N, N m) in the frame its
-    /// allocation's wrenches are given in.
+    /// allocation's wrenches are given in (for a robot with a wheel, `T` is the part of its
+    /// torque command the wheel does not give).
     pub(super) group_commands: [[f64; 3]; MAX_ROBOTS],
 }
 
@@ -116,9 +135,14 @@ impl PlanarLoop {
         let mut group_commands = [[0.0; 3]; MAX_ROBOTS];
         match &self.law {
             Law::Backstepping(c) => {
-                c.output(&self.plant, z, &desired, &mut commands[..n]);
-                for (g, c) in group_commands.iter_mut().zip(&commands[..n]) {
+                let free = |j: usize| mode.wheels_full[j] == 0;
+                c.output_with_wheels(&self.plant, z, &desired, free, &mut commands[..n]);
+                for (j, (g, c)) in group_commands.iter_mut().zip(&commands[..n]).enumerate() {
                     *g = c.thrust;
+                    // The wheel takes the torque it can; the thrusters get the rest.
+                    if let Some((law, h)) = self.wheel(j, z) {
+                        g[2] = law.allocated(c.thrust[2], h, mode.wheels_full[j] != 0);
+                    }
                 }
             }
             Law::Pd(p) => {
@@ -155,11 +179,28 @@ impl PlanarLoop {
                     }
                 }
             }
+            // The wheel makes up what the firing thrusters' torque leaves of the command.
+            let wheel = self.wheel(j, z).map_or(0.0, |(law, h)| {
+                let tau_w = -law.torque(c.thrust[2], w[2], mode.wheels_full[j] != 0);
+                // A free wheel past its limit gives no torque that loads it further: the
+                // bound holds even where the integrator missed the `wheel_full` crossing
+                // (the next jump then makes it full).
+                let past = self.plant.robots[j]
+                    .wheel
+                    .and_then(|w| w.momentum_limit)
+                    .is_some_and(|limit| h.abs() > limit && tau_w * h > 0.0);
+                if past {
+                    0.0
+                } else {
+                    tau_w
+                }
+            });
             inputs[j] = RobotInput {
                 thrust: [w[0], w[1]],
                 torque: w[2],
                 grasp_force: [scale * f[0], scale * f[1]],
                 grasp_torque: torque,
+                wheel_torque: wheel,
             };
         }
         Signals {
@@ -214,6 +255,20 @@ impl PlanarLoop {
             PlanarGuard::Reach(j) => {
                 self.plant.robots[j].reach - norm(self.plant.grasp_lever(z, j))
             }
+            PlanarGuard::WheelTorqueLimit(j) => self.wheel_laws[j].map_or(f64::INFINITY, |w| {
+                w.torque_limit - (s.commands[j].thrust[2] - s.inputs[j].torque).abs()
+            }),
+            PlanarGuard::WheelFull(j) => {
+                let limit = self.plant.robots[j].wheel.and_then(|w| w.momentum_limit);
+                match (limit, self.wheel(j, z)) {
+                    (Some(limit), Some((_, h))) => limit - h.abs(),
+                    _ => f64::INFINITY,
+                }
+            }
+            PlanarGuard::WheelUnloads(j) => self.wheel_laws[j].map_or(f64::INFINITY, |w| {
+                let u = self.free_wheel_command(z, mode, &s.desired, j) - s.inputs[j].torque;
+                UNLOAD_MARGIN * w.torque_limit - f64::from(mode.wheels_full[j]) * u
+            }),
         }
     }
 
@@ -261,12 +316,18 @@ impl PlanarLoop {
 
     /// Every group's allocation decided anew from its command (at `t = 0` and at corners,
     /// where the commands jump with the reference's acceleration).
-    fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
-        let s = self.signals(t, z, mode);
+    pub(super) fn reallocate(&self, t: f64, z: &[f64], mode: &mut PlanarMode) {
         for g in 0..self.groups.len() {
-            let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
-            self.command(t, g, mask, mode);
+            self.reallocate_group(t, z, g, mode);
         }
+    }
+
+    /// Group `g`'s allocation decided anew from its command (also where a wheel becomes full
+    /// and the torque it gave jumps to the thrusters).
+    pub(super) fn reallocate_group(&self, t: f64, z: &[f64], g: usize, mode: &mut PlanarMode) {
+        let s = self.signals(t, z, mode);
+        let mask = self.allocations[g].choose(mode.subsets[g], s.group_commands[g]);
+        self.command(t, g, mask, mode);
     }
 }
 
@@ -357,6 +418,23 @@ impl HybridModel for PlanarLoop {
                 GuardSpec::new(name, Direction::Either, GuardKind::Kink)
             }
             PlanarGuard::Reach(_) => GuardSpec::new(name, Direction::Either, GuardKind::Observe),
+            PlanarGuard::WheelTorqueLimit(_) => {
+                GuardSpec::new(name, Direction::Either, GuardKind::Kink)
+            }
+            PlanarGuard::WheelFull(j) => {
+                if mode.wheels_full[j] != 0 {
+                    return None;
+                }
+                GuardSpec::new(name, Direction::Falling, GuardKind::Jump)
+                    .with_sliding(SlidingPolicy::Never)
+            }
+            PlanarGuard::WheelUnloads(j) => {
+                if mode.wheels_full[j] == 0 {
+                    return None;
+                }
+                GuardSpec::new(name, Direction::Falling, GuardKind::Jump)
+                    .with_sliding(SlidingPolicy::Never)
+            }
         })
     }
 
@@ -405,6 +483,15 @@ impl HybridModel for PlanarLoop {
                     self.reallocate(t, z, mode);
                 }
             }
+        }
+        // A wheel becomes full or free where its momentum and the robot's need say so: at its
+        // own guards, and after any switch that changes the thrusters' torque.
+        let fired = match cause {
+            Jump::Guard(i) => Some(self.guards[i]),
+            Jump::Initial | Jump::Time => None,
+        };
+        for j in 0..self.plant.robot_count() {
+            self.settle_wheel(t, z, j, mode, fired);
         }
         JumpAction::Continue
     }

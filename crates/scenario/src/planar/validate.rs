@@ -146,6 +146,7 @@ fn robot_of(r: &RobotSection) -> PlanarRobot {
         reach: r.reach,
         force_limit: r.force_limit,
         torque_limit: r.torque_limit,
+        wheel: r.wheel.as_ref().map(|w| w.to_wheel()),
     }
 }
 
@@ -276,6 +277,7 @@ pub(crate) fn check(s: &PlanarScenario) -> Vec<Finding> {
             }
         }
     }
+    super::wheels::check(s, &mut f);
     let th = &s.thrusters;
     f.positive("thrusters.force", th.force, "N");
     f.non_negative("thrusters.trigger", th.trigger, "N");
@@ -472,6 +474,12 @@ fn to_setup_unchecked(s: &PlanarScenario) -> Result<PlanarSetup, String> {
         },
         controller: super::controller::control_of(&s.controller)?,
         references: [x, y, theta],
+        wheel_unload_gains: s
+            .plant
+            .robots
+            .iter()
+            .map(|r| r.wheel.as_ref().map_or(0.0, |w| w.unload_gain))
+            .collect(),
     })
 }
 
