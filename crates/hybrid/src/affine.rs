@@ -105,6 +105,17 @@ pub trait AffineModel: HybridModel {
         None
     }
 
+    /// A coarser key of the phase of `mode` at `t`, for the matrix side only: where two calls
+    /// return the same `Some(key)` (and both phases are keyed, [`AffineModel::phase_key`]),
+    /// [`AffineModel::flow_matrix`] and [`AffineModel::guard_rows`] give the same values for
+    /// both, while [`AffineModel::quadrature_terms`] may differ (integrand branches that change
+    /// what is integrated, not how the state moves). The engine then shares `M`, its
+    /// exponentials and the guard rows between such phases. `None` (the default): nothing is
+    /// shared beyond the phase key.
+    fn matrix_key(&self, _t: f64, _mode: &Self::Mode) -> Option<u128> {
+        None
+    }
+
     /// The quadratures' integrands in `mode` (valid on the same span as
     /// [`AffineModel::flow_matrix`]) as sums of products of two affine forms of `z`, into
     /// `out` (cleared first): then the engine integrates them in closed form along the

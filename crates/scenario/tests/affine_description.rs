@@ -4,8 +4,10 @@
 //! run, `flow(t, x, mode)[..q]` equals `(M z)[..q]` and every active guard equals the product
 //! of its rows on `z = lift(t, x, mode)`, the quadratures' integrands `flow(..)[q..]` equal
 //! the sums of their terms' products; the matrix, the guard rows and the integrand terms are
-//! the same wherever the phase key is (so the engine may reuse them), and within a mode the
-//! matrix of a sampled loop is the same at every sample interval.
+//! the same wherever the phase key is (so the engine may reuse them), the matrix and the guard
+//! rows the same wherever the coarser matrix key is (so the engine may share them between
+//! phases whose integrands differ), and within a mode the matrix of a sampled loop is the
+//! same at every sample interval.
 
 mod common;
 
@@ -38,6 +40,10 @@ struct Checker {
     /// What each phase key gave first: the matrix, the integrand terms, the guard rows.
     phases: HashMap<u128, Phase>,
     phase_repeats: usize,
+    /// What each matrix key gave first (the matrix, the guard rows), and how often a matrix
+    /// key was seen again under another phase key.
+    matrix_keys: HashMap<u128, (u128, Phase)>,
+    matrix_repeats: usize,
     /// Points where the integrand terms were checked.
     terms_checked: usize,
 }
@@ -128,6 +134,31 @@ impl Checker {
         let key = m
             .phase_key(t, mode)
             .expect("the closed loop keys its phases");
+        let mkey = m
+            .matrix_key(t, mode)
+            .expect("the closed loop keys its matrices");
+        match self.matrix_keys.get(&mkey) {
+            Some((first_key, prev)) => {
+                assert!(
+                    prev.0 == phase.0,
+                    "t={t}: the matrix differs under one matrix key"
+                );
+                for (i, r) in &phase.2 {
+                    if let Some((_, p)) = prev.2.iter().find(|(j, _)| j == i) {
+                        assert!(
+                            p == r,
+                            "t={t}: guard {i}'s rows differ under one matrix key"
+                        );
+                    }
+                }
+                if *first_key != key {
+                    self.matrix_repeats += 1;
+                }
+            }
+            None => {
+                self.matrix_keys.insert(mkey, (key, phase.clone()));
+            }
+        }
         match self.phases.get(&key) {
             Some(prev) => {
                 assert!(
@@ -248,9 +279,11 @@ fn load(path: &std::path::Path) -> Scenario {
 fn every_scenario_file_flow_and_guards_match_the_affine_rows() {
     let files = common::scenario_files();
     assert!(files.len() >= 10);
+    let mut matrix_repeats = 0;
     for path in files {
         let s = load(&path);
         let c = run(&s, &path.display().to_string(), false);
+        matrix_repeats += c.matrix_repeats;
         if s.controller.sample_period() > 0.0 {
             assert!(
                 c.distinct_intervals > 10,
@@ -259,6 +292,10 @@ fn every_scenario_file_flow_and_guards_match_the_affine_rows() {
             );
         }
     }
+    assert!(
+        matrix_repeats > 0,
+        "no matrix key seen under two phase keys: the sharing is never checked"
+    );
 }
 
 /// The features no scenario file uses, on the paper trapezoid and the sampled example.

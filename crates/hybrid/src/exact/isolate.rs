@@ -127,15 +127,22 @@ impl SlotPoly {
         (g / dg, 4.0 * f64::EPSILON * err / dg.abs())
     }
 
-    /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch.
-    pub fn classify(&self, sl: f64, sr: f64, b: &mut Vec<f64>) -> Class {
-        if sl == 0.0 {
-            // At the chunk's start the expansion itself bounds the interval one-sidedly
-            // (no shift): often enough to exclude a whole chunk.
+    /// Classifies the interval `[sl, sr]` (seconds into the chunk); `b` is scratch, and
+    /// `unshifted_fail` the smallest `sr` of this scan whose unshifted test on `[0, sr]`
+    /// certified nothing (it certifies nothing on any longer `[0, sr']` either: every bound
+    /// it takes only weakens as the interval grows).
+    pub fn classify(&self, sl: f64, sr: f64, b: &mut Vec<f64>, unshifted_fail: &mut f64) -> Class {
+        // The expansion itself bounds `[0, sr]` one-sidedly (no shift, O(K)): often enough to
+        // exclude a whole chunk. Away from the chunk's start `[0, sr]` contains the piece, so
+        // what it certifies holds on the piece too (no root, or at most one with the other
+        // factors root-free); a piece that starts inside the chunk (after a quadrature kink,
+        // which keeps the chunk's expansion) is then excluded at the cost of the start's test.
+        if sl == 0.0 || sr < *unshifted_fail {
             let c = self.bounds(0.0, sr, false, b);
-            if c != Class::Unknown {
+            if c == Class::Excluded || (sl == 0.0 && c != Class::Unknown) {
                 return c;
             }
+            *unshifted_fail = unshifted_fail.min(sr);
         }
         self.bounds(0.5 * (sl + sr), 0.5 * (sr - sl), true, b)
     }
@@ -313,6 +320,7 @@ pub(crate) fn scan(
     let Scratch { b, stack } = scratch;
     stack.clear();
     stack.push((t0, t1));
+    let mut unshifted_fail = f64::INFINITY;
     let mut g_pos = g0;
     let mut examined = 0u64;
     while let Some((a, z)) = stack.pop() {
@@ -327,7 +335,7 @@ pub(crate) fn scan(
             });
         }
         let mid = 0.5 * (a + z);
-        let class = match poly.classify(a - t_a, z - t_a, b) {
+        let class = match poly.classify(a - t_a, z - t_a, b, &mut unshifted_fail) {
             Class::Unknown if z - a > cfg.event_tolerance(z) && mid > a && mid < z => {
                 stack.push((mid, z));
                 stack.push((a, mid));

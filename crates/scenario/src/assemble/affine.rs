@@ -215,11 +215,8 @@ impl AffineModel for ClosedLoop {
         }
     }
 
-    /// The valves (firing, commanded: the threshold), the saturation branches, the arms'
-    /// contact states and push branches, the integrands' branches, whether commands are held,
-    /// and the reference piece (by its end
-    /// corner): everything `M`, the guard rows and the integrand terms read from the mode
-    /// (the held values themselves are states of `z`).
+    /// The end of a minimum on-time (its turn-on instant and the on-time), unless a sample
+    /// or a reference corner is due with it.
     fn time_event_origin(&self, t: f64, mode: &LoopMode) -> Option<(f64, f64)> {
         // A minimum on-time's end, unless a sample or a reference corner is due with it.
         let other = mode.segment_end == t
@@ -234,38 +231,20 @@ impl AffineModel for ClosedLoop {
         }
     }
 
+    /// The valves (firing, commanded: the threshold), the saturation branches, the arms'
+    /// contact states and push branches, the integrands' branches, whether commands are held,
+    /// and the reference piece (by its end
+    /// corner): everything `M`, the guard rows and the integrand terms read from the mode
+    /// (the held values themselves are states of `z`).
     fn phase_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
-        let flags = [
-            mode.thrusters[0].is_firing(),
-            mode.thrusters[1].is_firing(),
-            mode.thrusters[0].is_commanded_on(),
-            mode.thrusters[1].is_commanded_on(),
-            mode.force_positive[0],
-            mode.force_positive[1],
-            mode.relative_velocity_positive[0],
-            mode.relative_velocity_positive[1],
-            mode.velocity_positive[0],
-            mode.velocity_positive[1],
-            mode.held.is_some(),
-        ];
-        let mut bits = flags
-            .iter()
-            .enumerate()
-            .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
-        for (k, &s) in mode.saturation.iter().enumerate() {
-            bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
-        }
-        // Contacts change the arms' forces and the locked robots' accelerations, so `M`.
-        for (k, (&c, &pressing)) in mode.contact.iter().zip(&mode.pressing).enumerate() {
-            let state: u64 = match c {
-                ContactState::Stroke => 0,
-                ContactState::LockedZero => 1,
-                ContactState::LockedReach => 2,
-                ContactState::Open => 3,
-            };
-            bits |= (state | u64::from(pressing) << 2) << (20 + 3 * k);
-        }
-        Some((u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits))
+        Some(mode_key(mode, true))
+    }
+
+    /// The phase key without the integrands' branches (signs of the manipulator forces, the
+    /// relative and the absolute velocities): they choose what the quadratures integrate,
+    /// not `M` or the guard rows.
+    fn matrix_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
+        Some(mode_key(mode, false))
     }
 
     fn quadrature_terms(&self, t: f64, mode: &LoopMode, out: &mut Vec<QuadratureTerm>) -> bool {
@@ -288,4 +267,40 @@ impl AffineModel for ClosedLoop {
             _ => 0.0,
         }
     }
+}
+
+/// The key of [`AffineModel::phase_key`] (with the integrands' branches) or of
+/// [`AffineModel::matrix_key`] (without them).
+fn mode_key(mode: &LoopMode, integrands: bool) -> u128 {
+    let flags = [
+        mode.thrusters[0].is_firing(),
+        mode.thrusters[1].is_firing(),
+        mode.thrusters[0].is_commanded_on(),
+        mode.thrusters[1].is_commanded_on(),
+        integrands && mode.force_positive[0],
+        integrands && mode.force_positive[1],
+        integrands && mode.relative_velocity_positive[0],
+        integrands && mode.relative_velocity_positive[1],
+        integrands && mode.velocity_positive[0],
+        integrands && mode.velocity_positive[1],
+        mode.held.is_some(),
+    ];
+    let mut bits = flags
+        .iter()
+        .enumerate()
+        .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
+    for (k, &s) in mode.saturation.iter().enumerate() {
+        bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
+    }
+    // Contacts change the arms' forces and the locked robots' accelerations, so `M`.
+    for (k, (&c, &pressing)) in mode.contact.iter().zip(&mode.pressing).enumerate() {
+        let state: u64 = match c {
+            ContactState::Stroke => 0,
+            ContactState::LockedZero => 1,
+            ContactState::LockedReach => 2,
+            ContactState::Open => 3,
+        };
+        bits |= (state | u64::from(pressing) << 2) << (20 + 3 * k);
+    }
+    (u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits)
 }
