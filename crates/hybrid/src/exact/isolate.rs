@@ -17,6 +17,8 @@
 //! or as narrow as the event tolerance (in the last two cases its end values decide: a
 //! tangency to rounding). A crossing found is refined by Illinois on the exact polynomial.
 
+use super::phase::SlotRows;
+use super::propagator::Taylor;
 use crate::config::SolverConfig;
 use crate::model::Direction;
 use crate::root::{illinois, Bracket};
@@ -30,6 +32,9 @@ pub(crate) struct Factor {
     pub t_val: f64,
     /// Bound on the derivative's difference (units of the factor per second).
     pub t_der: f64,
+    /// Bound on how far the factor moves from its value at the chunk's start over the
+    /// chunk (units of the factor; [`SlotPoly::fill`]).
+    moves: f64,
 }
 
 impl Factor {
@@ -95,6 +100,48 @@ pub(crate) struct Scratch {
 const MAX_INTERVALS: u64 = 1 << 16;
 
 impl SlotPoly {
+    /// The guard's polynomials on the chunk expanded in `t`, from its rows `r`: each factor's
+    /// coefficients `a_k = c . v_k` and remainder bounds, the rounding allowance
+    /// `gamma = 4 (N + K + 4) eps` times the size of the terms summed included.
+    ///
+    /// Most guards are far from zero on most chunks, and that is decided first without the
+    /// coefficients: `|c . z(t_a + s) - c . z(t_a)| <= sum_i |c_i| spread_i` (plus the
+    /// remainder), `spread_i` the bound on how far component `i` moves over the chunk
+    /// ([`Taylor::spread`]), so where `|c . z(t_a)|` exceeds that for every factor (the
+    /// product of the lower bounds beyond the band) the guard is kept as its constant
+    /// `a_0` with that movement added to its remainder: [`SlotPoly::classify`] then excludes
+    /// every piece of the chunk at once, and its values keep the sign of the guard. The
+    /// coefficients, `O(K)` products per row entry, are formed only for the others.
+    pub fn fill(&mut self, t: &Taylor, r: &SlotRows) {
+        let gamma = 4.0 * (t.nz + t.degree + 4) as f64 * f64::EPSILON;
+        let (size, rho) = (t.magnitude, t.rho);
+        self.band = r.band;
+        self.factors.resize_with(r.factors.len(), Factor::default);
+        let mut lower = 1.0;
+        let z0 = &t.v[..t.nz];
+        for (f, c) in self.factors.iter_mut().zip(&r.factors) {
+            let cn: f64 = c.iter().map(|(_, v)| v.abs()).sum();
+            f.t_val = cn * (t.tail_val + gamma * size);
+            f.t_der = cn * (t.tail_der + gamma * size * rho);
+            let a0: f64 = c.iter().map(|&(i, a)| a * z0[i]).sum();
+            let moves: f64 = c.iter().map(|&(i, a)| a.abs() * t.spread[i]).sum();
+            lower *= (a0.abs() - moves - f.t_val).max(0.0);
+            f.a.clear();
+            f.a.push(a0);
+            f.moves = moves;
+        }
+        if lower > self.band {
+            for f in &mut self.factors {
+                f.t_val += f.moves;
+                f.t_der = f64::INFINITY;
+            }
+            return;
+        }
+        for (f, c) in self.factors.iter_mut().zip(&r.factors) {
+            t.coefficients(c, &mut f.a);
+        }
+    }
+
     /// The guard's value at `s` seconds into the chunk (zero inside the band).
     pub fn value(&self, s: f64) -> f64 {
         let v = self.factors.iter().map(|f| f.eval(s)).product::<f64>();
@@ -396,6 +443,7 @@ mod tests {
                 a: a.to_vec(),
                 t_val: 1e-16,
                 t_der: 1e-16,
+                moves: 0.0,
             }],
             band: 0.0,
         }

@@ -47,7 +47,7 @@ use crate::simulator::engine::{Engine, Segment};
 use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
-use isolate::{scan, Factor, ScanCount, Scratch, SlotPoly};
+use isolate::{scan, ScanCount, Scratch, SlotPoly};
 use lag::Lags;
 use phase::{Phase, PhaseCache, SlotRows};
 use propagator::{row_mat, ExpmCache, Served, Taylor};
@@ -226,20 +226,9 @@ impl Exact {
             }
             None => false,
         };
-        let k = self.taylor.degree;
-        let gamma = 4.0 * (self.nz + k + 4) as f64 * f64::EPSILON;
-        let size = self.taylor.magnitude;
-        let (tv, td) = (self.taylor.tail_val, self.taylor.tail_der);
         self.polys.resize_with(self.rows.len(), SlotPoly::default);
         for (p, r) in self.polys.iter_mut().zip(&self.rows) {
-            p.band = r.band;
-            p.factors.resize_with(r.factors.len(), Factor::default);
-            for (f, c) in p.factors.iter_mut().zip(&r.factors) {
-                self.taylor.coefficients(c, &mut f.a);
-                let cn: f64 = c.iter().map(|(_, v)| v.abs()).sum();
-                f.t_val = cn * (tv + gamma * size);
-                f.t_der = cn * (td + gamma * size * rho);
-            }
+            p.fill(&self.taylor, r);
         }
         self.taylor_ready = true;
     }

@@ -277,6 +277,9 @@ pub(crate) struct Taylor {
     /// `sum_k |v_k|_inf len^k`: the size of the terms summed (units of z), which scales the
     /// rounding allowance.
     pub magnitude: f64,
+    /// Per component `i`: `sum_{1 <= k <= K} |v_k[i]| len^k`, a bound on how far the
+    /// polynomial's component moves from `z(t_a)[i]` over the chunk (units of z).
+    pub spread: Vec<f64>,
 }
 
 impl Taylor {
@@ -295,6 +298,8 @@ impl Taylor {
         self.z_norm = z0.iter().fold(0.0, |a, b| a.max(b.abs()));
         self.v.resize((MAX_DEGREE + 1) * n, 0.0);
         self.v[..n].copy_from_slice(z0);
+        self.spread.clear();
+        self.spread.resize(n, 0.0);
         let target = self.z_norm * f64::EPSILON / 256.0;
         self.magnitude = self.z_norm;
         self.degree = MAX_DEGREE;
@@ -308,11 +313,12 @@ impl Taylor {
             m.mat_vec(prev, cur);
             let inv = 1.0 / k as f64;
             let mut norm = 0.0f64;
-            for c in cur.iter_mut() {
+            len_k *= len;
+            for (c, sp) in cur.iter_mut().zip(self.spread.iter_mut()) {
                 *c *= inv;
                 norm = norm.max(c.abs());
+                *sp += c.abs() * len_k;
             }
-            len_k *= len;
             let nk = norm * len_k;
             if nk == 0.0 {
                 // M^k z0 = 0: every later term vanishes, the polynomial is the solution.
