@@ -43,10 +43,19 @@ pub(crate) struct ChunkForms {
     max_b: Vec<f64>,
 }
 
-/// `(row . v_k)` for `k = 0..=K` into `out`, trailing zeros dropped.
+/// `(row . v_k)` for `k = 0..=K` into `out`, trailing zeros dropped. A row on components
+/// that do not move over the chunk (the constant, held inputs: `Taylor::spread` zero, so
+/// every `v_k` with `k >= 1` is zero there) is its value at the start alone.
 fn projections(row: &SparseRow, t: &Taylor, out: &mut Vec<f64>) {
     let n = t.nz;
     out.clear();
+    if row.iter().all(|&(i, _)| t.spread[i] == 0.0) {
+        out.push(row.iter().map(|&(i, c)| c * t.v[i]).sum::<f64>());
+        if out[0] == 0.0 {
+            out.clear();
+        }
+        return;
+    }
     out.extend((0..=t.degree).map(|k| {
         let v = &t.v[k * n..(k + 1) * n];
         row.iter().map(|&(i, c)| c * v[i]).sum::<f64>()
@@ -107,6 +116,14 @@ impl ChunkForms {
             return 0;
         }
         self.prod.resize(a.len() + b.len() - 1, 0.0);
+        if a.len() == 1 || b.len() == 1 {
+            // A linear term (or a constant): every pair kept, O(K).
+            let (c, p) = if a.len() == 1 { (a[0], b) } else { (b[0], a) };
+            for (o, v) in self.prod.iter_mut().zip(p) {
+                *o = c * v;
+            }
+            return self.prod.len();
+        }
         let sizes = |c: &[f64], out: &mut Vec<f64>| {
             out.clear();
             let mut hk = 1.0;
