@@ -39,4 +39,7 @@ pub struct Stats {
     /// rounding) on which a guard could be neither excluded nor shown monotone, decided by the
     /// signs at their ends (a tangency to rounding); 0 for DP5.
     pub unresolved_touches: u64,
+    /// Exact engine: chunks taken on the sampled fast path (certified root-free by a cheap
+    /// bound, quadratures from cached rows; `docs/exact_engine.md`); 0 for DP5.
+    pub sampled_chunks: u64,
 }

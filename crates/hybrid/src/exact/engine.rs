@@ -18,6 +18,7 @@ impl<M: AffineModel> Engine<M> for Exact {
                 self.cur = self
                     .phases
                     .select(model, t, core.mode, &mut self.term_scratch);
+                self.fast.track(self.phases.list.len());
                 None
             }
             Some(s) => Some(self.sliding_phase(model, t, s)?),
@@ -54,12 +55,14 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.floor
             .extend((q..x.len()).map(|i| ATOL_FRACTION * core.cfg.atol.get(i)));
         self.taylor_ready = false;
+        self.fast_chunk = false;
         core.stats.segments += 1;
         Ok(())
     }
 
     fn invalidate(&mut self) {
         self.taylor_ready = false;
+        self.fast_chunk = false;
     }
 
     fn exits_exact(&self) -> bool {
@@ -108,6 +111,7 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.z1_ready = false;
         self.g_end_ready = false;
         self.ensure_z1(core)?;
+        self.fast_chunk = self.sampled_certified(core)?;
         core.stats.steps += 1;
         Ok(Segment { t1, landing })
     }
@@ -118,6 +122,12 @@ impl<M: AffineModel> Engine<M> for Exact {
         t0: f64,
         t1: f64,
     ) -> Result<(), SimError> {
+        if self.fast_chunk && t0 == self.t_a && t1 == self.t1 {
+            // Certified root-free by the sampled fast path (`sampled.rs`).
+            core.crossings.clear();
+            self.lags.clear();
+            return Ok(());
+        }
         self.ensure_taylor();
         let at_end = t1 == self.t1;
         if at_end {
@@ -179,7 +189,7 @@ impl<M: AffineModel> Engine<M> for Exact {
 
     fn accept<O: Observer<M>>(&mut self, core: &mut Core<'_, M, O>, t1: f64, x: &mut [f64]) {
         let q = self.q;
-        if q < x.len() {
+        if q < x.len() && !self.sampled_quadratures(t1, x) {
             self.state(core, t1, x);
         }
         // Propagated by advance (`Ok` then); again here only after a re-lift inside the
@@ -208,7 +218,10 @@ impl<M: AffineModel> Engine<M> for Exact {
         if !core.wants_steps {
             return;
         }
-        self.ensure_taylor();
+        if self.fast_chunk && !self.taylor_ready && t0 == self.t_a && t1 == self.t1 {
+            return self.sampled_on_step(core, t0, t1);
+        }
+        self.ensure_expansion();
         let view = ExactView {
             model: &*core.model,
             mode: &*core.mode,

@@ -35,6 +35,8 @@ mod lag;
 mod phase;
 mod propagator;
 mod quadrature;
+mod sampled;
+mod sampled_view;
 
 use std::sync::Arc;
 
@@ -55,6 +57,24 @@ use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTI
 
 pub use chunk::chunk_length;
 use chunk::CHUNK_MAX;
+
+/// Settings of the exact engine ([`crate::Simulator::set_exact_settings`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExactSettings {
+    /// The sampled fast path (`docs/exact_engine.md`, "The sampled fast path"): a chunk of a
+    /// recurring length in a kept phase whose guards a cheap bound excludes is accepted
+    /// without its expansion, its quadratures from cached rows (default: `true`). Off, every
+    /// chunk takes the general path; the events and outputs are the same to rounding.
+    pub sampled_fast_path: bool,
+}
+
+impl Default for ExactSettings {
+    fn default() -> Self {
+        Self {
+            sampled_fast_path: true,
+        }
+    }
+}
 
 /// The exact propagator's state (allocated once per run).
 #[derive(Debug, Clone)]
@@ -112,11 +132,19 @@ pub(crate) struct Exact {
     g_end_ready: bool,
     /// The guard events' sub-ulp lags (`lag.rs`).
     lags: Lags,
+    /// Whether the guards' polynomials on the current expansion are built.
+    polys_ready: bool,
+    /// How the current chunk's end was propagated.
+    served: Served,
+    /// The sampled fast path's caches, and whether the current chunk was certified by it.
+    settings: ExactSettings,
+    fast: sampled::Fast,
+    fast_chunk: bool,
 }
 
 impl Exact {
     /// A propagator for `model`.
-    pub(crate) fn new<M: AffineModel>(model: &M) -> Self {
+    pub(crate) fn new<M: AffineModel>(model: &M, settings: ExactSettings) -> Self {
         let nz = model.augmented_dim();
         let q = model.quadrature_start();
         Self {
@@ -156,6 +184,11 @@ impl Exact {
             g_end: Vec::new(),
             g_end_ready: false,
             lags: Lags::default(),
+            polys_ready: false,
+            served: Served::Declined,
+            settings,
+            fast: sampled::Fast::default(),
+            fast_chunk: false,
         }
     }
 
@@ -210,8 +243,8 @@ impl Exact {
         Ok((cp, cm))
     }
 
-    /// The Taylor expansion of the current chunk and the guards' polynomials on it.
-    fn ensure_taylor(&mut self) {
+    /// The Taylor expansion of the current chunk and its closed-form quadratures.
+    fn ensure_expansion(&mut self) {
         if self.taylor_ready {
             return;
         }
@@ -226,6 +259,17 @@ impl Exact {
             }
             None => false,
         };
+        self.taylor_ready = true;
+        self.polys_ready = false;
+    }
+
+    /// The Taylor expansion of the current chunk and the guards' polynomials on it.
+    fn ensure_taylor(&mut self) {
+        self.ensure_expansion();
+        if self.polys_ready {
+            return;
+        }
+        let rho = self.phases.list[self.cur].rho;
         let k = self.taylor.degree;
         let gamma = 4.0 * (self.nz + k + 4) as f64 * f64::EPSILON;
         let size = self.taylor.magnitude;
@@ -241,7 +285,7 @@ impl Exact {
                 f.t_der = cn * (td + gamma * size * rho);
             }
         }
-        self.taylor_ready = true;
+        self.polys_ready = true;
     }
 
     /// `z(t1) = expm(M (t1 - t_a)) z(t_a)` into `z1`, from the cache where it can.
@@ -263,6 +307,7 @@ impl Exact {
             ph.lengths
                 .propagate(m, h, &self.z_a, &mut self.z1, &mut self.scratch)
         };
+        self.served = served;
         match served {
             Served::Hit => core.stats.expm_cache_hits += 1,
             Served::Computed => core.stats.expm_computations += 1,
@@ -286,7 +331,7 @@ impl Exact {
     /// The state at `t` in the current chunk into `out`: `z(t)[..q]`, then the quadratures
     /// integrated from the open piece's start (on from their latest evaluation in the piece).
     fn state<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
-        self.ensure_taylor();
+        self.ensure_expansion();
         let mut f = Integrand::with_buffers(
             &*core.model,
             &*core.mode,

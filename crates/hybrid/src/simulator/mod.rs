@@ -68,6 +68,7 @@ pub struct Outcome {
 pub struct Simulator {
     config: SolverConfig,
     stats: Stats,
+    exact: crate::exact::ExactSettings,
 }
 
 impl Simulator {
@@ -76,7 +77,13 @@ impl Simulator {
         Self {
             config,
             stats: Stats::default(),
+            exact: crate::exact::ExactSettings::default(),
         }
+    }
+
+    /// The exact engine's settings ([`Simulator::run_affine`]).
+    pub fn set_exact_settings(&mut self, settings: crate::exact::ExactSettings) {
+        self.exact = settings;
     }
 
     /// The configuration.
@@ -135,7 +142,7 @@ impl Simulator {
                 ),
             });
         }
-        let eng = crate::exact::Exact::new(&*model);
+        let eng = crate::exact::Exact::new(&*model, self.exact);
         let core = Core::new(&self.config, model, observer, mode, n);
         let mut run = Run { core, eng };
         let result = run.integrate(t0, x, t_end);
