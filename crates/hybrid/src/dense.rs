@@ -20,6 +20,14 @@ pub trait ContinuousExtension {
         self.eval(t, &mut full);
         out.copy_from_slice(&full[..out.len()]);
     }
+    /// The first `n = out.len() / (points + 2)` components at the `points + 2` times
+    /// `t0 + (t1 - t0) k / (points + 1)` (s), `k = 0..=points + 1` (the last one `t1` itself),
+    /// into `out`, time by time, where the extension has a faster way than
+    /// [`ContinuousExtension::eval_head`] point by point (the exact engine's sampled fast path:
+    /// cached rows); `false`, `out` untouched, otherwise (the default).
+    fn eval_head_uniform(&self, _t0: f64, _t1: f64, _points: usize, _out: &mut [f64]) -> bool {
+        false
+    }
 }
 
 impl ContinuousExtension for DenseOutput {

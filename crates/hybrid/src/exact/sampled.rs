@@ -50,8 +50,10 @@ const KEY_DROPPED_BITS: u32 = 24;
 const KEY_SPREAD: f64 = 1.0 + 1e-8;
 /// Largest degree of the rows' series `a M^k / k!`.
 const MAX_DEGREE: usize = 40;
-/// Largest number of lengths kept per phase (the oldest is dropped past it).
+/// Largest number of lengths kept per matrix (the oldest is dropped past it).
 const MAX_LENGTHS: usize = 8;
+/// Largest number of matrices kept (all are forgotten past it).
+const MAX_MATRICES: usize = 256;
 
 /// Gauss–Legendre points per chunk.
 pub(crate) const NODES: usize = 6;
@@ -85,54 +87,86 @@ struct FactorCert {
     cm3_norm: f64,
 }
 
-/// The quadrature rows of one (phase, length).
+/// The rows `a expm(M s_i)` of one term row `a` at the nodes.
 #[derive(Debug, Clone)]
-struct QuadRows {
-    /// `a expm(M s_i)` for each distinct term row `a` and node `i` (dense, `N` each), row
-    /// by row.
-    at_nodes: Vec<f64>,
-    /// The quadrature weights times `h_key / 2` (s).
-    weights: [f64; NODES],
+enum NodeRows {
+    /// `a = 0`.
+    Zero,
+    /// `a M = 0` (a held input, the constant): `a expm(M s) = a`.
+    Constant,
+    /// Otherwise: the columns `idx` where some node's row is nonzero, and the rows' entries
+    /// there, node by node (`NODES * idx.len()`).
+    Moving { idx: Vec<usize>, val: Vec<f64> },
 }
 
-/// One chunk length of a phase.
+/// One chunk length of a matrix.
 #[derive(Debug, Clone)]
 struct Length {
     bits: u64,
     h_key: f64,
     /// `exp(|M|_inf h)` for the longest `h` sharing the key.
     growth: f64,
-    /// The quadrature rows, built on first use; `Some(None)` where they cannot serve (the rule
-    /// or the series would not reach the target).
-    quad: Option<Option<QuadRows>>,
+    /// Whether the quadrature rule's error bound meets the target at this length.
+    rule_ok: bool,
+    /// The rows `a expm(M s_i)` at the quadrature nodes of each row `a` met so far (`None`
+    /// where the series did not reach the target).
+    at_nodes: Vec<(SparseRow, Option<NodeRows>)>,
+    /// The leading components at uniform times, built on first use.
+    head: Option<HeadRows>,
+}
+
+/// The leading `n` components of `z` at the `points` interior times `s_k = h_key k /
+/// (points + 1)` of a chunk: the rows `e_c expm(M s_k)` and `e_c M expm(M s_k)` (the
+/// derivative, for the rest `tau_k - s_k` of the actual times), component by component.
+#[derive(Debug, Clone)]
+struct HeadRows {
+    points: usize,
+    n: usize,
+    s: Vec<f64>,
+    /// `Some` where the series reached the target.
+    rows: Option<Vec<(NodeRows, NodeRows)>>,
+}
+
+/// What the fast path keeps of one matrix `M` (shared by the phases that have it: the phase
+/// key also tells integrand branches apart, which leave `M` as it is).
+#[derive(Debug, Clone)]
+struct MatrixData {
+    m: Vec<f64>,
+    m_key: u64,
+    /// `M^T` (for row-times-matrix products), `|M|_inf`, `|M|_1` (1/s).
+    mt: Sparse,
+    rho: f64,
+    rho1: f64,
+    lengths: Vec<Length>,
 }
 
 /// What the fast path keeps of one phase.
 #[derive(Debug, Clone, Default)]
 struct FastPhase {
-    /// `M^T` (for row-times-matrix products) and `|M|_inf`, `|M|_1`.
-    mt: Option<Sparse>,
-    rho: f64,
-    rho1: f64,
+    /// Its matrix in [`Fast::matrices`].
+    matrix: Option<usize>,
     /// Factor certificates by model guard index (built on first use).
     guards: Vec<Option<Vec<FactorCert>>>,
     /// The distinct rows of the quadrature terms, and each term as (component, row, row).
     rows: Vec<SparseRow>,
     terms: Vec<(usize, usize, usize)>,
     terms_ready: bool,
-    lengths: Vec<Length>,
 }
 
-/// The fast path's caches (per phase index of the engine's phase cache) and scratch.
+/// The fast path's caches (per phase index of the engine's phase cache, and per matrix) and
+/// scratch.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Fast {
     phases: Vec<FastPhase>,
+    matrices: Vec<MatrixData>,
     /// The phase list's length when last seen (a shorter list: the phase cache was cleared).
     seen: usize,
     /// Projections `(a expm(M s_i)) . z0`, row by row.
     proj: Vec<f64>,
     /// The end values of the distinct rows at `z1` (for the length correction).
     at_end: Vec<f64>,
+    /// Indices of the phase's rows in the length's `at_nodes`.
+    slots: Vec<usize>,
 }
 
 fn sparse_of(v: &[f64]) -> SparseRow {
@@ -152,7 +186,7 @@ fn dense_of(r: &SparseRow, n: usize, out: &mut Vec<f64>) {
 }
 
 #[inline]
-fn dot(r: &SparseRow, z: &[f64]) -> f64 {
+fn dot(r: &[(usize, f64)], z: &[f64]) -> f64 {
     r.iter().map(|&(i, c)| c * z[i]).sum()
 }
 
@@ -160,29 +194,173 @@ fn norm1(v: &[f64]) -> f64 {
     v.iter().map(|a| a.abs()).sum()
 }
 
-impl FastPhase {
-    fn matrix(&mut self, ph: &Phase, n: usize) -> &Sparse {
-        if self.mt.is_none() {
-            let mut t = vec![0.0; n * n];
-            for i in 0..n {
-                for j in 0..n {
-                    t[j * n + i] = ph.m[i * n + j];
+/// The rows `a expm(M s_i)` of the dense row `a` (overwritten) at the times `s` (s, at most
+/// `h_top`), from `M^T` and `|M|_1 = rho1` (1/s): `a expm(M s) = sum_k (a M^k / k!) s^k`, and
+/// `|a M^k / k!|_1 s^k` falls like `(|M|_1 s)^k / k!`, so the tail after degree `K` is below
+/// `n_K r / (1 - r)` (`n_K = |a M^K / K!|_1 h_top^K`, `r = |M|_1 h_top / (K + 1)`); summed to
+/// a tail below `2^-60 |a|_1`. `None` where that takes more than [`MAX_DEGREE`] terms.
+fn node_rows(mt: &Sparse, rho1: f64, h_top: f64, a: &mut [f64], s: &[f64]) -> Option<NodeRows> {
+    let n = a.len();
+    let a_norm = norm1(a);
+    if a_norm == 0.0 {
+        return Some(NodeRows::Zero);
+    }
+    let mut next = vec![0.0; n];
+    mt.mat_vec(a, &mut next);
+    if next.iter().all(|v| *v == 0.0) {
+        return Some(NodeRows::Constant);
+    }
+    let m = s.len();
+    let mut out = vec![0.0; m * n];
+    let mut pow = vec![1.0; m];
+    let mut done = false;
+    for k in 0..=MAX_DEGREE {
+        if k > 0 {
+            mt.mat_vec(a, &mut next);
+            let inv = 1.0 / k as f64;
+            for (x, y) in a.iter_mut().zip(&next) {
+                *x = y * inv;
+            }
+            for (p, si) in pow.iter_mut().zip(s) {
+                *p *= si;
+            }
+        }
+        for (i, p) in pow.iter().enumerate() {
+            for (o, x) in out[i * n..(i + 1) * n].iter_mut().zip(a.iter()) {
+                *o += x * p;
+            }
+        }
+        let nk = norm1(a) * h_top.powi(k as i32);
+        let ratio = rho1 * h_top / (k as f64 + 1.0);
+        if nk == 0.0 || (k >= 2 && ratio < 1.0 && nk * ratio / (1.0 - ratio) <= TARGET * a_norm) {
+            done = true;
+            break;
+        }
+    }
+    if !done {
+        return None;
+    }
+    let idx: Vec<usize> = (0..n)
+        .filter(|&j| (0..m).any(|i| out[i * n + j] != 0.0))
+        .collect();
+    let out = &out;
+    let val = (0..m)
+        .flat_map(|i| idx.iter().map(move |&j| out[i * n + j]))
+        .collect();
+    Some(NodeRows::Moving { idx, val })
+}
+
+impl NodeRows {
+    /// `(a expm(M s_i)) . z0` for each time `s_i` of the rows into `out` (`a` the sparse row
+    /// itself, for a constant one).
+    fn project(&self, a: &[(usize, f64)], z0: &[f64], out: &mut [f64]) {
+        match self {
+            NodeRows::Zero => out.fill(0.0),
+            NodeRows::Constant => out.fill(dot(a, z0)),
+            NodeRows::Moving { idx, val } => {
+                for (o, v) in out.iter_mut().zip(val.chunks(idx.len())) {
+                    *o = v.iter().zip(idx).map(|(x, &j)| x * z0[j]).sum();
                 }
             }
-            self.rho = ph.rho;
-            self.rho1 = norm_inf(&t, n);
-            self.mt = Some(Sparse::from_dense(&t, n));
         }
-        self.mt.as_ref().expect("just built")
+    }
+}
+
+impl MatrixData {
+    fn new(ph: &Phase, n: usize) -> Self {
+        let mut t = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                t[j * n + i] = ph.m[i * n + j];
+            }
+        }
+        Self {
+            m: ph.m.clone(),
+            m_key: ph.m_key,
+            rho: ph.rho,
+            rho1: norm_inf(&t, n),
+            mt: Sparse::from_dense(&t, n),
+            lengths: Vec::new(),
+        }
     }
 
-    /// The certificates of the factors `rows` of model guard `i`.
-    fn guard(&mut self, ph: &Phase, i: usize, rows: &SlotRows, n: usize) -> &[FactorCert] {
+    /// The index in `lengths` of the entry of `h`, built on first use.
+    fn length(&mut self, h: f64) -> usize {
+        let bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
+        if let Some(p) = self.lengths.iter().position(|l| l.bits == bits) {
+            return p;
+        }
+        let h_key = f64::from_bits(bits);
+        if self.lengths.len() >= MAX_LENGTHS {
+            self.lengths.remove(0);
+        }
+        let h_top = h_key * KEY_SPREAD;
+        self.lengths.push(Length {
+            bits,
+            h_key,
+            growth: (self.rho * h_top).exp(),
+            // The rule's error bound against the target (relative to h |a|_1 |b|_1 Z^2).
+            rule_ok: GL_ERROR * (2.0 * self.rho * h_top).powi(2 * NODES as i32) <= TARGET,
+            at_nodes: Vec::new(),
+            head: None,
+        });
+        self.lengths.len() - 1
+    }
+
+    /// The index in `lengths[p].at_nodes` of row `a` (its rows at the quadrature nodes built
+    /// on first use).
+    fn node_rows_of(&mut self, p: usize, a: &SparseRow) -> usize {
+        let n = self.m_dim();
+        let l = &mut self.lengths[p];
+        if let Some(i) = l.at_nodes.iter().position(|(r, _)| r == a) {
+            return i;
+        }
+        let s: Vec<f64> = GL_X.iter().map(|x| 0.5 * l.h_key * (1.0 + x)).collect();
+        let mut alpha = Vec::new();
+        dense_of(a, n, &mut alpha);
+        let rows = node_rows(&self.mt, self.rho1, l.h_key * KEY_SPREAD, &mut alpha, &s);
+        l.at_nodes.push((a.clone(), rows));
+        l.at_nodes.len() - 1
+    }
+
+    fn m_dim(&self) -> usize {
+        (self.m.len() as f64).sqrt().round() as usize
+    }
+
+    /// The head rows of length entry `p` for `points` interior times and `n` components.
+    fn head(&mut self, p: usize, points: usize, n: usize) -> &HeadRows {
+        let nz = self.m_dim();
+        let fits = |h: &HeadRows| h.points == points && h.n == n;
+        if !self.lengths[p].head.as_ref().is_some_and(fits) {
+            let h_key = self.lengths[p].h_key;
+            let s: Vec<f64> = (1..=points)
+                .map(|k| h_key * k as f64 / (points + 1) as f64)
+                .collect();
+            let mt = &self.mt;
+            let (mut a, mut d) = (vec![0.0; nz], vec![0.0; nz]);
+            let rows = (0..n)
+                .map(|c| {
+                    a.fill(0.0);
+                    a[c] = 1.0;
+                    mt.mat_vec(&a, &mut d);
+                    let value = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut a, &s)?;
+                    let rate = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut d, &s)?;
+                    Some((value, rate))
+                })
+                .collect();
+            self.lengths[p].head = Some(HeadRows { points, n, s, rows });
+        }
+        self.lengths[p].head.as_ref().expect("just built")
+    }
+}
+
+impl FastPhase {
+    /// The certificates of the factors `rows` of model guard `i` (`mt` the phase's `M^T`).
+    fn guard(&mut self, mt: &Sparse, i: usize, rows: &SlotRows, n: usize) -> &[FactorCert] {
         if self.guards.len() <= i {
             self.guards.resize(i + 1, None);
         }
         if self.guards[i].is_none() {
-            let mt = self.matrix(ph, n).clone();
             let (mut a, mut b) = (Vec::new(), vec![0.0; n]);
             let certs = rows
                 .factors
@@ -212,107 +390,20 @@ impl FastPhase {
         if self.terms_ready {
             return;
         }
-        let index = |r: &SparseRow, rows: &mut Vec<SparseRow>| match rows
-            .iter()
-            .position(|x| x == r)
-        {
-            Some(p) => p,
-            None => {
-                rows.push(r.clone());
-                rows.len() - 1
-            }
-        };
+        let index =
+            |r: &SparseRow, rows: &mut Vec<SparseRow>| match rows.iter().position(|x| x == r) {
+                Some(p) => p,
+                None => {
+                    rows.push(r.clone());
+                    rows.len() - 1
+                }
+            };
         for t in terms {
             let a = index(&t.a, &mut self.rows);
             let b = index(&t.b, &mut self.rows);
             self.terms.push((t.component, a, b));
         }
         self.terms_ready = true;
-    }
-
-    /// The index in `lengths` of the entry of `h`, built on first use.
-    fn length(&mut self, ph: &Phase, h: f64, n: usize) -> usize {
-        let bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
-        if let Some(p) = self.lengths.iter().position(|l| l.bits == bits) {
-            return p;
-        }
-        let h_key = f64::from_bits(bits);
-        self.matrix(ph, n);
-        if self.lengths.len() >= MAX_LENGTHS {
-            self.lengths.remove(0);
-        }
-        self.lengths.push(Length {
-            bits,
-            h_key,
-            growth: (self.rho * h_key * KEY_SPREAD).exp(),
-            quad: None,
-        });
-        self.lengths.len() - 1
-    }
-
-    /// The index in `lengths` of the entry of `h` if its quadrature rows serve (built on
-    /// first use).
-    fn quad(&mut self, ph: &Phase, h: f64, n: usize) -> Option<usize> {
-        let p = self.length(ph, h, n);
-        if self.lengths[p].quad.is_none() {
-            let h_key = self.lengths[p].h_key;
-            let rows = self.quad_rows(h_key, h_key * KEY_SPREAD, n);
-            self.lengths[p].quad = Some(rows);
-        }
-        matches!(self.lengths[p].quad, Some(Some(_))).then_some(p)
-    }
-
-    /// `a expm(M s_i)` at the nodes `s_i` of `[0, h_key]` for every distinct row `a`.
-    fn quad_rows(&self, h_key: f64, h_top: f64, n: usize) -> Option<QuadRows> {
-        let mt = self.mt.as_ref()?;
-        // The rule's error bound against the target (relative to h |a|_1 |b|_1 Z^2).
-        if GL_ERROR * (2.0 * self.rho * h_top).powi(2 * NODES as i32) > TARGET {
-            return None;
-        }
-        let s: Vec<f64> = GL_X.iter().map(|x| 0.5 * h_key * (1.0 + x)).collect();
-        let mut weights = [0.0; NODES];
-        for (w, gw) in weights.iter_mut().zip(&GL_W) {
-            *w = 0.5 * h_key * gw;
-        }
-        let mut at_nodes = vec![0.0; self.rows.len() * NODES * n];
-        let (mut alpha, mut next) = (Vec::new(), vec![0.0; n]);
-        for (r, row) in self.rows.iter().enumerate() {
-            dense_of(row, n, &mut alpha);
-            let a_norm = norm1(&alpha);
-            let out = &mut at_nodes[r * NODES * n..(r + 1) * NODES * n];
-            // a expm(M s) = sum_k (a M^k / k!) s^k; |a M^k / k!|_1 s^k falls like
-            // (|M|_1 s)^k / k!, so the tail after degree K is below n_K r / (1 - r).
-            let mut pow = [1.0; NODES];
-            let mut done = false;
-            for k in 0..=MAX_DEGREE {
-                if k > 0 {
-                    mt.mat_vec(&alpha, &mut next);
-                    let inv = 1.0 / k as f64;
-                    for (a, b) in alpha.iter_mut().zip(&next) {
-                        *a = b * inv;
-                    }
-                    for (p, si) in pow.iter_mut().zip(&s) {
-                        *p *= si;
-                    }
-                }
-                for (i, p) in pow.iter().enumerate() {
-                    for (o, a) in out[i * n..(i + 1) * n].iter_mut().zip(&alpha) {
-                        *o += a * p;
-                    }
-                }
-                let nk = norm1(&alpha) * h_top.powi(k as i32);
-                let ratio = self.rho1 * h_top / (k as f64 + 1.0);
-                if nk == 0.0 || (k >= 2 && ratio < 1.0 && nk * ratio / (1.0 - ratio) <= TARGET * a_norm)
-                {
-                    done = true;
-                    break;
-                }
-            }
-            if !done {
-                return None;
-            }
-        }
-        Some(QuadRows { at_nodes, weights })
     }
 }
 
@@ -337,6 +428,37 @@ impl Fast {
         self.seen = phases;
     }
 
+    /// The phase entry of the chunk and the index of its matrix (found by hash and compared,
+    /// or added), built on first use.
+    fn entry(&mut self, ch: &Chunk<'_>) -> usize {
+        if self.phases.len() <= ch.index {
+            self.phases.resize_with(ch.index + 1, FastPhase::default);
+        }
+        if let Some(k) = self.phases[ch.index].matrix {
+            return k;
+        }
+        let ph = ch.phase;
+        let k = match self
+            .matrices
+            .iter()
+            .position(|d| d.m_key == ph.m_key && d.m == ph.m)
+        {
+            Some(k) => k,
+            None => {
+                if self.matrices.len() >= MAX_MATRICES {
+                    self.matrices.clear();
+                    for p in &mut self.phases {
+                        p.matrix = None;
+                    }
+                }
+                self.matrices.push(MatrixData::new(ph, ch.z0.len()));
+                self.matrices.len() - 1
+            }
+        };
+        self.phases[ch.index].matrix = Some(k);
+        k
+    }
+
     /// Whether every active guard is certified root-free on the chunk, given the rows of
     /// each active slot (`(model guard index, rows)`) and the loop's readings at the ends
     /// (`g_start`, `g_end`, units of each guard).
@@ -348,19 +470,18 @@ impl Fast {
         g_end: &[f64],
     ) -> bool {
         let n = ch.z0.len();
-        if self.phases.len() <= ch.index {
-            self.phases.resize_with(ch.index + 1, FastPhase::default);
-        }
-        let fp = &mut self.phases[ch.index];
         if ch.phase.rho * ch.h > MAX_NORM_LENGTH || !(ch.h > 0.0) {
             return false;
         }
-        let p = fp.length(ch.phase, ch.h, n);
-        let growth = fp.lengths[p].growth;
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        let growth = md.lengths[p].growth;
+        let fp = &mut self.phases[ch.index];
         let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let h = ch.h;
         for (j, (i, rows)) in slots.enumerate() {
-            let certs = fp.guard(ch.phase, i, rows, n);
+            let certs = fp.guard(&md.mt, i, rows, n);
             let (mut lower, mut sign) = (1.0, 1.0);
             for f in certs {
                 let (g0, g1) = (dot(&f.c, ch.z0), dot(&f.c, ch.z1));
@@ -386,44 +507,94 @@ impl Fast {
         true
     }
 
+    /// The leading components of `z` at the times `t0 + (t1 - t0) k / (points + 1)` (s),
+    /// `k = 0..=points + 1`, of a certified chunk `[t0, t1]` into `out` (`out.len() / (points
+    /// + 2)` components each, time by time): `z(t0)`, the propagated end `z(t1)`, and between
+    /// them the cached rows, `(e_c expm(M s_k)) . z0 + (tau_k - s_k) (e_c M expm(M s_k)) . z0`
+    /// (off by `|z''| (tau_k - s_k)^2 / 2`, `|tau_k - s_k| < 2^-28 h`). `false` (nothing
+    /// written) where the rows cannot serve.
+    pub fn head_uniform(
+        &mut self,
+        ch: &Chunk<'_>,
+        (t0, t1): (f64, f64),
+        points: usize,
+        out: &mut [f64],
+    ) -> bool {
+        let nz = ch.z0.len();
+        let n = out.len() / (points + 2);
+        if n == 0 || n > nz || n * (points + 2) != out.len() {
+            return false;
+        }
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        let head = md.head(p, points, n);
+        let Some(rows) = head.rows.as_ref() else {
+            return false;
+        };
+        out[..n].copy_from_slice(&ch.z0[..n]);
+        out[(points + 1) * n..].copy_from_slice(&ch.z1[..n]);
+        self.proj.resize(2 * points, 0.0);
+        let (vals, rates) = self.proj.split_at_mut(points);
+        for (c, (value, rate)) in rows.iter().enumerate() {
+            value.project(&[(c, 1.0)], ch.z0, vals);
+            rate.project(&[], ch.z0, rates);
+            for k in 1..=points {
+                let tau = t0 + (t1 - t0) * (k as f64) / ((points + 1) as f64) - t0;
+                let delta = tau - head.s[k - 1];
+                out[k * n + c] = vals[k - 1] + delta * rates[k - 1];
+            }
+        }
+        true
+    }
+
     /// Adds the integrals of the phase's quadrature terms over the chunk to `out` (one entry
     /// per quadrature component), or returns `false` (nothing added) where the rows cannot
     /// serve this chunk.
     pub fn integrate(&mut self, ch: &Chunk<'_>, terms: &[SparseTerm], out: &mut [f64]) -> bool {
-        let n = ch.z0.len();
-        if self.phases.len() <= ch.index {
-            self.phases.resize_with(ch.index + 1, FastPhase::default);
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        if !md.lengths[p].rule_ok {
+            return false;
         }
         let fp = &mut self.phases[ch.index];
         fp.terms(terms);
-        let Some(p) = fp.quad(ch.phase, ch.h, n) else {
-            return false;
-        };
-        let fp = &self.phases[ch.index];
-        let len = &fp.lengths[p];
-        let Some(Some(quad)) = len.quad.as_ref() else {
-            return false;
-        };
+        self.slots.clear();
+        for r in &fp.rows {
+            let i = md.node_rows_of(p, r);
+            if md.lengths[p].at_nodes[i].1.is_none() {
+                return false;
+            }
+            self.slots.push(i);
+        }
+        let len = &md.lengths[p];
         let d = ch.h - len.h_key;
         let nr = fp.rows.len();
         self.proj.clear();
-        self.proj.extend(
-            quad.at_nodes
-                .chunks(n)
-                .map(|row| row.iter().zip(ch.z0).map(|(a, b)| a * b).sum::<f64>()),
-        );
+        self.proj.resize(nr * NODES, 0.0);
+        for ((&i, row), out) in self
+            .slots
+            .iter()
+            .zip(&fp.rows)
+            .zip(self.proj.chunks_mut(NODES))
+        {
+            if let Some(rows) = &len.at_nodes[i].1 {
+                rows.project(row, ch.z0, out);
+            }
+        }
         self.at_end.clear();
         if d != 0.0 {
             self.at_end.extend(fp.rows.iter().map(|r| dot(r, ch.z1)));
         }
-        debug_assert_eq!(self.proj.len(), nr * NODES);
+        let weights = GL_W.map(|w| 0.5 * len.h_key * w);
         for &(comp, a, b) in &fp.terms {
             let (pa, pb) = (
                 &self.proj[a * NODES..(a + 1) * NODES],
                 &self.proj[b * NODES..(b + 1) * NODES],
             );
             let mut sum = 0.0;
-            for ((w, x), y) in quad.weights.iter().zip(pa).zip(pb) {
+            for ((w, x), y) in weights.iter().zip(pa).zip(pb) {
                 sum += w * x * y;
             }
             if d != 0.0 {

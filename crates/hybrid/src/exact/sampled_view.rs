@@ -19,7 +19,7 @@ use crate::sliding::SlidingState;
 use super::phase::Phase;
 use super::propagator::{Served, Taylor};
 use super::quadrature::{Buffers, ChunkForms, ExactView, Running};
-use super::sampled::Chunk;
+use super::sampled::{Chunk, Fast};
 use super::Exact;
 
 /// The expansion and the forms of the chunk, built on demand.
@@ -64,6 +64,11 @@ pub(crate) struct SampledView<'a, M: HybridModel> {
     pub lazy: RefCell<Lazy<'a>>,
     pub running: RefCell<Running>,
     pub buffers: RefCell<Buffers>,
+    /// The fast path's caches, the chunk's phase index, end (s) and end state.
+    pub fast: RefCell<&'a mut Fast>,
+    pub index: usize,
+    pub t1: f64,
+    pub z1: &'a [f64],
 }
 
 impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
@@ -99,6 +104,27 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
         lazy.ensure(false);
         lazy.taylor.z_head_at(t, out);
     }
+
+    fn eval_head_uniform(&self, t0: f64, t1: f64, points: usize, out: &mut [f64]) -> bool {
+        let lazy = self.lazy.borrow();
+        if t0 != lazy.t_a || t1 != self.t1 {
+            return false;
+        }
+        let n = out.len() / (points + 2);
+        if n > self.model.quadrature_start() {
+            return false;
+        }
+        let ch = Chunk {
+            index: self.index,
+            phase: lazy.phase,
+            h: lazy.len,
+            z0: lazy.z_a,
+            z1: self.z1,
+        };
+        self.fast
+            .borrow_mut()
+            .head_uniform(&ch, (t0, t1), points, out)
+    }
 }
 
 impl Exact {
@@ -118,7 +144,11 @@ impl Exact {
         {
             return Ok(false);
         }
-        if core.active.iter().any(|a| !matches!(a.slot, Slot::Model(_))) {
+        if core
+            .active
+            .iter()
+            .any(|a| !matches!(a.slot, Slot::Model(_)))
+        {
             return Ok(false);
         }
         if !core.active.is_empty() {
@@ -131,10 +161,14 @@ impl Exact {
             z0: &self.z_a,
             z1: &self.z1,
         };
-        let slots = core.active.iter().zip(&self.rows).map(|(a, r)| match a.slot {
-            Slot::Model(i) => (i, &**r),
-            _ => unreachable!("checked above"),
-        });
+        let slots = core
+            .active
+            .iter()
+            .zip(&self.rows)
+            .map(|(a, r)| match a.slot {
+                Slot::Model(i) => (i, &**r),
+                _ => unreachable!("checked above"),
+            });
         let ok = self.fast.certify(&ch, slots, &core.g_now, &self.g_end);
         if ok {
             core.stats.sampled_chunks += 1;
@@ -197,6 +231,10 @@ impl Exact {
             lazy: RefCell::new(lazy),
             running: RefCell::new(std::mem::take(&mut self.running)),
             buffers: RefCell::new(std::mem::take(&mut self.ibuf)),
+            fast: RefCell::new(&mut self.fast),
+            index: self.cur,
+            t1: self.t1,
+            z1: &self.z1,
         };
         let step = StepView {
             model: &*core.model,

@@ -38,6 +38,9 @@ pub(super) struct Scan {
     pub settled_since: Option<f64>,
     /// Buffers for the state and two flows, reused from step to step.
     buffers: [Vec<f64>; 3],
+    /// The plant state at the body error's samples of a step, where the continuous extension
+    /// gives them at once ([`oosim_hybrid::ContinuousExtension::eval_head_uniform`]).
+    grid: Vec<f64>,
 }
 
 /// One sample of a step: time (s), `e0` (m), `e0'` (m/s), forces `u` (N) and their rates
@@ -65,6 +68,17 @@ struct Probe<'v, 's, 'a> {
 }
 
 impl Probe<'_, '_, '_> {
+    /// The sample at `t` from the plant state `x` there (the forces held).
+    fn gridded(&self, t: f64, x: &[f64]) -> Sample {
+        Sample {
+            t,
+            e0: x[0],
+            de0: x[1],
+            u: self.held,
+            du: [0.0; 2],
+        }
+    }
+
     /// The sample at `t`; the forces and their rates only `with_forces` (they cost a flow).
     fn at(&mut self, t: f64, with_forces: bool) -> Sample {
         let step = self.step;
@@ -156,6 +170,7 @@ impl Scan {
         // The step's start is evaluated once: it serves the held forces, the force scan's
         // first sample and the body error's (each evaluation of the continuous extension
         // costs an expansion on the exact engine).
+        let mut gridded = false;
         let mut prev = if probe.forces_move {
             // The forces, at the ends and the middle: an extremum between two samples is a
             // sign change of the rate.
@@ -190,7 +205,17 @@ impl Scan {
             }
             start
         } else {
-            let mut s = probe.at(t0, false);
+            let n = model.plant_dim();
+            self.grid.resize((INTERIOR + 2) * n, 0.0);
+            gridded = step
+                .dense()
+                .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
+            let mut s = if gridded {
+                probe.x[..n].copy_from_slice(&self.grid[..n]);
+                probe.gridded(t0, &self.grid[..n])
+            } else {
+                probe.at(t0, false)
+            };
             if free_flyers {
                 // Held forces are constant over the step (the state does not enter them).
                 probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
@@ -200,8 +225,14 @@ impl Scan {
         };
         // The body error, at the ends and INTERIOR points between them.
         self.point(&prev);
+        let n = model.plant_dim();
         for k in 1..=INTERIOR + 1 {
-            let next = probe.at(sample_time(k, INTERIOR), false);
+            let tk = sample_time(k, INTERIOR);
+            let next = if gridded {
+                probe.gridded(tk, &self.grid[k * n..(k + 1) * n])
+            } else {
+                probe.at(tk, false)
+            };
             // An extremum of e0 between the samples splits the interval in two monotone
             // pieces.
             let (da, db) = (denoise(prev.de0), denoise(next.de0));
