@@ -1,0 +1,252 @@
+//! The exact engine's sampled fast path against its general path, on random sampled affine
+//! relay systems: a held input updated at every sample (100 Hz), a relay switched by a
+//! guard, a quadrature of products of affine forms, random observe guards and guards built on
+//! purpose near a touch inside a sample. With the fast path on and off, the
+//! events are the same (kinds, times and plant states bit for bit: the fast path changes no
+//! propagation, only how root-free chunks are certified and integrated), the quadrature
+//! agrees to rounding, and the fast path is really taken.
+
+use nalgebra::{Matrix5, Vector5};
+use oosim_hybrid::exact::ExactSettings;
+use oosim_hybrid::{
+    AffineModel, Direction, EventKind, EventRecord, GuardKind, GuardRows, GuardSpec, HybridModel,
+    Jump, JumpAction, Observer, QuadratureTerm, Simulator, SolverConfig, Stats,
+};
+use proptest::prelude::*;
+
+/// Sample period (s).
+const H: f64 = 0.01;
+
+/// `x' = A x + b w + r u` on three states, `w` held from the last sample (`w = -k x0`),
+/// `u = +-1` switched by guard 0; `x[3] = int (x0^2 + w x1)`; observe guards `c . z` on
+/// `z = [x0, x1, x2, w, 1]`.
+#[derive(Debug, Clone)]
+struct Sampled {
+    a: [[f64; 3]; 3],
+    b: [f64; 3],
+    r: [f64; 3],
+    k: f64,
+    rows: Vec<[f64; 5]>,
+}
+
+/// Relay state, held input, index of the next sample.
+type Mode = (bool, f64, u64);
+
+impl Sampled {
+    fn matrix(&self, u: bool) -> Matrix5<f64> {
+        let mut m = Matrix5::zeros();
+        let s = if u { 1.0 } else { -1.0 };
+        for i in 0..3 {
+            for j in 0..3 {
+                m[(i, j)] = self.a[i][j];
+            }
+            m[(i, 3)] = self.b[i];
+            m[(i, 4)] = s * self.r[i];
+        }
+        m
+    }
+    fn z(x: &[f64], mode: &Mode) -> Vector5<f64> {
+        Vector5::new(x[0], x[1], x[2], mode.1, 1.0)
+    }
+}
+
+impl HybridModel for Sampled {
+    type Mode = Mode;
+    fn dim(&self) -> usize {
+        4
+    }
+    fn quadrature_start(&self) -> usize {
+        3
+    }
+    fn flow(&self, _t: f64, x: &[f64], mode: &Mode, dx: &mut [f64]) {
+        let dz = self.matrix(mode.0) * Self::z(x, mode);
+        dx[..3].copy_from_slice(&dz.as_slice()[..3]);
+        dx[3] = x[0] * x[0] + mode.1 * x[1];
+    }
+    fn guard_count(&self) -> usize {
+        self.rows.len()
+    }
+    fn guard_spec(&self, i: usize, _mode: &Mode) -> Option<GuardSpec> {
+        Some(match i {
+            0 => GuardSpec::new("relay", Direction::Either, GuardKind::Jump),
+            _ => GuardSpec::new("observe", Direction::Either, GuardKind::Observe),
+        })
+    }
+    fn guard(&self, i: usize, _t: f64, x: &[f64], mode: &Mode) -> f64 {
+        let z = Self::z(x, mode);
+        (0..5).map(|j| self.rows[i][j] * z[j]).sum()
+    }
+    fn jump(&mut self, cause: Jump, _t: f64, x: &mut [f64], mode: &mut Mode) -> JumpAction {
+        match cause {
+            Jump::Initial => {
+                mode.0 = self.guard(0, 0.0, x, mode) >= 0.0;
+                mode.2 = 1;
+            }
+            Jump::Guard(0) => mode.0 = !mode.0,
+            Jump::Time => {
+                mode.1 = -self.k * x[0];
+                mode.2 += 1;
+            }
+            _ => {}
+        }
+        JumpAction::Continue
+    }
+    fn next_time_event(&self, _t: f64, mode: &Mode) -> Option<f64> {
+        Some(mode.2 as f64 * H)
+    }
+}
+
+impl AffineModel for Sampled {
+    fn augmented_dim(&self) -> usize {
+        5
+    }
+    fn lift(&self, _t: f64, x: &[f64], mode: &Mode, z: &mut [f64]) {
+        z.copy_from_slice(Self::z(x, mode).as_slice());
+    }
+    fn flow_matrix(&self, _t: f64, mode: &Mode, m: &mut [f64]) {
+        let mm = self.matrix(mode.0);
+        for i in 0..5 {
+            for j in 0..5 {
+                m[i * 5 + j] = mm[(i, j)];
+            }
+        }
+    }
+    fn guard_rows(&self, i: usize, _t: f64, _mode: &Mode, out: &mut GuardRows) {
+        out.factors = 1;
+        out.rows[0].copy_from_slice(&self.rows[i]);
+    }
+    fn phase_key(&self, _t: f64, mode: &Mode) -> Option<u128> {
+        Some(u128::from(mode.0))
+    }
+    fn quadrature_terms(&self, _t: f64, _mode: &Mode, out: &mut Vec<QuadratureTerm>) -> bool {
+        let unit = |i: usize| {
+            (0..5)
+                .map(|j| f64::from(u8::from(i == j)))
+                .collect::<Vec<_>>()
+        };
+        out.clear();
+        out.push(QuadratureTerm {
+            component: 0,
+            factors: [unit(0), unit(0)],
+        });
+        out.push(QuadratureTerm {
+            component: 0,
+            factors: [unit(3), unit(1)],
+        });
+        true
+    }
+}
+
+/// Every event (time, kind, state after) and the augmented state at each sample.
+#[derive(Debug, Default)]
+struct Log {
+    events: Vec<(f64, EventKind, Vec<f64>)>,
+    samples: Vec<(f64, Vector5<f64>, bool)>,
+}
+
+impl Observer<Sampled> for Log {
+    fn wants_steps(&self) -> bool {
+        false
+    }
+    fn on_event(&mut self, e: &EventRecord<'_, Sampled>) {
+        self.events.push((e.t, e.kind, e.x_after.to_vec()));
+        if e.kind == EventKind::Time {
+            let m = e.mode_after;
+            self.samples.push((e.t, Sampled::z(e.x_after, m), m.0));
+        }
+    }
+}
+
+fn run(sys: &Sampled, x0: [f64; 3], fast: bool, t_end: f64) -> (Log, Stats) {
+    let mut sim = Simulator::new(SolverConfig::default());
+    sim.set_exact_settings(ExactSettings {
+        sampled_fast_path: fast,
+    });
+    let mut model = sys.clone();
+    let mut x = [x0[0], x0[1], x0[2], 0.0];
+    let mut mode = (false, 0.0, 1);
+    let mut log = Log::default();
+    sim.run_affine(&mut model, 0.0, &mut x, &mut mode, t_end, &mut log)
+        .expect("runs");
+    (log, sim.stats())
+}
+
+/// A row `c` with `c . z(t*) = depth` and `c . z'(t*) = 0` at `t* = t_k + frac H` after the
+/// sample `(t_k, z_k, u)`: the guard touches `depth` there (crosses twice within the sample
+/// for a small negative depth, just misses for a positive one).
+fn grazing(sys: &Sampled, (z_k, u): (&Vector5<f64>, bool), frac: f64, depth: f64) -> [f64; 5] {
+    let m = sys.matrix(u);
+    let w1 = (m * (frac * H)).exp() * z_k;
+    let w2 = m * w1;
+    let c = Vector5::new(0.3, -0.7, 0.2, 0.1, 0.0);
+    let (a11, a12, a22) = (w1.dot(&w1), w1.dot(&w2), w2.dot(&w2));
+    let (r1, r2) = (depth - c.dot(&w1), -c.dot(&w2));
+    let det = a11 * a22 - a12 * a12;
+    let g = c + w1 * ((r1 * a22 - r2 * a12) / det) + w2 * ((a11 * r2 - a12 * r1) / det);
+    [g[0], g[1], g[2], g[3], g[4]]
+}
+
+fn matrix() -> impl Strategy<Value = [[f64; 3]; 3]> {
+    (prop::array::uniform9(-1.5f64..1.5), -1.5f64..0.3).prop_map(|(e, shift)| {
+        let mut a = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] = e[3 * i + j] + if i == j { shift } else { 0.0 };
+            }
+        }
+        a
+    })
+}
+
+/// A guard row on `z` whose constant term is at least 0.2 in magnitude (a guard that is not
+/// identically zero near the origin, where no bound can exclude a root).
+fn row() -> impl Strategy<Value = [f64; 5]> {
+    (
+        prop::array::uniform4(-1.0f64..1.0),
+        0.2f64..1.0,
+        any::<bool>(),
+    )
+        .prop_map(|(c, k, neg)| [c[0], c[1], c[2], c[3], if neg { -k } else { k }])
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    #[test]
+    fn the_fast_path_gives_the_general_paths_events(
+        a in matrix(),
+        b in prop::array::uniform3(-1.0f64..1.0),
+        r in prop::array::uniform3(-0.5f64..0.5),
+        k in 0.0f64..2.0,
+        relay in row(),
+        observe in row(),
+        x0 in prop::array::uniform3(-1.0f64..1.0),
+        graze in (5usize..150, 0.1f64..0.9, -1e-6f64..1e-6),
+    ) {
+        let t_end = 2.0;
+        let mut sys = Sampled { a, b, r, k, rows: vec![relay, observe] };
+        // Grazing guards placed inside a sample of the run without them (a touch of depth
+        // `d`, and one crossing twice 2 sqrt(|d| / g'') apart).
+        let (probe, _) = run(&sys, x0, false, t_end);
+        let (s, frac, depth) = graze;
+        let s = s.min(probe.samples.len() - 1);
+        let (_, z_k, u) = &probe.samples[s];
+        sys.rows.push(grazing(&sys, (z_k, *u), frac, depth));
+        let twice_row = grazing(&sys, (z_k, *u), frac, -depth.abs() - 1e-9);
+        sys.rows.push(twice_row);
+        let (slow, slow_stats) = run(&sys, x0, false, t_end);
+        let (fast, fast_stats) = run(&sys, x0, true, t_end);
+        prop_assert_eq!(slow_stats.sampled_chunks, 0);
+        prop_assert!(
+            fast_stats.sampled_chunks > 0,
+            "the fast path was taken: {:?}", fast_stats
+        );
+        prop_assert_eq!(slow.events.len(), fast.events.len());
+        for (e, f) in slow.events.iter().zip(&fast.events) {
+            prop_assert_eq!((e.0, e.1), (f.0, f.1));
+            prop_assert_eq!(&e.2[..3], &f.2[..3]);
+            let q = (e.2[3] - f.2[3]).abs();
+            prop_assert!(q <= 1e-12 * e.2[3].abs().max(1e-12), "{} vs {}", e.2[3], f.2[3]);
+        }
+    }
+}
