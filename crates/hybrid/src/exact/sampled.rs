@@ -59,18 +59,18 @@ const MAX_MATRICES: usize = 256;
 pub(crate) const NODES: usize = 6;
 /// The 6-point Gauss–Legendre nodes on `[-1, 1]` and their weights.
 const GL_X: [f64; NODES] = [
-    -0.932_469_514_203_152_1,
+    -0.932_469_514_203_152,
     -0.661_209_386_466_264_5,
     -0.238_619_186_083_196_9,
     0.238_619_186_083_196_9,
     0.661_209_386_466_264_5,
-    0.932_469_514_203_152_1,
+    0.932_469_514_203_152,
 ];
 const GL_W: [f64; NODES] = [
     0.171_324_492_379_170_3,
     0.360_761_573_048_138_6,
-    0.467_913_934_572_691_0,
-    0.467_913_934_572_691_0,
+    0.467_913_934_572_691,
+    0.467_913_934_572_691,
     0.360_761_573_048_138_6,
     0.171_324_492_379_170_3,
 ];
@@ -470,7 +470,7 @@ impl Fast {
         g_end: &[f64],
     ) -> bool {
         let n = ch.z0.len();
-        if ch.phase.rho * ch.h > MAX_NORM_LENGTH || !(ch.h > 0.0) {
+        if ch.phase.rho * ch.h > MAX_NORM_LENGTH || ch.h.is_nan() || ch.h <= 0.0 {
             return false;
         }
         let k = self.entry(ch);
@@ -490,7 +490,7 @@ impl Fast {
                 }
                 let g2 = dot(&f.cm2, ch.z0).abs() + h * f.cm3_norm * z_big;
                 let lo = g0.abs().min(g1.abs()) - g2 * h * h / 8.0 - ALLOWANCE * f.c_norm * z_big;
-                if !(lo > 0.0) {
+                if lo.is_nan() || lo <= 0.0 {
                     return false;
                 }
                 lower *= lo;
@@ -508,8 +508,8 @@ impl Fast {
     }
 
     /// The leading components of `z` at the times `t0 + (t1 - t0) k / (points + 1)` (s),
-    /// `k = 0..=points + 1`, of a certified chunk `[t0, t1]` into `out` (`out.len() / (points
-    /// + 2)` components each, time by time): `z(t0)`, the propagated end `z(t1)`, and between
+    /// `k = 0..=points + 1`, of a certified chunk `[t0, t1]` into `out`
+    /// (`out.len() / (points + 2)` components each, time by time): `z(t0)`, the propagated end `z(t1)`, and between
     /// them the cached rows, `(e_c expm(M s_k)) . z0 + (tau_k - s_k) (e_c M expm(M s_k)) . z0`
     /// (off by `|z''| (tau_k - s_k)^2 / 2`, `|tau_k - s_k| < 2^-28 h`). `false` (nothing
     /// written) where the rows cannot serve.
