@@ -297,16 +297,15 @@ impl Exact {
         // guards' certification needs anyway where guards are active.
         let decline = !core.active.is_empty() || self.taylor_ready;
         let h = (self.t1 - self.t_a, decline);
-        let ph = &mut self.phases.list[self.cur];
-        let served = if self.cur == 0 {
-            let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
-            self.cache
-                .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc)
-        } else {
-            let m = (&ph.m[..], &ph.sparse);
-            ph.lengths
-                .propagate(m, h, &self.z_a, &mut self.z1, &mut self.scratch)
-        };
+        // By matrix, whatever the phase: the phases of a closed loop are many (its key also
+        // tells integrand branches and commanded valves apart) and their matrices few (282
+        // phases and 12 matrices in a run of the paper's robustness case), so phases that
+        // share `M` share its exponentials.
+        let ph = &self.phases.list[self.cur];
+        let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
+        let served = self
+            .cache
+            .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc);
         self.served = served;
         match served {
             Served::Hit => core.stats.expm_cache_hits += 1,

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
 
 use super::chunk::{longest_chunk, scaled_norm};
-use super::propagator::{matrix_hash, norm_inf, Lengths, Sparse};
+use super::propagator::{matrix_hash, norm_inf, Sparse};
 
 /// Largest number of phases kept (the cache is cleared past it).
 const MAX_PHASES: usize = 1024;
@@ -75,8 +75,6 @@ pub(crate) struct Phase {
     pub terms: Option<Vec<SparseTerm>>,
     /// Rows of model guard `i` (read on first use), by guard index.
     rows: Vec<Option<Arc<SlotRows>>>,
-    /// The exponentials of `m` (a kept phase; `list[0]` uses the engine's [`super::ExpmCache`]).
-    pub lengths: Lengths,
 }
 
 impl Phase {
@@ -118,7 +116,6 @@ impl Phase {
             m,
             terms: None,
             rows: Vec::new(),
-            lengths: Lengths::default(),
         }
     }
 
