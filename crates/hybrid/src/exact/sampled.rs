@@ -102,6 +102,8 @@ enum NodeRows {
 /// One chunk length of a matrix.
 #[derive(Debug, Clone)]
 struct Length {
+    /// A number no other length of the run has (what a phase's [`FastPhase::slots`] refer to).
+    id: u64,
     bits: u64,
     h_key: f64,
     /// `exp(|M|_inf h)` for the longest `h` sharing the key.
@@ -138,6 +140,8 @@ struct MatrixData {
     rho: f64,
     rho1: f64,
     lengths: Vec<Length>,
+    /// The id of the last length added.
+    next_id: u64,
 }
 
 /// What the fast path keeps of one phase.
@@ -151,6 +155,9 @@ struct FastPhase {
     rows: Vec<SparseRow>,
     terms: Vec<(usize, usize, usize)>,
     terms_ready: bool,
+    /// The id of the length whose `at_nodes` indices of `rows` are in `slots`.
+    slots_of: Option<u64>,
+    slots: Vec<usize>,
 }
 
 /// The fast path's caches (per phase index of the engine's phase cache, and per matrix) and
@@ -165,8 +172,6 @@ pub(crate) struct Fast {
     proj: Vec<f64>,
     /// The end values of the distinct rows at `z1` (for the length correction).
     at_end: Vec<f64>,
-    /// Indices of the phase's rows in the length's `at_nodes`.
-    slots: Vec<usize>,
 }
 
 fn sparse_of(v: &[f64]) -> SparseRow {
@@ -257,6 +262,11 @@ impl NodeRows {
         match self {
             NodeRows::Zero => out.fill(0.0),
             NodeRows::Constant => out.fill(dot(a, z0)),
+            NodeRows::Moving { idx, val } if idx.len() == z0.len() => {
+                for (o, v) in out.iter_mut().zip(val.chunks(idx.len())) {
+                    *o = v.iter().zip(z0).map(|(x, z)| x * z).sum();
+                }
+            }
             NodeRows::Moving { idx, val } => {
                 for (o, v) in out.iter_mut().zip(val.chunks(idx.len())) {
                     *o = v.iter().zip(idx).map(|(x, &j)| x * z0[j]).sum();
@@ -281,6 +291,7 @@ impl MatrixData {
             rho1: norm_inf(&t, n),
             mt: Sparse::from_dense(&t, n),
             lengths: Vec::new(),
+            next_id: 0,
         }
     }
 
@@ -295,7 +306,9 @@ impl MatrixData {
             self.lengths.remove(0);
         }
         let h_top = h_key * KEY_SPREAD;
+        self.next_id += 1;
         self.lengths.push(Length {
+            id: self.next_id,
             bits,
             h_key,
             growth: (self.rho * h_top).exp(),
@@ -560,20 +573,23 @@ impl Fast {
         }
         let fp = &mut self.phases[ch.index];
         fp.terms(terms);
-        self.slots.clear();
-        for r in &fp.rows {
-            let i = md.node_rows_of(p, r);
-            if md.lengths[p].at_nodes[i].1.is_none() {
-                return false;
+        if fp.slots_of != Some(md.lengths[p].id) {
+            fp.slots.clear();
+            for r in &fp.rows {
+                let i = md.node_rows_of(p, r);
+                fp.slots.push(i);
             }
-            self.slots.push(i);
+            fp.slots_of = Some(md.lengths[p].id);
         }
         let len = &md.lengths[p];
+        if fp.slots.iter().any(|&i| len.at_nodes[i].1.is_none()) {
+            return false;
+        }
         let d = ch.h - len.h_key;
         let nr = fp.rows.len();
         self.proj.clear();
         self.proj.resize(nr * NODES, 0.0);
-        for ((&i, row), out) in self
+        for ((&i, row), out) in fp
             .slots
             .iter()
             .zip(&fp.rows)

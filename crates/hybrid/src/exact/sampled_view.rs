@@ -101,6 +101,11 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
             return self.eval(t, out);
         }
         let mut lazy = self.lazy.borrow_mut();
+        if t == lazy.t_a && !lazy.taylor_ready {
+            // What the expansion gives at its own start, without building it.
+            out.copy_from_slice(&lazy.z_a[..out.len()]);
+            return;
+        }
         lazy.ensure(false);
         lazy.taylor.z_head_at(t, out);
     }

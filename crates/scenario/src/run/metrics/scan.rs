@@ -38,8 +38,8 @@ pub(super) struct Scan {
     pub settled_since: Option<f64>,
     /// Buffers for the state and two flows, reused from step to step.
     buffers: [Vec<f64>; 3],
-    /// The plant state at the body error's samples of a step, where the continuous extension
-    /// gives them at once ([`oosim_hybrid::ContinuousExtension::eval_head_uniform`]).
+    /// `[e0, e0']` (state slots 0 and 1) at the body error's samples of a step, where the
+    /// continuous extension gives them at once ([`oosim_hybrid::ContinuousExtension::eval_head_uniform`]).
     grid: Vec<f64>,
 }
 
@@ -68,7 +68,7 @@ struct Probe<'v, 's, 'a> {
 }
 
 impl Probe<'_, '_, '_> {
-    /// The sample at `t` from the plant state `x` there (the forces held).
+    /// The sample at `t` from `x = [e0, e0']` there (the forces held).
     fn gridded(&self, t: f64, x: &[f64]) -> Sample {
         Sample {
             t,
@@ -205,17 +205,12 @@ impl Scan {
             }
             start
         } else {
-            let n = model.plant_dim();
-            self.grid.resize((INTERIOR + 2) * n, 0.0);
+            // The body error's samples read e0 and e0' only (slots 0 and 1).
+            self.grid.resize((INTERIOR + 2) * 2, 0.0);
             gridded = step
                 .dense()
                 .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
-            let mut s = if gridded {
-                probe.x[..n].copy_from_slice(&self.grid[..n]);
-                probe.gridded(t0, &self.grid[..n])
-            } else {
-                probe.at(t0, false)
-            };
+            let mut s = probe.at(t0, false);
             if free_flyers {
                 // Held forces are constant over the step (the state does not enter them).
                 probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
@@ -225,11 +220,10 @@ impl Scan {
         };
         // The body error, at the ends and INTERIOR points between them.
         self.point(&prev);
-        let n = model.plant_dim();
         for k in 1..=INTERIOR + 1 {
             let tk = sample_time(k, INTERIOR);
             let next = if gridded {
-                probe.gridded(tk, &self.grid[k * n..(k + 1) * n])
+                probe.gridded(tk, &self.grid[2 * k..2 * k + 2])
             } else {
                 probe.at(tk, false)
             };
