@@ -142,6 +142,8 @@ struct MatrixData {
     lengths: Vec<Length>,
     /// The id of the last length added.
     next_id: u64,
+    /// The certificates of the guard factors met so far.
+    certs: Vec<FactorCert>,
 }
 
 /// What the fast path keeps of one phase.
@@ -150,7 +152,7 @@ struct FastPhase {
     /// Its matrix in [`Fast::matrices`].
     matrix: Option<usize>,
     /// Factor certificates by model guard index (built on first use).
-    guards: Vec<Option<Vec<FactorCert>>>,
+    guards: Vec<Option<Vec<usize>>>,
     /// The distinct rows of the quadrature terms, and each term as (component, row, row).
     rows: Vec<SparseRow>,
     terms: Vec<(usize, usize, usize)>,
@@ -292,7 +294,31 @@ impl MatrixData {
             mt: Sparse::from_dense(&t, n),
             lengths: Vec::new(),
             next_id: 0,
+            certs: Vec::new(),
         }
+    }
+
+    /// The index in `certs` of the factor `c`, built on first use.
+    fn cert(&mut self, c: &SparseRow) -> usize {
+        if let Some(i) = self.certs.iter().position(|f| &f.c == c) {
+            return i;
+        }
+        let n = self.m_dim();
+        let (mut a, mut b) = (Vec::new(), vec![0.0; n]);
+        dense_of(c, n, &mut a);
+        let c_norm = norm1(&a);
+        // c M = M^T c, twice, then |c M^3|_1.
+        self.mt.mat_vec(&a, &mut b);
+        self.mt.mat_vec(&b, &mut a);
+        let cm2 = sparse_of(&a);
+        self.mt.mat_vec(&a, &mut b);
+        self.certs.push(FactorCert {
+            c: c.clone(),
+            c_norm,
+            cm2,
+            cm3_norm: norm1(&b),
+        });
+        self.certs.len() - 1
     }
 
     /// The index in `lengths` of the entry of `h`, built on first use.
@@ -368,33 +394,15 @@ impl MatrixData {
 }
 
 impl FastPhase {
-    /// The certificates of the factors `rows` of model guard `i` (`mt` the phase's `M^T`).
-    fn guard(&mut self, mt: &Sparse, i: usize, rows: &SlotRows, n: usize) -> &[FactorCert] {
+    /// The indices in `md.certs` of the factors `rows` of model guard `i` (built on first
+    /// use, shared by the phases of the matrix).
+    fn guard(&mut self, md: &mut MatrixData, i: usize, rows: &SlotRows) -> &[usize] {
         if self.guards.len() <= i {
             self.guards.resize(i + 1, None);
         }
         if self.guards[i].is_none() {
-            let (mut a, mut b) = (Vec::new(), vec![0.0; n]);
-            let certs = rows
-                .factors
-                .iter()
-                .map(|c| {
-                    dense_of(c, n, &mut a);
-                    let c_norm = norm1(&a);
-                    // c M = M^T c, twice, then |c M^3|_1.
-                    mt.mat_vec(&a, &mut b);
-                    mt.mat_vec(&b, &mut a);
-                    let cm2 = sparse_of(&a);
-                    mt.mat_vec(&a, &mut b);
-                    FactorCert {
-                        c: c.clone(),
-                        c_norm,
-                        cm2,
-                        cm3_norm: norm1(&b),
-                    }
-                })
-                .collect();
-            self.guards[i] = Some(certs);
+            let idx = rows.factors.iter().map(|c| md.cert(c)).collect();
+            self.guards[i] = Some(idx);
         }
         self.guards[i].as_deref().expect("just built")
     }
@@ -460,8 +468,9 @@ impl Fast {
             None => {
                 if self.matrices.len() >= MAX_MATRICES {
                     self.matrices.clear();
+                    // Every phase's indices into them go too.
                     for p in &mut self.phases {
-                        p.matrix = None;
+                        *p = FastPhase::default();
                     }
                 }
                 self.matrices.push(MatrixData::new(ph, ch.z0.len()));
@@ -482,7 +491,6 @@ impl Fast {
         g_start: &[f64],
         g_end: &[f64],
     ) -> bool {
-        let n = ch.z0.len();
         if ch.phase.rho * ch.h > MAX_NORM_LENGTH || ch.h.is_nan() || ch.h <= 0.0 {
             return false;
         }
@@ -494,9 +502,9 @@ impl Fast {
         let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let h = ch.h;
         for (j, (i, rows)) in slots.enumerate() {
-            let certs = fp.guard(&md.mt, i, rows, n);
+            let certs = fp.guard(md, i, rows);
             let (mut lower, mut sign) = (1.0, 1.0);
-            for f in certs {
+            for f in certs.iter().map(|&c| &md.certs[c]) {
                 let (g0, g1) = (dot(&f.c, ch.z0), dot(&f.c, ch.z1));
                 if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0 {
                     return false;
