@@ -157,9 +157,9 @@ struct FastPhase {
     rows: Vec<SparseRow>,
     terms: Vec<(usize, usize, usize)>,
     terms_ready: bool,
-    /// The id of the length whose `at_nodes` indices of `rows` are in `slots`.
-    slots_of: Option<u64>,
-    slots: Vec<usize>,
+    /// The indices of `rows` in the `at_nodes` of the lengths met (by length id; the most
+    /// recent [`MAX_LENGTHS`]).
+    slots: Vec<(u64, Vec<usize>)>,
 }
 
 /// The fast path's caches (per phase index of the engine's phase cache, and per matrix) and
@@ -581,28 +581,28 @@ impl Fast {
         }
         let fp = &mut self.phases[ch.index];
         fp.terms(terms);
-        if fp.slots_of != Some(md.lengths[p].id) {
-            fp.slots.clear();
-            for r in &fp.rows {
-                let i = md.node_rows_of(p, r);
-                fp.slots.push(i);
+        let id = md.lengths[p].id;
+        let e = match fp.slots.iter().position(|(i, _)| *i == id) {
+            Some(e) => e,
+            None => {
+                let slots = fp.rows.iter().map(|r| md.node_rows_of(p, r)).collect();
+                if fp.slots.len() >= MAX_LENGTHS {
+                    fp.slots.remove(0);
+                }
+                fp.slots.push((id, slots));
+                fp.slots.len() - 1
             }
-            fp.slots_of = Some(md.lengths[p].id);
-        }
+        };
+        let slots = &fp.slots[e].1;
         let len = &md.lengths[p];
-        if fp.slots.iter().any(|&i| len.at_nodes[i].1.is_none()) {
+        if slots.iter().any(|&i| len.at_nodes[i].1.is_none()) {
             return false;
         }
         let d = ch.h - len.h_key;
         let nr = fp.rows.len();
         self.proj.clear();
         self.proj.resize(nr * NODES, 0.0);
-        for ((&i, row), out) in fp
-            .slots
-            .iter()
-            .zip(&fp.rows)
-            .zip(self.proj.chunks_mut(NODES))
-        {
+        for ((&i, row), out) in slots.iter().zip(&fp.rows).zip(self.proj.chunks_mut(NODES)) {
             if let Some(rows) = &len.at_nodes[i].1 {
                 rows.project(row, ch.z0, out);
             }
