@@ -1,6 +1,7 @@
 //! The sampled fast path: a chunk of a recurring length (the sample period of a sampled
 //! controller) in a kept phase, certified root-free by a bound that costs a few sparse dot
-//! products per guard, with its quadratures from rows cached per (phase, length).
+//! products per guard, with its quadratures from rows cached per (matrix, length): the phases
+//! of a closed loop are many, their matrices few, and every row here depends on `M` alone.
 //!
 //! For a guard factor `g(s) = c . z(t_a + s)` on `[0, h]` the engine knows both ends exactly
 //! as the general path does: `g0 = c . z(t_a)` and `g1 = c . z(t_a + h)` (the propagated end).
@@ -25,8 +26,8 @@
 //!
 //! The quadratures' integrand terms `(a . z)(b . z)` are integrated over the chunk by
 //! Gauss–Legendre with [`NODES`] points on the exact trajectory, `z(t_a + s_i) =
-//! expm(M s_i) z(t_a)`, through the rows `a expm(M s_i)` cached per (phase, length): one dot
-//! product per distinct row and node. The integrand is entire, its `k`-th derivative at most
+//! expm(M s_i) z(t_a)`, through the rows `a expm(M s_i)` cached per (matrix, length, row): one
+//! dot product per distinct row and node (none for a row with `a M = 0`). The integrand is entire, its `k`-th derivative at most
 //! `|a|_1 |b|_1 (2 |M|_inf)^k Z^2`, so the rule's error is at most
 //! `h (2 |M|_inf h)^12 (6!)^4 / (13 (12!)^3) |a|_1 |b|_1 Z^2`; the fast path is taken only where
 //! this is below `2^-60 h |a|_1 |b|_1 Z^2` (`|M|_inf h` below about 0.32), the expansion's own
@@ -75,7 +76,7 @@ const GL_W: [f64; NODES] = [
     0.171_324_492_379_170_3,
 ];
 /// `(6!)^4 / (13 (12!)^3)`: the constant of the 6-point rule's error.
-const GL_ERROR: f64 = 1.880_548_2e-16;
+const GL_ERROR: f64 = 1.880_943_5e-16;
 
 /// What the fast path keeps of one guard factor in one phase (units: the guard factor's,
 /// per second squared for `cm2`).
@@ -627,5 +628,44 @@ impl Fast {
             out[comp] += sum;
         }
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_gauss_legendre_rule_is_exact_to_degree_11_and_its_error_constant_is_an_upper_bound() {
+        for p in 0..=11 {
+            let sum: f64 = GL_X.iter().zip(&GL_W).map(|(x, w)| w * x.powi(p)).sum();
+            let exact = if p % 2 == 0 {
+                2.0 / (p as f64 + 1.0)
+            } else {
+                0.0
+            };
+            assert!((sum - exact).abs() < 4e-16, "x^{p}: {sum} vs {exact}");
+        }
+        let sum: f64 = GL_X.iter().zip(&GL_W).map(|(x, w)| w * x.powi(12)).sum();
+        assert!((sum - 2.0 / 13.0).abs() > 1e-6, "not exact at degree 12");
+        // (6!)^4 / (13 (12!)^3), from the factorials.
+        let fact = |n: u32| (1..=n).map(f64::from).product::<f64>();
+        let c = fact(6).powi(4) / (13.0 * fact(12).powi(3));
+        assert!(
+            GL_ERROR >= c && GL_ERROR < c * (1.0 + 1e-6),
+            "{GL_ERROR:e} vs {c:e}"
+        );
+        // On [0, h] the rule's error for s^12 is that constant times h^13 12!.
+        let h = 0.5;
+        let rule: f64 = GL_X
+            .iter()
+            .zip(&GL_W)
+            .map(|(x, w)| 0.5 * h * w * (0.5 * h * (1.0 + x)).powi(12))
+            .sum();
+        let err = h.powi(13) / 13.0 - rule;
+        assert!(
+            (err / (c * h.powi(13) * fact(12)) - 1.0).abs() < 1e-9,
+            "{err:e}"
+        );
     }
 }
