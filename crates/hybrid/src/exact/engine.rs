@@ -234,15 +234,8 @@ impl<M: AffineModel> Engine<M> for Exact {
             running: std::cell::RefCell::new(self.running.clone()),
             buffers: std::cell::RefCell::new(std::mem::take(&mut self.ibuf)),
         };
-        let step = StepView {
-            model: &*core.model,
-            dense: &view,
-            t0,
-            t1,
-            mode: &*core.mode,
-            sliding: core.sliding.as_ref(),
-        };
-        core.obs.on_step(&step);
+        let seen = (&*core.model, &*core.mode, core.sliding.as_ref());
+        super::report_step(&mut *core.obs, seen, &view, (t0, t1));
         self.ibuf = view.buffers.into_inner();
     }
 }

@@ -350,6 +350,25 @@ impl Exact {
     }
 }
 
+/// Reports the piece `[t0, t1]` of the current chunk, seen through `dense`, to the observer
+/// `obs` (`core.obs`; the rest of the step view from `core`, which `dense` may borrow too).
+fn report_step<M: AffineModel, O: Observer<M>>(
+    obs: &mut O,
+    (model, mode, sliding): (&M, &M::Mode, Option<&SlidingState<M::Mode>>),
+    dense: &dyn crate::dense::ContinuousExtension,
+    (t0, t1): (f64, f64),
+) {
+    let step = StepView {
+        model,
+        dense,
+        t0,
+        t1,
+        mode,
+        sliding,
+    };
+    obs.on_step(&step);
+}
+
 /// Largest distance (in ulps of `t`, or the event tolerance if larger) by which
 /// [`Exact::settle`] moves a crossing past the root of its rows.
 const SETTLE_ULPS: f64 = 256.0;

@@ -52,7 +52,8 @@ pub(crate) struct SparseTerm {
     pub b: SparseRow,
 }
 
-fn sparse(row: &[f64]) -> SparseRow {
+/// The nonzero entries of `row`.
+pub(crate) fn sparse(row: &[f64]) -> SparseRow {
     row.iter()
         .enumerate()
         .filter(|(_, c)| **c != 0.0)

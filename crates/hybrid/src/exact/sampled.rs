@@ -36,7 +36,7 @@
 //! rows (the sample periods `t_{k+1} - t_k`), and the rest `d = h - h_key` adds
 //! `d (a . z(t_a + h))(b . z(t_a + h))`, off by `|f'| d^2 / 2` with `d < 2^-28 h`.
 
-use super::phase::{Phase, SlotRows, SparseRow, SparseTerm};
+use super::phase::{sparse, Phase, SlotRows, SparseRow, SparseTerm};
 use super::propagator::{norm_inf, Sparse};
 
 /// Largest `|M|_inf h` of a chunk on the fast path.
@@ -177,14 +177,6 @@ pub(crate) struct Fast {
     at_end: Vec<f64>,
 }
 
-fn sparse_of(v: &[f64]) -> SparseRow {
-    v.iter()
-        .enumerate()
-        .filter(|(_, c)| **c != 0.0)
-        .map(|(i, c)| (i, *c))
-        .collect()
-}
-
 fn dense_of(r: &SparseRow, n: usize, out: &mut Vec<f64>) {
     out.clear();
     out.resize(n, 0.0);
@@ -311,7 +303,7 @@ impl MatrixData {
         // c M = M^T c, twice, then |c M^3|_1.
         self.mt.mat_vec(&a, &mut b);
         self.mt.mat_vec(&b, &mut a);
-        let cm2 = sparse_of(&a);
+        let cm2 = sparse(&a);
         self.mt.mat_vec(&a, &mut b);
         self.certs.push(FactorCert {
             c: c.clone(),

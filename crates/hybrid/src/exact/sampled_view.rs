@@ -12,7 +12,7 @@ use crate::dense::ContinuousExtension;
 use crate::error::SimError;
 use crate::events::Slot;
 use crate::model::HybridModel;
-use crate::observer::{Observer, StepView};
+use crate::observer::Observer;
 use crate::simulator::Core;
 use crate::sliding::SlidingState;
 
@@ -241,15 +241,8 @@ impl Exact {
             t1: self.t1,
             z1: &self.z1,
         };
-        let step = StepView {
-            model: &*core.model,
-            dense: &view,
-            t0,
-            t1,
-            mode: &*core.mode,
-            sliding: core.sliding.as_ref(),
-        };
-        core.obs.on_step(&step);
+        let seen = (&*core.model, &*core.mode, core.sliding.as_ref());
+        super::report_step(&mut *core.obs, seen, &view, (t0, t1));
         let lazy = view.lazy.into_inner();
         let has_terms = lazy.phase.terms.is_some();
         let ready = lazy.taylor_ready && (lazy.forms_ready || !has_terms);
