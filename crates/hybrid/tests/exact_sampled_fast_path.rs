@@ -1,7 +1,7 @@
 //! The exact engine's sampled fast path against its general path, on random sampled affine
 //! relay systems: a held input updated at every sample (100 Hz), a relay switched by a
 //! guard, a quadrature of products of affine forms, random observe guards and guards built on
-//! purpose near a touch inside a sample. With the fast path on and off, the
+//! purpose near a touch inside a sample, one of which crosses twice within the sample (found). With the fast path on and off, the
 //! events are the same (kinds, times and plant states bit for bit: the fast path changes no
 //! propagation, only how root-free chunks are certified and integrated), the quadrature
 //! agrees to rounding, and the fast path is really taken.
@@ -230,10 +230,26 @@ proptest! {
         let (probe, _) = run(&sys, x0, false, t_end);
         let (s, frac, depth) = graze;
         let s = s.min(probe.samples.len() - 1);
-        let (_, z_k, u) = &probe.samples[s];
+        let (t_k, z_k, u) = &probe.samples[s];
         sys.rows.push(grazing(&sys, (z_k, *u), frac, depth));
-        let twice_row = grazing(&sys, (z_k, *u), frac, -depth.abs() - 1e-9);
+        // A touch from below (guard 3): `-delta` at t* with a positive curvature crosses
+        // twice, `2 sqrt(2 delta / g'')` apart.
+        let delta = depth.abs() + 1e-9;
+        let m = sys.matrix(*u);
+        let w = (m * (frac * H)).exp() * z_k;
+        let curv = |r: [f64; 5]| Vector5::from(r).dot(&(m * m * w));
+        let below = grazing(&sys, (z_k, *u), frac, -delta);
+        let twice_row = if curv(below) > 0.0 {
+            below
+        } else {
+            grazing(&sys, (z_k, *u), frac, delta).map(|c| -c)
+        };
         sys.rows.push(twice_row);
+        let half_gap = (2.0 * delta / curv(twice_row)).sqrt();
+        let inside = half_gap < 0.5 * frac.min(1.0 - frac) * H;
+        let relay_quiet = !probe.events.iter().any(|e| {
+            matches!(e.1, EventKind::Guard { guard: 0, .. }) && e.0 > *t_k && e.0 <= t_k + H
+        });
         let (slow, slow_stats) = run(&sys, x0, false, t_end);
         let (fast, fast_stats) = run(&sys, x0, true, t_end);
         prop_assert_eq!(slow_stats.sampled_chunks, 0);
@@ -247,6 +263,16 @@ proptest! {
             prop_assert_eq!(&e.2[..3], &f.2[..3]);
             let q = (e.2[3] - f.2[3]).abs();
             prop_assert!(q <= 1e-12 * e.2[3].abs().max(1e-12), "{} vs {}", e.2[3], f.2[3]);
+        }
+        // The guard crossing twice inside one sample is found (both paths, being equal).
+        if inside && relay_quiet && s + 1 < probe.samples.len() {
+            let found = fast
+                .events
+                .iter()
+                .filter(|e| matches!(e.1, EventKind::Guard { guard: 3, .. }))
+                .filter(|e| e.0 > *t_k && e.0 < t_k + H)
+                .count();
+            prop_assert!(found >= 2, "{found} crossings of the double-crossing guard");
         }
     }
 }
