@@ -36,6 +36,7 @@ mod phase;
 mod propagator;
 mod quadrature;
 mod sampled;
+mod sampled_rows;
 mod sampled_view;
 
 use std::sync::Arc;
