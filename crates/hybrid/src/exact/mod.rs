@@ -35,6 +35,9 @@ mod lag;
 mod phase;
 mod propagator;
 mod quadrature;
+mod sampled;
+mod sampled_rows;
+mod sampled_view;
 
 use std::sync::Arc;
 
@@ -55,6 +58,24 @@ use quadrature::{Buffers, ChunkForms, ExactView, Integrand, Running, ATOL_FRACTI
 
 pub use chunk::chunk_length;
 use chunk::CHUNK_MAX;
+
+/// Settings of the exact engine ([`crate::Simulator::set_exact_settings`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExactSettings {
+    /// The sampled fast path (`docs/exact_engine.md`, "The sampled fast path"): a chunk of a
+    /// recurring length in a kept phase whose guards a cheap bound excludes is accepted
+    /// without its expansion, its quadratures from cached rows (default: `true`). Off, every
+    /// chunk takes the general path; the events and outputs are the same to rounding.
+    pub sampled_fast_path: bool,
+}
+
+impl Default for ExactSettings {
+    fn default() -> Self {
+        Self {
+            sampled_fast_path: true,
+        }
+    }
+}
 
 /// The exact propagator's state (allocated once per run).
 #[derive(Debug, Clone)]
@@ -112,11 +133,19 @@ pub(crate) struct Exact {
     g_end_ready: bool,
     /// The guard events' sub-ulp lags (`lag.rs`).
     lags: Lags,
+    /// Whether the guards' polynomials on the current expansion are built.
+    polys_ready: bool,
+    /// How the current chunk's end was propagated.
+    served: Served,
+    /// The sampled fast path's caches, and whether the current chunk was certified by it.
+    settings: ExactSettings,
+    fast: sampled::Fast,
+    fast_chunk: bool,
 }
 
 impl Exact {
     /// A propagator for `model`.
-    pub(crate) fn new<M: AffineModel>(model: &M) -> Self {
+    pub(crate) fn new<M: AffineModel>(model: &M, settings: ExactSettings) -> Self {
         let nz = model.augmented_dim();
         let q = model.quadrature_start();
         Self {
@@ -156,6 +185,11 @@ impl Exact {
             g_end: Vec::new(),
             g_end_ready: false,
             lags: Lags::default(),
+            polys_ready: false,
+            served: Served::Declined,
+            settings,
+            fast: sampled::Fast::default(),
+            fast_chunk: false,
         }
     }
 
@@ -210,8 +244,8 @@ impl Exact {
         Ok((cp, cm))
     }
 
-    /// The Taylor expansion of the current chunk and the guards' polynomials on it.
-    fn ensure_taylor(&mut self) {
+    /// The Taylor expansion of the current chunk and its closed-form quadratures.
+    fn ensure_expansion(&mut self) {
         if self.taylor_ready {
             return;
         }
@@ -226,11 +260,21 @@ impl Exact {
             }
             None => false,
         };
+        self.taylor_ready = true;
+        self.polys_ready = false;
+    }
+
+    /// The Taylor expansion of the current chunk and the guards' polynomials on it.
+    fn ensure_taylor(&mut self) {
+        self.ensure_expansion();
+        if self.polys_ready {
+            return;
+        }
         self.polys.resize_with(self.rows.len(), SlotPoly::default);
         for (p, r) in self.polys.iter_mut().zip(&self.rows) {
             p.fill(&self.taylor, r);
         }
-        self.taylor_ready = true;
+        self.polys_ready = true;
     }
 
     /// `z(t1) = expm(M (t1 - t_a)) z(t_a)` into `z1`, from the cache where it can.
@@ -242,16 +286,16 @@ impl Exact {
         // guards' certification needs anyway where guards are active.
         let decline = !core.active.is_empty() || self.taylor_ready;
         let h = (self.t1 - self.t_a, decline);
-        let ph = &mut self.phases.list[self.cur];
-        let served = if self.cur == 0 {
-            let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
-            self.cache
-                .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc)
-        } else {
-            let m = (&ph.m[..], &ph.sparse);
-            ph.lengths
-                .propagate(m, h, &self.z_a, &mut self.z1, &mut self.scratch)
-        };
+        // By matrix, whatever the phase: the phases of a closed loop are many (its key also
+        // tells integrand branches and commanded valves apart) and their matrices few (282
+        // phases and 12 matrices in a run of the paper's robustness case), so phases that
+        // share `M` share its exponentials.
+        let ph = &self.phases.list[self.cur];
+        let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
+        let served = self
+            .cache
+            .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc);
+        self.served = served;
         match served {
             Served::Hit => core.stats.expm_cache_hits += 1,
             Served::Computed => core.stats.expm_computations += 1,
@@ -275,7 +319,7 @@ impl Exact {
     /// The state at `t` in the current chunk into `out`: `z(t)[..q]`, then the quadratures
     /// integrated from the open piece's start (on from their latest evaluation in the piece).
     fn state<M: AffineModel, O>(&mut self, core: &mut Core<'_, M, O>, t: f64, out: &mut [f64]) {
-        self.ensure_taylor();
+        self.ensure_expansion();
         let mut f = Integrand::with_buffers(
             &*core.model,
             &*core.mode,
@@ -293,6 +337,25 @@ impl Exact {
         core.stats.rhs_evals += f.evals;
         self.ibuf = f.into_buffers();
     }
+}
+
+/// Reports the piece `[t0, t1]` of the current chunk, seen through `dense`, to the observer
+/// `obs` (`core.obs`; the rest of the step view from `core`, which `dense` may borrow too).
+fn report_step<M: AffineModel, O: Observer<M>>(
+    obs: &mut O,
+    (model, mode, sliding): (&M, &M::Mode, Option<&SlidingState<M::Mode>>),
+    dense: &dyn crate::dense::ContinuousExtension,
+    (t0, t1): (f64, f64),
+) {
+    let step = StepView {
+        model,
+        dense,
+        t0,
+        t1,
+        mode,
+        sliding,
+    };
+    obs.on_step(&step);
 }
 
 /// Largest distance (in ulps of `t`, or the event tolerance if larger) by which

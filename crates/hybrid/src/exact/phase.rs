@@ -10,7 +10,7 @@ use std::sync::Arc;
 use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
 
 use super::chunk::{longest_chunk, scaled_norm};
-use super::propagator::{matrix_hash, norm_inf, Lengths, Sparse};
+use super::propagator::{matrix_hash, norm_inf, Sparse};
 
 /// Largest number of phases kept (the cache is cleared past it).
 const MAX_PHASES: usize = 1024;
@@ -52,7 +52,8 @@ pub(crate) struct SparseTerm {
     pub b: SparseRow,
 }
 
-fn sparse(row: &[f64]) -> SparseRow {
+/// The nonzero entries of `row`.
+pub(crate) fn sparse(row: &[f64]) -> SparseRow {
     row.iter()
         .enumerate()
         .filter(|(_, c)| **c != 0.0)
@@ -134,8 +135,6 @@ pub(crate) struct Phase {
     pub terms: Option<Products>,
     /// Rows of model guard `i` (read on first use), by guard index.
     rows: Vec<Option<Arc<SlotRows>>>,
-    /// The exponentials of `m` (a kept phase; `list[0]` uses the engine's [`super::ExpmCache`]).
-    pub lengths: Lengths,
 }
 
 impl Phase {
@@ -167,7 +166,6 @@ impl Phase {
             m,
             terms: None,
             rows: Vec::new(),
-            lengths: Lengths::default(),
         }
     }
 
@@ -189,7 +187,6 @@ impl Phase {
             h_max: self.h_max,
             terms: read_terms(model, t, mode, scratch),
             rows: Vec::new(),
-            lengths: Lengths::default(),
         }
     }
 

@@ -38,6 +38,9 @@ pub(super) struct Scan {
     pub settled_since: Option<f64>,
     /// Buffers for the state and two flows, reused from step to step.
     buffers: [Vec<f64>; 3],
+    /// `[e0, e0']` (state slots 0 and 1) at the body error's samples of a step, where the
+    /// continuous extension gives them at once ([`oosim_hybrid::ContinuousExtension::eval_head_uniform`]).
+    grid: Vec<f64>,
 }
 
 /// One sample of a step: time (s), `e0` (m), `e0'` (m/s), forces `u` (N) and their rates
@@ -65,6 +68,17 @@ struct Probe<'v, 's, 'a> {
 }
 
 impl Probe<'_, '_, '_> {
+    /// The sample at `t` from `x = [e0, e0']` there (the forces held).
+    fn gridded(&self, t: f64, x: &[f64]) -> Sample {
+        Sample {
+            t,
+            e0: x[0],
+            de0: x[1],
+            u: self.held,
+            du: [0.0; 2],
+        }
+    }
+
     /// The sample at `t`; the forces and their rates only `with_forces` (they cost a flow).
     fn at(&mut self, t: f64, with_forces: bool) -> Sample {
         let step = self.step;
@@ -156,6 +170,7 @@ impl Scan {
         // The step's start is evaluated once: it serves the held forces, the force scan's
         // first sample and the body error's (each evaluation of the continuous extension
         // costs an expansion on the exact engine).
+        let mut gridded = false;
         let mut prev = if probe.forces_move {
             // The forces, at the ends and the middle: an extremum between two samples is a
             // sign change of the rate.
@@ -190,6 +205,11 @@ impl Scan {
             }
             start
         } else {
+            // The body error's samples read e0 and e0' only (slots 0 and 1).
+            self.grid.resize((INTERIOR + 2) * 2, 0.0);
+            gridded = step
+                .dense()
+                .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
             let mut s = probe.at(t0, false);
             if free_flyers {
                 // Held forces are constant over the step (the state does not enter them).
@@ -201,7 +221,12 @@ impl Scan {
         // The body error, at the ends and INTERIOR points between them.
         self.point(&prev);
         for k in 1..=INTERIOR + 1 {
-            let next = probe.at(sample_time(k, INTERIOR), false);
+            let tk = sample_time(k, INTERIOR);
+            let next = if gridded {
+                probe.gridded(tk, &self.grid[2 * k..2 * k + 2])
+            } else {
+                probe.at(tk, false)
+            };
             // An extremum of e0 between the samples splits the interval in two monotone
             // pieces.
             let (da, db) = (denoise(prev.de0), denoise(next.de0));

@@ -1,0 +1,497 @@
+//! The sampled fast path: a chunk of a recurring length (the sample period of a sampled
+//! controller) in a kept phase, certified root-free by a bound that costs a few sparse dot
+//! products per guard, with its quadratures from rows cached per (matrix, length): the phases
+//! of a closed loop are many, their matrices few, and every row here depends on `M` alone.
+//!
+//! For a guard factor `g(s) = c . z(t_a + s)` on `[0, h]` the engine knows both ends exactly
+//! as the general path does: `g0 = c . z(t_a)` and `g1 = c . z(t_a + h)` (the propagated end).
+//! The linear interpolant `L` of the ends is within `G2 s (h - s) / 2 <= G2 h^2 / 8` of `g`,
+//! with `G2` any bound on `|g''| = |c M^2 z(t_a + s)|` over the chunk, and since
+//! `c M^2 z(t_a + s) = c M^2 z(t_a) + int_0^s c M^3 z`,
+//!
+//! ```text
+//! G2 = |c M^2 z(t_a)| + h |c M^3|_1 Z,   Z = exp(|M|_inf h) |z(t_a)|_inf >= max_s |z(t_a + s)|_inf
+//! ```
+//!
+//! (`|expm(M s)|_inf <= exp(|M|_inf s)`). So where `g0` and `g1` have the same sign and
+//! `min(|g0|, |g1|) - G2 h^2 / 8 - A > 0`, with the rounding allowance
+//! `A = 2^-40 |c|_1 Z` (about twenty times the general path's for these sizes), the factor
+//! has no root on the chunk: the general path's certified isolation would find none either,
+//! and the loop's readings of the guard at both ends (the model's own guard, which decides
+//! the boundary pieces there) must have that same sign too, beyond the guard's band. A
+//! product of two factors is excluded where the product of the lower bounds exceeds the band.
+//! Rows that read only held inputs (`c M = 0`, the thruster commands of a sampled loop) have
+//! `G2 = 0`. Whenever one guard is not excluded, the chunk takes the general path, whose
+//! behaviour is then exactly as without the fast path.
+//!
+//! The quadratures' integrand terms `(a . z)(b . z)` are integrated over the chunk by
+//! Gauss–Legendre with [`NODES`] points on the exact trajectory, `z(t_a + s_i) =
+//! expm(M s_i) z(t_a)`, through the rows `a expm(M s_i)` cached per (matrix, length, row): one
+//! dot product per distinct row and node (none for a row with `a M = 0`). The integrand is entire, its `k`-th derivative at most
+//! `|a|_1 |b|_1 (2 |M|_inf)^k Z^2`, so the rule's error is at most
+//! `h (2 |M|_inf h)^12 (6!)^4 / (13 (12!)^3) |a|_1 |b|_1 Z^2`; the fast path is taken only where
+//! this is below `2^-60 h |a|_1 |b|_1 Z^2` (`|M|_inf h` below about 0.32), the expansion's own
+//! tail target. The rows are summed from `a M^k / k!` to a tail below the same target. Chunk
+//! lengths that differ only in their low [`KEY_DROPPED_BITS`] mantissa bits share one set of
+//! rows (the sample periods `t_{k+1} - t_k`), and the rest `d = h - h_key` adds
+//! `d (a . z(t_a + h))(b . z(t_a + h))`, off by `|f'| d^2 / 2` with `d < 2^-28 h`.
+
+use super::phase::{sparse, Phase, Products, SlotRows, SparseRow};
+use super::propagator::{norm_inf, Sparse};
+use super::sampled_rows::{
+    dense_of, dot, node_rows, norm1, NodeRows, GL_ERROR, GL_W, GL_X, NODES, TARGET,
+};
+
+/// Largest `|M|_inf h` of a chunk on the fast path.
+const MAX_NORM_LENGTH: f64 = 0.32;
+/// Rounding allowance of the certificate, relative to `|c|_1 Z` (2^-40).
+const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
+/// Low mantissa bits of a chunk length dropped in the key of its rows.
+const KEY_DROPPED_BITS: u32 = 24;
+/// Every length sharing a key is below `h_key` times this (`1 + 2^-28` and a margin).
+const KEY_SPREAD: f64 = 1.0 + 1e-8;
+/// Largest number of lengths kept per matrix (the oldest is dropped past it).
+const MAX_LENGTHS: usize = 8;
+/// Largest number of matrices kept (all are forgotten past it).
+const MAX_MATRICES: usize = 256;
+
+/// What the fast path keeps of one guard factor in one phase (units: the guard factor's,
+/// per second squared for `cm2`).
+#[derive(Debug, Clone)]
+struct FactorCert {
+    c: SparseRow,
+    c_norm: f64,
+    cm2: SparseRow,
+    cm3_norm: f64,
+}
+
+/// One chunk length of a matrix.
+#[derive(Debug, Clone)]
+struct Length {
+    /// A number no other length of the run has (what a phase's [`FastPhase::slots`] refer to).
+    id: u64,
+    bits: u64,
+    h_key: f64,
+    /// `exp(|M|_inf h)` for the longest `h` sharing the key.
+    growth: f64,
+    /// Whether the quadrature rule's error bound meets the target at this length.
+    rule_ok: bool,
+    /// The rows `a expm(M s_i)` at the quadrature nodes of each row `a` met so far (`None`
+    /// where the series did not reach the target).
+    at_nodes: Vec<(SparseRow, Option<NodeRows>)>,
+    /// The leading components at uniform times, built on first use.
+    head: Option<HeadRows>,
+}
+
+/// The leading `n` components of `z` at the `points` interior times `s_k = h_key k /
+/// (points + 1)` of a chunk: the rows `e_c expm(M s_k)` and `e_c M expm(M s_k)` (the
+/// derivative, for the rest `tau_k - s_k` of the actual times), component by component.
+#[derive(Debug, Clone)]
+struct HeadRows {
+    points: usize,
+    n: usize,
+    s: Vec<f64>,
+    /// `Some` where the series reached the target.
+    rows: Option<Vec<(NodeRows, NodeRows)>>,
+}
+
+/// What the fast path keeps of one matrix `M` (shared by the phases that have it: the phase
+/// key also tells integrand branches apart, which leave `M` as it is).
+#[derive(Debug, Clone)]
+struct MatrixData {
+    m: Vec<f64>,
+    m_key: u64,
+    /// `M^T` (for row-times-matrix products), `|M|_inf`, `|M|_1` (1/s).
+    mt: Sparse,
+    rho: f64,
+    rho1: f64,
+    lengths: Vec<Length>,
+    /// The id of the last length added.
+    next_id: u64,
+    /// The certificates of the guard factors met so far.
+    certs: Vec<FactorCert>,
+}
+
+/// What the fast path keeps of one phase.
+#[derive(Debug, Clone, Default)]
+struct FastPhase {
+    /// Its matrix in [`Fast::matrices`].
+    matrix: Option<usize>,
+    /// Factor certificates by model guard index (built on first use).
+    guards: Vec<Option<Vec<usize>>>,
+    /// The distinct rows of the quadrature terms, and each term as (component, row, row).
+    rows: Vec<SparseRow>,
+    terms: Vec<(usize, usize, usize)>,
+    terms_ready: bool,
+    /// The indices of `rows` in the `at_nodes` of the lengths met (by length id; the most
+    /// recent [`MAX_LENGTHS`]).
+    slots: Vec<(u64, Vec<usize>)>,
+}
+
+/// The fast path's caches (per phase index of the engine's phase cache, and per matrix) and
+/// scratch.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Fast {
+    phases: Vec<FastPhase>,
+    matrices: Vec<MatrixData>,
+    /// The phase list's length when last seen (a shorter list: the phase cache was cleared).
+    seen: usize,
+    /// Projections `(a expm(M s_i)) . z0`, row by row.
+    proj: Vec<f64>,
+    /// The end values of the distinct rows at `z1` (for the length correction).
+    at_end: Vec<f64>,
+}
+
+impl MatrixData {
+    fn new(ph: &Phase, n: usize) -> Self {
+        let mut t = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                t[j * n + i] = ph.m[i * n + j];
+            }
+        }
+        Self {
+            m: ph.m.clone(),
+            m_key: ph.m_key,
+            rho: ph.rho,
+            rho1: norm_inf(&t, n),
+            mt: Sparse::from_dense(&t, n),
+            lengths: Vec::new(),
+            next_id: 0,
+            certs: Vec::new(),
+        }
+    }
+
+    /// The index in `certs` of the factor `c`, built on first use.
+    fn cert(&mut self, c: &SparseRow) -> usize {
+        if let Some(i) = self.certs.iter().position(|f| &f.c == c) {
+            return i;
+        }
+        let n = self.m_dim();
+        let (mut a, mut b) = (Vec::new(), vec![0.0; n]);
+        dense_of(c, n, &mut a);
+        let c_norm = norm1(&a);
+        // c M = M^T c, twice, then |c M^3|_1.
+        self.mt.mat_vec(&a, &mut b);
+        self.mt.mat_vec(&b, &mut a);
+        let cm2 = sparse(&a);
+        self.mt.mat_vec(&a, &mut b);
+        self.certs.push(FactorCert {
+            c: c.clone(),
+            c_norm,
+            cm2,
+            cm3_norm: norm1(&b),
+        });
+        self.certs.len() - 1
+    }
+
+    /// The index in `lengths` of the entry of `h`, built on first use.
+    fn length(&mut self, h: f64) -> usize {
+        let bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
+        if let Some(p) = self.lengths.iter().position(|l| l.bits == bits) {
+            return p;
+        }
+        let h_key = f64::from_bits(bits);
+        if self.lengths.len() >= MAX_LENGTHS {
+            self.lengths.remove(0);
+        }
+        let h_top = h_key * KEY_SPREAD;
+        self.next_id += 1;
+        self.lengths.push(Length {
+            id: self.next_id,
+            bits,
+            h_key,
+            growth: (self.rho * h_top).exp(),
+            // The rule's error bound against the target (relative to h |a|_1 |b|_1 Z^2).
+            rule_ok: GL_ERROR * (2.0 * self.rho * h_top).powi(2 * NODES as i32) <= TARGET,
+            at_nodes: Vec::new(),
+            head: None,
+        });
+        self.lengths.len() - 1
+    }
+
+    /// The index in `lengths[p].at_nodes` of row `a` (its rows at the quadrature nodes built
+    /// on first use).
+    fn node_rows_of(&mut self, p: usize, a: &SparseRow) -> usize {
+        let n = self.m_dim();
+        let l = &mut self.lengths[p];
+        if let Some(i) = l.at_nodes.iter().position(|(r, _)| r == a) {
+            return i;
+        }
+        let s: Vec<f64> = GL_X.iter().map(|x| 0.5 * l.h_key * (1.0 + x)).collect();
+        let mut alpha = Vec::new();
+        dense_of(a, n, &mut alpha);
+        let rows = node_rows(&self.mt, self.rho1, l.h_key * KEY_SPREAD, &mut alpha, &s);
+        l.at_nodes.push((a.clone(), rows));
+        l.at_nodes.len() - 1
+    }
+
+    fn m_dim(&self) -> usize {
+        (self.m.len() as f64).sqrt().round() as usize
+    }
+
+    /// The head rows of length entry `p` for `points` interior times and `n` components.
+    fn head(&mut self, p: usize, points: usize, n: usize) -> &HeadRows {
+        let nz = self.m_dim();
+        let fits = |h: &HeadRows| h.points == points && h.n == n;
+        if !self.lengths[p].head.as_ref().is_some_and(fits) {
+            let h_key = self.lengths[p].h_key;
+            let s: Vec<f64> = (1..=points)
+                .map(|k| h_key * k as f64 / (points + 1) as f64)
+                .collect();
+            let mt = &self.mt;
+            let (mut a, mut d) = (vec![0.0; nz], vec![0.0; nz]);
+            let rows = (0..n)
+                .map(|c| {
+                    a.fill(0.0);
+                    a[c] = 1.0;
+                    mt.mat_vec(&a, &mut d);
+                    let value = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut a, &s)?;
+                    let rate = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut d, &s)?;
+                    Some((value, rate))
+                })
+                .collect();
+            self.lengths[p].head = Some(HeadRows { points, n, s, rows });
+        }
+        self.lengths[p].head.as_ref().expect("just built")
+    }
+}
+
+impl FastPhase {
+    /// The indices in `md.certs` of the factors `rows` of model guard `i` (built on first
+    /// use, shared by the phases of the matrix).
+    fn guard(&mut self, md: &mut MatrixData, i: usize, rows: &SlotRows) -> &[usize] {
+        if self.guards.len() <= i {
+            self.guards.resize(i + 1, None);
+        }
+        if self.guards[i].is_none() {
+            let idx = rows.factors.iter().map(|c| md.cert(c)).collect();
+            self.guards[i] = Some(idx);
+        }
+        self.guards[i].as_deref().expect("just built")
+    }
+
+    fn terms(&mut self, terms: &Products) {
+        if self.terms_ready {
+            return;
+        }
+        let index =
+            |r: &SparseRow, rows: &mut Vec<SparseRow>| match rows.iter().position(|x| x == r) {
+                Some(p) => p,
+                None => {
+                    rows.push(r.clone());
+                    rows.len() - 1
+                }
+            };
+        for t in &terms.list {
+            let a = index(&t.a, &mut self.rows);
+            let b = index(&t.b, &mut self.rows);
+            for &component in &t.components {
+                self.terms.push((component, a, b));
+            }
+        }
+        self.terms_ready = true;
+    }
+}
+
+/// The state of one chunk the fast path is asked about.
+pub(crate) struct Chunk<'a> {
+    /// Phase index in the engine's phase cache, and the phase.
+    pub index: usize,
+    pub phase: &'a Phase,
+    /// Chunk length (s) and the augmented states at its ends.
+    pub h: f64,
+    pub z0: &'a [f64],
+    pub z1: &'a [f64],
+}
+
+impl Fast {
+    /// Forgets every phase if the engine's phase list was cleared (it is now shorter than
+    /// when last seen).
+    pub fn track(&mut self, phases: usize) {
+        if phases < self.seen {
+            self.phases.clear();
+        }
+        self.seen = phases;
+    }
+
+    /// The phase entry of the chunk and the index of its matrix (found by hash and compared,
+    /// or added), built on first use.
+    fn entry(&mut self, ch: &Chunk<'_>) -> usize {
+        if self.phases.len() <= ch.index {
+            self.phases.resize_with(ch.index + 1, FastPhase::default);
+        }
+        if let Some(k) = self.phases[ch.index].matrix {
+            return k;
+        }
+        let ph = ch.phase;
+        let k = match self
+            .matrices
+            .iter()
+            .position(|d| d.m_key == ph.m_key && d.m == ph.m)
+        {
+            Some(k) => k,
+            None => {
+                if self.matrices.len() >= MAX_MATRICES {
+                    self.matrices.clear();
+                    // Every phase's indices into them go too.
+                    for p in &mut self.phases {
+                        *p = FastPhase::default();
+                    }
+                }
+                self.matrices.push(MatrixData::new(ph, ch.z0.len()));
+                self.matrices.len() - 1
+            }
+        };
+        self.phases[ch.index].matrix = Some(k);
+        k
+    }
+
+    /// Whether every active guard is certified root-free on the chunk, given the rows of
+    /// each active slot (`(model guard index, rows)`) and the loop's readings at the ends
+    /// (`g_start`, `g_end`, units of each guard).
+    pub fn certify<'r>(
+        &mut self,
+        ch: &Chunk<'_>,
+        slots: impl Iterator<Item = (usize, &'r SlotRows)>,
+        g_start: &[f64],
+        g_end: &[f64],
+    ) -> bool {
+        if ch.phase.rho * ch.h > MAX_NORM_LENGTH || ch.h.is_nan() || ch.h <= 0.0 {
+            return false;
+        }
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        let growth = md.lengths[p].growth;
+        let fp = &mut self.phases[ch.index];
+        let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let h = ch.h;
+        for (j, (i, rows)) in slots.enumerate() {
+            let certs = fp.guard(md, i, rows);
+            let (mut lower, mut sign) = (1.0, 1.0);
+            for f in certs.iter().map(|&c| &md.certs[c]) {
+                let (g0, g1) = (dot(&f.c, ch.z0), dot(&f.c, ch.z1));
+                if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0 {
+                    return false;
+                }
+                let g2 = dot(&f.cm2, ch.z0).abs() + h * f.cm3_norm * z_big;
+                let lo = g0.abs().min(g1.abs()) - g2 * h * h / 8.0 - ALLOWANCE * f.c_norm * z_big;
+                if lo.is_nan() || lo <= 0.0 {
+                    return false;
+                }
+                lower *= lo;
+                if g0 < 0.0 {
+                    sign = -sign;
+                }
+            }
+            let band = rows.band;
+            let beyond = |g: f64| g.abs() > band && (g < 0.0) == (sign < 0.0);
+            if !(lower > band && beyond(g_start[j]) && beyond(g_end[j])) {
+                return false;
+            }
+        }
+        true
+    }
+
+    /// The leading components of `z` at the times `t0 + (t1 - t0) k / (points + 1)` (s),
+    /// `k = 0..=points + 1`, of a certified chunk `[t0, t1]` into `out`
+    /// (`out.len() / (points + 2)` components each, time by time): `z(t0)`, the propagated end `z(t1)`, and between
+    /// them the cached rows, `(e_c expm(M s_k)) . z0 + (tau_k - s_k) (e_c M expm(M s_k)) . z0`
+    /// (off by `|z''| (tau_k - s_k)^2 / 2`, `|tau_k - s_k| < 2^-28 h`). `false` (nothing
+    /// written) where the rows cannot serve.
+    pub fn head_uniform(
+        &mut self,
+        ch: &Chunk<'_>,
+        (t0, t1): (f64, f64),
+        points: usize,
+        out: &mut [f64],
+    ) -> bool {
+        let nz = ch.z0.len();
+        let n = out.len() / (points + 2);
+        if n == 0 || n > nz || n * (points + 2) != out.len() {
+            return false;
+        }
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        let head = md.head(p, points, n);
+        let Some(rows) = head.rows.as_ref() else {
+            return false;
+        };
+        out[..n].copy_from_slice(&ch.z0[..n]);
+        out[(points + 1) * n..].copy_from_slice(&ch.z1[..n]);
+        self.proj.resize(2 * points, 0.0);
+        let (vals, rates) = self.proj.split_at_mut(points);
+        for (c, (value, rate)) in rows.iter().enumerate() {
+            value.project(&[(c, 1.0)], ch.z0, vals);
+            rate.project(&[], ch.z0, rates);
+            for k in 1..=points {
+                let tau = t0 + (t1 - t0) * (k as f64) / ((points + 1) as f64) - t0;
+                let delta = tau - head.s[k - 1];
+                out[k * n + c] = vals[k - 1] + delta * rates[k - 1];
+            }
+        }
+        true
+    }
+
+    /// Adds the integrals of the phase's quadrature terms over the chunk to `out` (one entry
+    /// per quadrature component), or returns `false` (nothing added) where the rows cannot
+    /// serve this chunk.
+    pub fn integrate(&mut self, ch: &Chunk<'_>, terms: &Products, out: &mut [f64]) -> bool {
+        let k = self.entry(ch);
+        let md = &mut self.matrices[k];
+        let p = md.length(ch.h);
+        if !md.lengths[p].rule_ok {
+            return false;
+        }
+        let fp = &mut self.phases[ch.index];
+        fp.terms(terms);
+        let id = md.lengths[p].id;
+        let e = match fp.slots.iter().position(|(i, _)| *i == id) {
+            Some(e) => e,
+            None => {
+                let slots = fp.rows.iter().map(|r| md.node_rows_of(p, r)).collect();
+                if fp.slots.len() >= MAX_LENGTHS {
+                    fp.slots.remove(0);
+                }
+                fp.slots.push((id, slots));
+                fp.slots.len() - 1
+            }
+        };
+        let slots = &fp.slots[e].1;
+        let len = &md.lengths[p];
+        if slots.iter().any(|&i| len.at_nodes[i].1.is_none()) {
+            return false;
+        }
+        let d = ch.h - len.h_key;
+        let nr = fp.rows.len();
+        self.proj.clear();
+        self.proj.resize(nr * NODES, 0.0);
+        for ((&i, row), out) in slots.iter().zip(&fp.rows).zip(self.proj.chunks_mut(NODES)) {
+            if let Some(rows) = &len.at_nodes[i].1 {
+                rows.project(row, ch.z0, out);
+            }
+        }
+        self.at_end.clear();
+        if d != 0.0 {
+            self.at_end.extend(fp.rows.iter().map(|r| dot(r, ch.z1)));
+        }
+        let weights = GL_W.map(|w| 0.5 * len.h_key * w);
+        for &(comp, a, b) in &fp.terms {
+            let (pa, pb) = (
+                &self.proj[a * NODES..(a + 1) * NODES],
+                &self.proj[b * NODES..(b + 1) * NODES],
+            );
+            let mut sum = 0.0;
+            for ((w, x), y) in weights.iter().zip(pa).zip(pb) {
+                sum += w * x * y;
+            }
+            if d != 0.0 {
+                sum += d * self.at_end[a] * self.at_end[b];
+            }
+            out[comp] += sum;
+        }
+        true
+    }
+}
