@@ -378,12 +378,16 @@ fn documented_section(section: &str) -> &str {
     }
 }
 
-/// The comment line of `doc` for a key of `section`.
+/// The comment line of `doc` for a key of `section`: on a planar file's `y` and `theta`
+/// reference axes, the 1-D line's direction (`-x`) is that axis's.
 fn doc_line(section: &str, doc: &str) -> String {
-    if section == "reference.theta" {
-        format!("# (theta: rad in place of m) {doc}\n")
-    } else {
-        format!("# {doc}\n")
+    match section {
+        "reference.y" => format!("# {}\n", doc.replace("towards -x", "towards -y")),
+        "reference.theta" => format!(
+            "# (theta: rad in place of m) {}\n",
+            doc.replace("towards -x", "towards negative theta")
+        ),
+        _ => format!("# {doc}\n"),
     }
 }
 

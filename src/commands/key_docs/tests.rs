@@ -76,6 +76,14 @@ fn planar_files_get_the_planar_lines() {
     assert!(theta.starts_with("# (theta: rad in place of m)"), "{theta}");
     let x = comment_above(&text, "[reference.x]", "accel");
     assert!(x.starts_with("# trapezoid acceleration, m/s^2"), "{x}");
+    assert!(x.ends_with("towards -x"), "{x}");
+    // Each axis names its own direction.
+    let text_y = commented(&resolved(&root.join("four_robots_diagonal.toml")));
+    let y = comment_above(&text_y, "[reference.y]", "accel");
+    assert!(y.ends_with("towards -y"), "{y}");
+    let text_theta = commented(&resolved(&root.join("slew90_three_robots.toml")));
+    let theta = comment_above(&text_theta, "[reference.theta]", "accel");
+    assert!(theta.ends_with("towards negative theta"), "{theta}");
     // Four thrusters without their own force: each lists it; both robots have a torque
     // limit and their thrusters, so neither is listed as absent.
     assert_eq!(text.matches("# force (optional, absent here)").count(), 4);
