@@ -7,6 +7,8 @@
 
 #[path = "support/exact.rs"]
 mod exact;
+#[path = "../tests/support/switchings.rs"]
+mod switchings;
 
 use std::hint::black_box;
 use std::path::Path;
@@ -16,6 +18,7 @@ use oosim_hybrid::{Direction, GuardKind, HybridModel, Jump};
 use oosim_scenario::assemble::{ClosedLoop, GuardId};
 use oosim_scenario::run::{simulate, NullSink, RunOptions};
 use oosim_scenario::Scenario;
+use switchings::max_gap_or_nan;
 
 fn paper_trapezoid() -> Scenario {
     let path =
@@ -103,16 +106,6 @@ fn rk4(s: &Scenario, h: f64) -> (Vec<(f64, usize, bool)>, u64) {
     (events, rhs)
 }
 
-fn max_dt(a: &[(f64, usize, bool)], b: &[(f64, usize, bool)]) -> f64 {
-    if a.len() != b.len() || a.iter().zip(b).any(|(p, q)| (p.1, p.2) != (q.1, q.2)) {
-        return f64::NAN;
-    }
-    a.iter()
-        .zip(b)
-        .map(|(p, q)| (p.0 - q.0).abs())
-        .fold(0.0, f64::max)
-}
-
 fn bench(c: &mut Criterion) {
     let s = paper_trapezoid();
     let reference = exact::solve(&s);
@@ -135,7 +128,7 @@ fn bench(c: &mut Criterion) {
         .collect();
     eprintln!(
         "paper trapezoid, rtol 1e-9: {} steps ({} rejected), {} RHS evaluations, {} events, solver {:.3} ms; max |dt| vs exact {:.2e} s",
-        m.steps, m.rejected_steps, m.rhs_evals, m.events, m.solver_seconds * 1e3, max_dt(&adaptive, &reference.events)
+        m.steps, m.rejected_steps, m.rhs_evals, m.events, m.solver_seconds * 1e3, max_gap_or_nan(&adaptive, &reference.events)
     );
     for h in [1e-2, 1e-3, 1e-4] {
         let (ev, rhs) = rk4(&s, h);
@@ -144,7 +137,7 @@ fn bench(c: &mut Criterion) {
             rhs as f64 / m.rhs_evals as f64,
             ev.len(),
             reference.events.len(),
-            max_dt(&ev, &reference.events)
+            max_gap_or_nan(&ev, &reference.events)
         );
     }
     let mut g = c.benchmark_group("paper_trapezoid");

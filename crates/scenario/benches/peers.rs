@@ -13,14 +13,17 @@ mod generic_peer;
 mod peer;
 #[path = "support/replayed.rs"]
 mod replayed;
+#[path = "../tests/support/switchings.rs"]
+mod switchings;
 
 use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use oosim_scenario::config::Method;
-use oosim_scenario::run::{simulate, EventRowKind, MemorySink, NullSink, RunOptions};
+use oosim_scenario::run::{simulate, NullSink, RunOptions};
 use oosim_scenario::Scenario;
+use switchings::{max_gap_or_nan, thruster_switchings};
 
 fn paper(file: &str) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -31,34 +34,6 @@ fn paper(file: &str) -> Scenario {
     s.solver.rtol = 1e-9;
     s.solver.method = Method::Dp5;
     s
-}
-
-/// Thruster switchings `(t, thruster, on)` of `simulate`.
-fn switchings(s: &Scenario) -> Vec<(f64, usize, bool)> {
-    let mut sink = MemorySink::default();
-    simulate(s, RunOptions::default(), &mut sink).expect("runs");
-    sink.events
-        .iter()
-        .filter_map(|e| {
-            let k = usize::from(e.actuator == "thruster2");
-            match e.kind {
-                EventRowKind::ThrusterOn => Some((e.t, k, true)),
-                EventRowKind::ThrusterOff => Some((e.t, k, false)),
-                _ => None,
-            }
-        })
-        .collect()
-}
-
-/// Largest switching-time difference (s), NaN where the sequences differ.
-fn max_dt(a: &[(f64, usize, bool)], b: &[(f64, usize, bool)]) -> f64 {
-    if a.len() != b.len() || a.iter().zip(b).any(|(p, q)| (p.1, p.2) != (q.1, q.2)) {
-        return f64::NAN;
-    }
-    a.iter()
-        .zip(b)
-        .map(|(p, q)| (p.0 - q.0).abs())
-        .fold(0.0, f64::max)
 }
 
 fn bench(c: &mut Criterion) {
@@ -72,26 +47,26 @@ fn bench(c: &mut Criterion) {
         let mut se = s.clone();
         se.solver.method = Method::Exact;
         let reference = replayed::solve(&s);
-        let ours = switchings(&s);
-        let exact_engine = switchings(&se);
+        let ours = thruster_switchings(&s).0;
+        let exact_engine = thruster_switchings(&se).0;
         let theirs = peer::run(&s);
         let m = simulate(&s, RunOptions::default(), &mut NullSink)
             .expect("runs")
             .summary;
         eprintln!(
-            "{label}: oosim {} RHS, {} switchings, max |dt| vs exact {:.2e} s; ode_solvers {} RHS, {} switchings, max |dt| vs exact {:.2e} s (exact: {} switchings)",
+            "{label}: oosim {} RHS, {} switchings, max |dt| vs the replay {:.2e} s; ode_solvers {} RHS, {} switchings, max |dt| vs the replay {:.2e} s (replay: {} switchings)",
             m.rhs_evals,
             ours.len(),
-            max_dt(&ours, &reference.events),
+            max_gap_or_nan(&ours, &reference.events),
             theirs.rhs_evals,
             theirs.events.len(),
-            max_dt(&theirs.events, &reference.events),
+            max_gap_or_nan(&theirs.events, &reference.events),
             reference.events.len()
         );
         eprintln!(
-            "{label}: oosim exact engine {} switchings, max |dt| vs the reference {:.2e} s",
+            "{label}: oosim exact engine {} switchings, max |dt| vs the replay {:.2e} s",
             exact_engine.len(),
-            max_dt(&exact_engine, &reference.events)
+            max_gap_or_nan(&exact_engine, &reference.events)
         );
         g.bench_function(format!("{label}/oosim_dp5"), |b| {
             b.iter(|| simulate(black_box(&s), RunOptions::default(), &mut NullSink).expect("runs"))

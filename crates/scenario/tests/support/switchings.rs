@@ -1,5 +1,5 @@
 //! A run's thruster switchings and their comparison (test helper shared by the scenario
-//! crate's tests and the workspace's `tests/matrix_exponential.rs`).
+//! crate's tests and benches and the workspace's `tests/matrix_exponential.rs`).
 #![allow(dead_code)]
 
 use oosim_scenario::run::{simulate, EventRowKind, MemorySink, RunOptions, Summary};
@@ -48,6 +48,19 @@ pub fn max_gap(a: &[Switching], b: &[Switching]) -> f64 {
             assert_eq!((x.1, x.2), (y.1, y.2), "{a:?}\n{b:?}");
             (x.0 - y.0).abs()
         })
+        .fold(0.0, f64::max)
+}
+
+/// The largest difference of switching times (s) where `a` and `b` switch the same thrusters
+/// the same way in the same order, NaN where they do not (a bench prints it rather than
+/// stopping: a peer or a fixed-step run may switch differently).
+pub fn max_gap_or_nan(a: &[Switching], b: &[Switching]) -> f64 {
+    if a.len() != b.len() || a.iter().zip(b).any(|(x, y)| (x.1, x.2) != (y.1, y.2)) {
+        return f64::NAN;
+    }
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x.0 - y.0).abs())
         .fold(0.0, f64::max)
 }
 
