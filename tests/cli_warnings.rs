@@ -123,3 +123,42 @@ fn quiet_runs_still_print_warnings() {
     assert!(o.stdout.is_empty());
     assert!(stderr(&o).contains("warning: `thrusters.trigger`"));
 }
+
+/// The warning examples of docs/faults.md are the binary's output: every line
+/// `STEM.toml:LINE:COLUMN: warning: ...` of the docs whose `STEM.toml` is a fixture of
+/// `tests/fixtures/warnings/` is, to the letter, the headline `oosim validate` prints for it.
+#[test]
+fn the_warning_examples_of_the_docs_are_what_oosim_prints() {
+    let docs = std::fs::read_to_string(root().join("docs/faults.md")).unwrap();
+    let fixtures = root().join("tests/fixtures/warnings");
+    let mut checked = 0;
+    let mut problems = Vec::new();
+    for (i, line) in docs.lines().enumerate() {
+        let Some((stem, _)) = line.split_once(".toml:") else {
+            continue;
+        };
+        let plain = !stem.is_empty() && stem.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+        if !plain
+            || !line.contains(": warning: ")
+            || !fixtures.join(format!("{stem}.toml")).is_file()
+        {
+            continue;
+        }
+        let file = format!("tests/fixtures/warnings/{stem}.toml");
+        let printed = stderr(&oosim(&["validate", &file]));
+        if !printed.lines().any(|l| {
+            l.trim_start().trim_start_matches("⚠ ") == format!("tests/fixtures/warnings/{line}")
+        }) {
+            problems.push(format!(
+                "docs/faults.md:{}: {line:?} is not printed; oosim printed\n{printed}",
+                i + 1
+            ));
+        }
+        checked += 1;
+    }
+    assert!(
+        checked >= 4,
+        "only {checked} warning examples found in docs/faults.md"
+    );
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
