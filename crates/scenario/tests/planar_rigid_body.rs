@@ -7,42 +7,19 @@ mod planar_springs;
 
 use oosim_hybrid::{HybridModel, Jump, JumpAction, Simulator, SolverConfig, Tolerance};
 use oosim_plants::planar::{
-    block, PlanarBody, PlanarPlant, PlanarRobot, RobotInput, Shape, ThrusterMount, OMEGA, THETA,
-    VX, VY, X, Y,
+    block, PlanarPlant, RobotInput, ThrusterMount, OMEGA, THETA, VX, VY, X, Y,
 };
-use planar_springs::SpringArms;
-
-fn robot(grasp: [f64; 2], base_offset: [f64; 2], attitude: f64) -> PlanarRobot {
-    PlanarRobot {
-        mass: 90.0,
-        inertia: 11.0,
-        footprint_radius: 0.5,
-        grasp,
-        base_offset,
-        attitude,
-        reach: 3.0,
-        force_limit: 500.0,
-        torque_limit: Some(100.0),
-        wheel: None,
-    }
-}
+use planar_springs::{disc, plate, robot, tight, SpringArms};
 
 #[test]
 fn spinning_assembly_conserves_angular_momentum_and_energy_over_1000_s() {
-    let body = PlanarBody {
-        mass: 400.0,
-        inertia: 130.0,
-        shape: Shape::Rectangle {
-            width: 2.0,
-            height: 1.2,
-        },
-    };
+    let body = plate();
     let plant = PlanarPlant::new(
         body,
         vec![
-            robot([-1.0, 0.1], [-1.2, 0.0], 0.0),
-            robot([1.0, -0.3], [1.1, 0.4], 0.7),
-            robot([0.2, 0.6], [0.0, 1.3], -1.1),
+            robot([-1.0, 0.1], [-1.2, 0.0], 0.0, None),
+            robot([1.0, -0.3], [1.1, 0.4], 0.7, None),
+            robot([0.2, 0.6], [0.0, 1.3], -1.1, None),
         ],
     )
     .unwrap();
@@ -60,12 +37,7 @@ fn spinning_assembly_conserves_angular_momentum_and_energy_over_1000_s() {
     }
     let mut model = SpringArms { plant, k: 10.0 };
     let (l0, e0) = (model.plant.angular_momentum(&x), model.energy(&x));
-    let config = SolverConfig {
-        rtol: Tolerance::Scalar(1e-13),
-        atol: Tolerance::Scalar(1e-16),
-        ..SolverConfig::default()
-    };
-    let mut sim = Simulator::new(config);
+    let mut sim = Simulator::new(tight());
     let out = sim
         .run(&mut model, 0.0, &mut x, &mut (), 1000.0, &mut ())
         .unwrap();
@@ -145,12 +117,8 @@ fn fresnel(b: f64, t: f64) -> ([f64; 2], [f64; 2]) {
 
 #[test]
 fn single_thruster_firing_gives_the_closed_form_translation_and_rotation() {
-    let body = PlanarBody {
-        mass: 400.0,
-        inertia: 130.0,
-        shape: Shape::Circle { radius: 1.0 },
-    };
-    let mut r = robot([-1.0, 0.0], [-1.5, 0.0], 0.0);
+    let body = disc();
+    let mut r = robot([-1.0, 0.0], [-1.5, 0.0], 0.0, None);
     r.mass = 80.0;
     r.inertia = 10.0;
     let plant = PlanarPlant::new(body, vec![r]).unwrap();

@@ -6,29 +6,13 @@
 #[path = "support/planar_springs.rs"]
 mod planar_springs;
 
-use oosim_hybrid::{HybridModel, Jump, JumpAction, Simulator, SolverConfig, Tolerance};
+use oosim_hybrid::{HybridModel, Jump, JumpAction, Simulator};
 use oosim_plants::planar::{
-    block, PlanarBody, PlanarPlant, PlanarRobot, ReactionWheel, RobotInput, Shape, OMEGA, THETA,
-    VX, VY, X, Y,
+    block, PlanarPlant, ReactionWheel, RobotInput, OMEGA, THETA, VX, VY, X, Y,
 };
 use oosim_scenario::planar::{PlanarLoop, PlanarScenario};
 use oosim_scenario::ErrorClass;
-use planar_springs::SpringArms;
-
-fn robot(grasp: [f64; 2], base_offset: [f64; 2], wheel: Option<ReactionWheel>) -> PlanarRobot {
-    PlanarRobot {
-        mass: 90.0,
-        inertia: 11.0,
-        footprint_radius: 0.5,
-        grasp,
-        base_offset,
-        attitude: 0.3,
-        reach: 3.0,
-        force_limit: 500.0,
-        torque_limit: Some(100.0),
-        wheel,
-    }
-}
+use planar_springs::{disc, plate, robot, tight, SpringArms};
 
 fn wheel() -> Option<ReactionWheel> {
     Some(ReactionWheel {
@@ -38,30 +22,15 @@ fn wheel() -> Option<ReactionWheel> {
     })
 }
 
-fn tight() -> SolverConfig {
-    SolverConfig {
-        rtol: Tolerance::Scalar(1e-13),
-        atol: Tolerance::Scalar(1e-16),
-        ..SolverConfig::default()
-    }
-}
-
 #[test]
 fn wheels_keep_the_total_angular_momentum_over_1000_s() {
-    let body = PlanarBody {
-        mass: 400.0,
-        inertia: 130.0,
-        shape: Shape::Rectangle {
-            width: 2.0,
-            height: 1.2,
-        },
-    };
+    let body = plate();
     let plant = PlanarPlant::new(
         body,
         vec![
-            robot([-1.0, 0.1], [-1.2, 0.0], wheel()),
-            robot([1.0, -0.3], [1.1, 0.4], None),
-            robot([0.2, 0.6], [0.0, 1.3], wheel()),
+            robot([-1.0, 0.1], [-1.2, 0.0], 0.3, wheel()),
+            robot([1.0, -0.3], [1.1, 0.4], 0.3, None),
+            robot([0.2, 0.6], [0.0, 1.3], 0.3, wheel()),
         ],
     )
     .unwrap();
@@ -125,12 +94,8 @@ impl HybridModel for ConstantWheel {
 
 #[test]
 fn a_constant_wheel_torque_turns_a_free_robot_by_the_closed_form() {
-    let body = PlanarBody {
-        mass: 400.0,
-        inertia: 130.0,
-        shape: Shape::Circle { radius: 1.0 },
-    };
-    let mut r = robot([-1.0, 0.0], [-1.5, 0.0], wheel());
+    let body = disc();
+    let mut r = robot([-1.0, 0.0], [-1.5, 0.0], 0.3, wheel());
     r.inertia = 8.0;
     let plant = PlanarPlant::new(body, vec![r]).unwrap();
     let (tau, t_end) = (0.6, 7.0);

@@ -9,10 +9,64 @@
 //! energy.
 #![allow(dead_code)]
 
-use oosim_hybrid::{HybridModel, Jump, JumpAction};
+use oosim_hybrid::{HybridModel, Jump, JumpAction, SolverConfig, Tolerance};
 use oosim_plants::planar::{
-    add, block, cross, rotate, sub, PlanarPlant, RobotInput, OMEGA, THETA, X, Y,
+    add, block, cross, rotate, sub, PlanarBody, PlanarPlant, PlanarRobot, ReactionWheel,
+    RobotInput, Shape, OMEGA, THETA, X, Y,
 };
+
+/// The test plate: 400 kg, 130 kg m^2, a 2 m x 1.2 m rectangle.
+pub fn plate() -> PlanarBody {
+    PlanarBody {
+        mass: 400.0,
+        inertia: 130.0,
+        shape: Shape::Rectangle {
+            width: 2.0,
+            height: 1.2,
+        },
+    }
+}
+
+/// The test disc: 400 kg, 130 kg m^2, radius 1 m.
+pub fn disc() -> PlanarBody {
+    PlanarBody {
+        mass: 400.0,
+        inertia: 130.0,
+        shape: Shape::Circle { radius: 1.0 },
+    }
+}
+
+/// A test robot: 90 kg, 11 kg m^2, footprint radius 0.5 m, reach 3 m, force limit 500 N,
+/// a firm grasp (torque limit 100 N m); grasp and base offset (m, body frame), attitude
+/// (rad) relative to the body, and its wheel as given.
+pub fn robot(
+    grasp: [f64; 2],
+    base_offset: [f64; 2],
+    attitude: f64,
+    wheel: Option<ReactionWheel>,
+) -> PlanarRobot {
+    PlanarRobot {
+        mass: 90.0,
+        inertia: 11.0,
+        footprint_radius: 0.5,
+        grasp,
+        base_offset,
+        attitude,
+        reach: 3.0,
+        force_limit: 500.0,
+        torque_limit: Some(100.0),
+        wheel,
+    }
+}
+
+/// DP5 at rtol 1e-13, atol 1e-16: the conservation checks' setting.
+pub fn tight() -> SolverConfig {
+    SolverConfig {
+        rtol: Tolerance::Scalar(1e-13),
+        atol: Tolerance::Scalar(1e-16),
+        ..SolverConfig::default()
+    }
+}
 
 /// The plant held by spring arms (and driven by its wheels' internal torques).
 pub struct SpringArms {
