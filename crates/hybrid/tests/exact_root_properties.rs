@@ -6,6 +6,8 @@
 //! tight tolerance reports the same events. Roots placed on purpose on the engine's own
 //! chunk ends are reported exactly once.
 
+mod common;
+
 use nalgebra::{Matrix4, Vector4};
 use oosim_hybrid::{
     AffineModel, Direction, EventKind, EventRecord, GuardKind, GuardRows, GuardSpec, HybridModel,
@@ -216,18 +218,9 @@ fn check_against_brute_force(sys: &System, log: &Log, t_end: f64, samples: usize
     }
 }
 
-/// A random 3 x 3 matrix shifted by `shift` (stable for negative shifts, often unstable for
-/// positive ones).
+/// The random flows of these properties: [`common::shifted_matrix`] with shifts below 0.6.
 fn matrix() -> impl Strategy<Value = [[f64; 3]; 3]> {
-    (prop::array::uniform9(-1.5f64..1.5), -1.5f64..0.6).prop_map(|(e, shift)| {
-        let mut a = [[0.0; 3]; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                a[i][j] = e[3 * i + j] + if i == j { shift } else { 0.0 };
-            }
-        }
-        a
-    })
+    common::shifted_matrix(0.6)
 }
 
 fn row() -> impl Strategy<Value = [f64; 4]> {

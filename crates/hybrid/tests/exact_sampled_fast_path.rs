@@ -6,6 +6,8 @@
 //! propagation, only how root-free chunks are certified and integrated), the quadrature
 //! agrees to rounding, and the fast path is really taken.
 
+mod common;
+
 use nalgebra::{Matrix5, Vector5};
 use oosim_hybrid::exact::ExactSettings;
 use oosim_hybrid::{
@@ -186,16 +188,9 @@ fn grazing(sys: &Sampled, (z_k, u): (&Vector5<f64>, bool), frac: f64, depth: f64
     [g[0], g[1], g[2], g[3], g[4]]
 }
 
+/// The random flows of these properties: [`common::shifted_matrix`] with shifts below 0.3.
 fn matrix() -> impl Strategy<Value = [[f64; 3]; 3]> {
-    (prop::array::uniform9(-1.5f64..1.5), -1.5f64..0.3).prop_map(|(e, shift)| {
-        let mut a = [[0.0; 3]; 3];
-        for i in 0..3 {
-            for j in 0..3 {
-                a[i][j] = e[3 * i + j] + if i == j { shift } else { 0.0 };
-            }
-        }
-        a
-    })
+    common::shifted_matrix(0.3)
 }
 
 /// A guard row on `z` whose constant term is at least 0.2 in magnitude (a guard that is not

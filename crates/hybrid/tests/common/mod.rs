@@ -1,5 +1,6 @@
 //! What the integration tests share: observers, either engine behind one call, the
-//! known-answer set-ups of the thermostat and the bouncing ball, ulps of a time.
+//! known-answer set-ups of the thermostat and the bouncing ball, ulps of a time, the random
+//! matrices of the property tests.
 #![allow(dead_code)]
 
 pub mod bouncing_ball;
@@ -106,4 +107,20 @@ impl<M: HybridModel + ?Sized> Observer<M> for Recorder {
                 .push((e.t, e.kind, e.x_before.to_vec(), e.x_after.to_vec()));
         }
     }
+}
+
+/// A random 3 x 3 matrix with entries in [-1.5, 1.5) plus a diagonal shift drawn from
+/// [-1.5, `max_shift`) (stable for negative shifts, often unstable for positive ones): the
+/// property tests' random affine flows (1/s).
+pub fn shifted_matrix(max_shift: f64) -> impl proptest::strategy::Strategy<Value = [[f64; 3]; 3]> {
+    use proptest::prelude::*;
+    (prop::array::uniform9(-1.5f64..1.5), -1.5f64..max_shift).prop_map(|(e, shift)| {
+        let mut a = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] = e[3 * i + j] + if i == j { shift } else { 0.0 };
+            }
+        }
+        a
+    })
 }
