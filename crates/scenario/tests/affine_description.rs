@@ -46,6 +46,10 @@ struct Checker {
     matrix_repeats: usize,
     /// Points where the integrand terms were checked.
     terms_checked: usize,
+    /// The terms of every point written into the storage of the previous point's (the
+    /// engine reuses it), and how often that storage had a different number of terms.
+    reused: Vec<QuadratureTerm>,
+    reuse_resized: usize,
 }
 
 type Phase = (
@@ -91,6 +95,12 @@ impl Checker {
         };
         let mut terms = Vec::new();
         let has_terms = m.quadrature_terms(t, mode, &mut terms);
+        let before = self.reused.len();
+        assert_eq!(m.quadrature_terms(t, mode, &mut self.reused), has_terms);
+        if has_terms {
+            self.reuse_resized += usize::from(before != terms.len());
+            assert_eq!(self.reused, terms, "t={t}: terms written into used storage");
+        }
         if has_terms {
             let mut sums = vec![(0.0, 0.0); m.dim() - q];
             for term in &terms {
@@ -279,11 +289,12 @@ fn load(path: &std::path::Path) -> Scenario {
 fn every_scenario_file_flow_and_guards_match_the_affine_rows() {
     let files = common::scenario_files();
     assert!(files.len() >= 10);
-    let mut matrix_repeats = 0;
+    let (mut matrix_repeats, mut reuse_resized) = (0, 0);
     for path in files {
         let s = load(&path);
         let c = run(&s, &path.display().to_string(), false);
         matrix_repeats += c.matrix_repeats;
+        reuse_resized += c.reuse_resized;
         if s.controller.sample_period() > 0.0 {
             assert!(
                 c.distinct_intervals > 10,
@@ -295,6 +306,10 @@ fn every_scenario_file_flow_and_guards_match_the_affine_rows() {
     assert!(
         matrix_repeats > 0,
         "no matrix key seen under two phase keys: the sharing is never checked"
+    );
+    assert!(
+        reuse_resized > 0,
+        "the terms' storage never changed length: its reuse is checked only in place"
     );
 }
 

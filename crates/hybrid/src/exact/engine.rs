@@ -23,22 +23,30 @@ impl<M: AffineModel> Engine<M> for Exact {
             }
             Some(s) => Some(self.sliding_phase(model, t, s)?),
         };
-        let ph = &mut self.phases.list[self.cur];
+        let ph = &self.phases.list[self.cur];
         if lag != 0.0 {
             self.lags
                 .correct((t, lag), &ph.sparse, &mut self.z_a, self.q);
         }
         self.h_max = ph.h_max;
-        self.rows.clear();
-        for a in &core.active {
-            self.rows.push(match a.slot {
-                Slot::Model(i) => ph.guard_rows(model, (i, t, core.mode), &mut self.guard_rows),
-                Slot::ExitPlus | Slot::ExitMinus => {
-                    let (cp, cm) = exits.as_ref().expect("exit slots exist only while sliding");
-                    let row = if a.slot == Slot::ExitPlus { cp } else { cm };
-                    Arc::new(SlotRows::single(row))
-                }
-            });
+        // The slots' rows of a kept phase depend on the phase and the slots only: a segment
+        // start in the phase and with the active set of the last one (most samples of a
+        // sampled loop) keeps them.
+        let kept = (exits.is_none() && self.cur != 0).then_some(self.cur);
+        if kept.is_none() || !self.phases.rows_built_for(self.cur, &core.active) {
+            self.rows.clear();
+            let ph = &mut self.phases.list[self.cur];
+            for a in &core.active {
+                self.rows.push(match a.slot {
+                    Slot::Model(i) => ph.guard_rows(model, (i, t, core.mode), &mut self.guard_rows),
+                    Slot::ExitPlus | Slot::ExitMinus => {
+                        let (cp, cm) = exits.as_ref().expect("exit slots exist only while sliding");
+                        let row = if a.slot == Slot::ExitPlus { cp } else { cm };
+                        Arc::new(SlotRows::single(row))
+                    }
+                });
+            }
+            self.phases.note_rows(kept, &core.active);
         }
         // A re-lift inside a chunk (at a quadrature kink) keeps the chunk's end; its state
         // there is propagated again from the new start when needed.
@@ -51,9 +59,12 @@ impl<M: AffineModel> Engine<M> for Exact {
         self.running.reset(t, &self.q_piece);
         self.roll_pending = false;
         let q = self.q;
-        self.floor.clear();
-        self.floor
-            .extend((q..x.len()).map(|i| ATOL_FRACTION * core.cfg.atol.get(i)));
+        // The configuration is the run's: the floor is computed once.
+        if self.floor.len() != x.len() - q {
+            self.floor.clear();
+            self.floor
+                .extend((q..x.len()).map(|i| ATOL_FRACTION * core.cfg.atol.get(i)));
+        }
         self.taylor_ready = false;
         self.fast_chunk = false;
         core.stats.segments += 1;

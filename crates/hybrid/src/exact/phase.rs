@@ -8,6 +8,7 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use crate::affine::{AffineModel, GuardRows, QuadratureTerm};
+use crate::events::{Active, Slot};
 
 use super::chunk::{longest_chunk, scaled_norm};
 use super::propagator::{matrix_hash, norm_inf, Sparse};
@@ -221,17 +222,68 @@ impl Phase {
 #[derive(Debug, Clone)]
 pub(crate) struct PhaseCache {
     pub list: Vec<Phase>,
-    index: HashMap<u128, usize>,
+    index: KeyMap,
     /// Per matrix key: the index in `list` of the phase holding the shared rows.
-    holder: HashMap<u128, usize>,
+    holder: KeyMap,
+    /// The keys (phase, matrix) of the latest keyed selection and its index in `list`: a
+    /// sampled loop selects the same phase at most of its samples, which then costs two key
+    /// compares instead of two hash-map look-ups (the holder of its matrix key is already it).
+    last: Option<(u128, Option<u128>, usize)>,
+    /// Counts the clearings of `list` past [`MAX_PHASES`]: an index into `list` names the
+    /// same phase as long as this is unchanged.
+    generation: u64,
+    /// Whose rows the engine's slot rows were last built from ([`PhaseCache::note_rows`]),
+    /// with the generation, and for which active slots.
+    rows_of: Option<(RowsOwner, u64)>,
+    rows_slots: Vec<Slot>,
 }
+
+/// Where the guard rows of a kept phase come from: its matrix key (shared by the phases of
+/// that key, [`AffineModel::matrix_key`]), or the phase itself if it has none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum RowsOwner {
+    Matrix(u128),
+    Phase(usize),
+}
+
+/// A hasher for the engine's `u128` keys (a splitmix64 finaliser of the two halves): the keys
+/// are the model's own, not adversarial, and the default SipHash cost more than the rest of a
+/// phase look-up.
+#[derive(Debug, Clone, Copy, Default)]
+struct KeyHasher(u64);
+
+impl std::hash::Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    fn write_u128(&mut self, v: u128) {
+        let (hi, lo) = ((v >> 64) as u64, v as u64);
+        self.0 ^= lo ^ hi.rotate_left(29).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
+type KeyMap = HashMap<u128, usize, std::hash::BuildHasherDefault<KeyHasher>>;
 
 impl Default for PhaseCache {
     fn default() -> Self {
         Self {
             list: vec![Phase::default()],
-            index: HashMap::new(),
-            holder: HashMap::new(),
+            index: KeyMap::default(),
+            holder: KeyMap::default(),
+            last: None,
+            generation: 0,
+            rows_of: None,
+            rows_slots: Vec::new(),
         }
     }
 }
@@ -251,16 +303,23 @@ impl PhaseCache {
             return 0;
         };
         let matrix = model.matrix_key(t, mode);
+        if let Some((k, mk, i)) = self.last {
+            if k == key && mk == matrix {
+                return i;
+            }
+        }
         if let Some(&i) = self.index.get(&key) {
             if let Some(mk) = matrix {
                 self.take_shared(mk, i);
             }
+            self.last = Some((key, matrix, i));
             return i;
         }
         if self.list.len() > MAX_PHASES {
             self.list.truncate(1);
             self.index.clear();
             self.holder.clear();
+            self.generation += 1;
         }
         let sibling = matrix.and_then(|mk| self.holder.get(&mk).copied());
         let phase = match sibling {
@@ -273,7 +332,38 @@ impl PhaseCache {
         if let Some(mk) = matrix {
             self.take_shared(mk, i);
         }
+        self.last = Some((key, matrix, i));
         i
+    }
+
+    /// Where the rows of kept phase `i` (the latest selected) come from.
+    fn owner(&self, i: usize) -> RowsOwner {
+        match self.last {
+            Some((_, Some(mk), j)) if j == i => RowsOwner::Matrix(mk),
+            _ => RowsOwner::Phase(i),
+        }
+    }
+
+    /// Whether the slot rows last built ([`PhaseCache::note_rows`]) are those of the kept
+    /// phase `i` (the latest selected) for the slots of `active`, in order: the rows of a kept
+    /// phase never change (read once, then only moved between the phases of its matrix key,
+    /// which share them), so they can stay.
+    pub fn rows_built_for(&self, i: usize, active: &[Active]) -> bool {
+        self.rows_of == Some((self.owner(i), self.generation))
+            && self.rows_slots.len() == active.len()
+            && self
+                .rows_slots
+                .iter()
+                .zip(active)
+                .all(|(s, a)| *s == a.slot)
+    }
+
+    /// The engine built its slot rows for the slots of `active` in the kept phase `kept` (the
+    /// latest selected; `None`: a phase that is not kept, whose rows are built at every start).
+    pub fn note_rows(&mut self, kept: Option<usize>, active: &[Active]) {
+        self.rows_of = kept.map(|i| (self.owner(i), self.generation));
+        self.rows_slots.clear();
+        self.rows_slots.extend(active.iter().map(|a| a.slot));
     }
 
     /// Phase `i` becomes the holder of matrix key `mk`'s rows (moved from the previous
@@ -286,5 +376,185 @@ impl PhaseCache {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::cell::Cell;
+
+    use super::*;
+    use crate::model::{Direction, GuardKind, HybridModel, Jump, JumpAction};
+
+    /// `x' = k` on `z = [x, 1]`, where the mode's matrix number `k` is its matrix key (or
+    /// keyless); its one guard is `x + k`. Counts the model's reads.
+    #[derive(Default)]
+    struct Counted {
+        matrices: Cell<usize>,
+        rows: Cell<usize>,
+    }
+
+    /// A phase number (its key) and a matrix number (its matrix key, if `keyed`).
+    #[derive(Debug, Clone, Copy)]
+    struct Mode {
+        phase: u8,
+        matrix: u8,
+        keyed: bool,
+    }
+
+    impl HybridModel for Counted {
+        type Mode = Mode;
+        fn dim(&self) -> usize {
+            1
+        }
+        fn flow(&self, _t: f64, _x: &[f64], mode: &Mode, dx: &mut [f64]) {
+            dx[0] = f64::from(mode.matrix);
+        }
+        fn guard_count(&self) -> usize {
+            2
+        }
+        fn jump(&mut self, _c: Jump, _t: f64, _x: &mut [f64], _m: &mut Mode) -> JumpAction {
+            JumpAction::Continue
+        }
+    }
+
+    impl AffineModel for Counted {
+        fn augmented_dim(&self) -> usize {
+            2
+        }
+        fn lift(&self, _t: f64, x: &[f64], _mode: &Mode, z: &mut [f64]) {
+            z.copy_from_slice(&[x[0], 1.0]);
+        }
+        fn flow_matrix(&self, _t: f64, mode: &Mode, m: &mut [f64]) {
+            self.matrices.set(self.matrices.get() + 1);
+            m.copy_from_slice(&[0.0, f64::from(mode.matrix), 0.0, 0.0]);
+        }
+        fn guard_rows(&self, i: usize, _t: f64, mode: &Mode, out: &mut GuardRows) {
+            self.rows.set(self.rows.get() + 1);
+            out.factors = 1;
+            out.rows[0].copy_from_slice(&[1.0 + i as f64, f64::from(mode.matrix)]);
+        }
+        fn phase_key(&self, _t: f64, mode: &Mode) -> Option<u128> {
+            Some(u128::from(mode.phase))
+        }
+        fn matrix_key(&self, _t: f64, mode: &Mode) -> Option<u128> {
+            mode.keyed.then_some(u128::from(mode.matrix))
+        }
+    }
+
+    fn active(guards: &[usize]) -> Vec<Active> {
+        let slot = |i| Active {
+            slot: Slot::Model(i),
+            direction: Direction::Either,
+            kind: GuardKind::Jump,
+            name: "g",
+        };
+        guards.iter().map(|&i| slot(i)).collect()
+    }
+
+    /// Selects the phase of `mode` and reads guard 0's rows in it, as the engine does.
+    fn start(
+        c: &mut PhaseCache,
+        m: &Counted,
+        mode: Mode,
+        scratch: &mut Vec<QuadratureTerm>,
+    ) -> (usize, f64) {
+        let i = c.select(m, 0.0, &mode, scratch);
+        let rows = c.list[i].guard_rows(m, (0, 0.0, &mode), &mut GuardRows::new(2));
+        (i, rows.factors[0].last().map_or(0.0, |e| e.1))
+    }
+
+    /// Phases alternating at every start (two integrand branches of one matrix, as at the
+    /// samples of a noisy loop) keep their indices, read `M` and the rows once per matrix,
+    /// and keep the slot rows built for either; another matrix, another slot list or a phase
+    /// without a matrix key does not.
+    #[test]
+    fn alternating_siblings_share_rows_and_keep_the_slot_rows() {
+        let m = Counted::default();
+        let mut c = PhaseCache::default();
+        let mut s = Vec::new();
+        let mode = |phase, matrix| Mode {
+            phase,
+            matrix,
+            keyed: true,
+        };
+        let (a, b) = (mode(1, 7), mode(2, 7));
+        let slots = active(&[0, 1]);
+        let (ia, ra) = start(&mut c, &m, a, &mut s);
+        assert_eq!(ra, 7.0);
+        assert!(!c.rows_built_for(ia, &slots), "nothing built yet");
+        c.note_rows(Some(ia), &slots);
+        assert!(c.rows_built_for(ia, &slots));
+        let (ib, rb) = start(&mut c, &m, b, &mut s);
+        assert_ne!(ia, ib);
+        assert_eq!(rb, 7.0);
+        assert!(c.rows_built_for(ib, &slots), "a sibling of one matrix key");
+        assert!(!c.rows_built_for(ib, &active(&[1, 0])), "other slots");
+        assert!(!c.rows_built_for(ib, &active(&[0])), "fewer slots");
+        for _ in 0..5 {
+            assert_eq!(start(&mut c, &m, a, &mut s), (ia, 7.0));
+            assert!(c.rows_built_for(ia, &slots));
+            assert_eq!(start(&mut c, &m, b, &mut s), (ib, 7.0));
+            assert!(c.rows_built_for(ib, &slots));
+        }
+        assert_eq!(
+            (m.matrices.get(), m.rows.get()),
+            (1, 1),
+            "read once per matrix"
+        );
+        // Another matrix: its own rows, and the slot rows are not those.
+        let (ic, rc) = start(&mut c, &m, mode(3, 9), &mut s);
+        assert_eq!(rc, 9.0);
+        assert!(!c.rows_built_for(ic, &slots));
+        c.note_rows(Some(ic), &slots);
+        assert_eq!(start(&mut c, &m, a, &mut s), (ia, 7.0));
+        assert!(!c.rows_built_for(ia, &slots), "built for matrix 9 last");
+        assert_eq!((m.matrices.get(), m.rows.get()), (2, 2));
+        // Without a matrix key, a phase owns its rows.
+        let lone = |phase| Mode {
+            phase,
+            matrix: 7,
+            keyed: false,
+        };
+        let (id, _) = start(&mut c, &m, lone(4), &mut s);
+        c.note_rows(Some(id), &slots);
+        assert!(c.rows_built_for(id, &slots));
+        let (ie, _) = start(&mut c, &m, lone(5), &mut s);
+        assert!(!c.rows_built_for(ie, &slots), "another keyless phase");
+        // A phase that is not kept is never reused.
+        c.note_rows(None, &slots);
+        assert!(!c.rows_built_for(ie, &slots));
+    }
+
+    /// Past `MAX_PHASES` the list is cleared: the slot rows noted before name no phase.
+    #[test]
+    fn clearing_the_phases_forgets_the_slot_rows() {
+        let m = Counted::default();
+        let mut c = PhaseCache::default();
+        let mut s = Vec::new();
+        let slots = active(&[0]);
+        let first = Mode {
+            phase: 0,
+            matrix: 1,
+            keyed: false,
+        };
+        let (i0, _) = start(&mut c, &m, first, &mut s);
+        c.note_rows(Some(i0), &slots);
+        // Fill the cache past its bound (keys the model never gives).
+        for k in 0..=MAX_PHASES {
+            c.index.insert(1000 + k as u128, c.list.len());
+            c.list.push(Phase::default());
+        }
+        let (again, _) = start(
+            &mut c,
+            &m,
+            Mode {
+                phase: 200,
+                ..first
+            },
+            &mut s,
+        );
+        assert_eq!(again, 1, "cleared, then the first kept phase");
+        assert!(!c.rows_built_for(again, &slots));
     }
 }

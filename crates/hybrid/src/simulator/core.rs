@@ -217,6 +217,34 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
         self.spare_mode = Some(m);
     }
 
+    /// A copy of the current mode made in place in the spare storage, for an event whose
+    /// "before" side nothing but [`Core::report_spare`] reads (a time event): no mode is moved
+    /// in or out of it, which for a large mode is a memmove each way.
+    pub fn snapshot_spare(&mut self) {
+        match self.spare_mode.as_mut() {
+            Some(m) => m.clone_from(self.mode),
+            None => self.spare_mode = Some(self.mode.clone()),
+        }
+    }
+
+    /// [`Core::report`] with the mode before the event in the spare storage
+    /// ([`Core::snapshot_spare`]).
+    pub fn report_spare(&mut self, t: f64, kind: EventKind, x_after: &[f64]) {
+        let record = EventRecord {
+            t,
+            kind,
+            x_before: &self.before,
+            x_after,
+            mode_before: self
+                .spare_mode
+                .as_ref()
+                .expect("snapshot_spare made the copy"),
+            mode_after: &*self.mode,
+            model: &*self.model,
+        };
+        self.obs.on_event(&record);
+    }
+
     /// Reports an event that leaves the mode as it is (the current mode on both sides; no
     /// copy of it is made).
     pub fn report_in_mode(&mut self, t: f64, kind: EventKind, x_after: &[f64]) {

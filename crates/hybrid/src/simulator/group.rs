@@ -121,14 +121,13 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
         t: f64,
         x: &mut [f64],
     ) -> Result<Option<Outcome>, SimError> {
-        let mode_before = self.core.snapshot_mode();
+        self.core.snapshot_spare();
         self.core.before.copy_from_slice(x);
         let action = self.apply_jump(Jump::Time, t, x);
         let c = &mut self.core;
         c.stats.events += 1;
         c.stats.jumps += 1;
-        c.report(t, EventKind::Time, x, &mode_before);
-        c.recycle_mode(mode_before);
+        c.report_spare(t, EventKind::Time, x);
         c.note_jump(t, "time event")?;
         if action == JumpAction::Stop {
             return c.finish(t, x, EndReason::Stopped).map(Some);

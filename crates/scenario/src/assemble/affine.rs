@@ -154,25 +154,26 @@ impl AffineModel for ClosedLoop {
     }
 
     fn lift(&self, t: f64, x: &[f64], mode: &LoopMode, z: &mut [f64]) {
-        let (map, n) = self.layout();
+        // In the order of `layout`: the plant state and the PWPF filter states (the first
+        // components of `x` too), the exosystem state, the held commands, the constant.
+        let n = self.plant_dim() + self.filter_dim();
+        z[..n].copy_from_slice(&x[..n]);
+        let e = self.reference.exo_dim();
         let exo = self.reference.exosystem(self.piece_time(t, mode));
-        let held = mode.held.map_or([0.0; 4], |h| {
-            [
-                h.manipulators[0],
-                h.manipulators[1],
-                h.commands[0],
-                h.commands[1],
-            ]
-        });
-        for (zi, &s) in z[..n].iter_mut().zip(&map[..n]) {
-            *zi = match s {
-                slot::ONE => 1.0,
-                s if s >= slot::FILTER => x[self.plant_dim() + s - slot::FILTER],
-                s if s >= slot::HELD => held[s - slot::HELD],
-                s if s >= slot::EXO => exo.state[s - slot::EXO],
-                s => x[s],
-            };
+        z[n..n + e].copy_from_slice(&exo.state[..e]);
+        let mut k = n + e;
+        if self.sample_period > 0.0 {
+            z[k..k + 4].copy_from_slice(&mode.held.map_or([0.0; 4], |h| {
+                [
+                    h.manipulators[0],
+                    h.manipulators[1],
+                    h.commands[0],
+                    h.commands[1],
+                ]
+            }));
+            k += 4;
         }
+        z[k] = 1.0;
     }
 
     fn flow_matrix(&self, t: f64, mode: &LoopMode, m: &mut [f64]) {
@@ -252,12 +253,25 @@ impl AffineModel for ClosedLoop {
             return false;
         };
         let (map, n) = self.layout();
-        let lift = |r: &Row| map[..n].iter().map(|&sc| r.0[sc]).collect::<Vec<f64>>();
-        out.clear();
-        out.extend(terms.iter().map(|(component, a, b)| QuadratureTerm {
-            component: *component,
-            factors: [lift(a), lift(b)],
-        }));
+        // Into the storage of the terms of the last call (no allocation once it is as long).
+        let lift = |r: &Row, into: &mut Vec<f64>| {
+            into.clear();
+            into.extend(map[..n].iter().map(|&sc| r.0[sc]));
+        };
+        out.truncate(terms.len());
+        for (k, (component, a, b)) in terms.iter().enumerate() {
+            if k == out.len() {
+                out.push(QuadratureTerm {
+                    component: *component,
+                    factors: [Vec::with_capacity(n), Vec::with_capacity(n)],
+                });
+            }
+            let term = &mut out[k];
+            term.component = *component;
+            let [fa, fb] = &mut term.factors;
+            lift(a, fa);
+            lift(b, fb);
+        }
         true
     }
 
