@@ -172,6 +172,16 @@ pub trait HybridModel {
         None
     }
 
+    /// Whether every guard's specification ([`HybridModel::guard_spec`]: active or not, name,
+    /// direction, kind, sliding policy) is the same in `after` as in `before`, the modes just
+    /// before and after a time event's reset map. Where it is, the integrator keeps its list
+    /// of active guards instead of asking [`HybridModel::guard_spec`] for each guard again (a
+    /// sampled controller's samples usually change held values only). Must not return `true`
+    /// where any specification differs; the default, `false`, always asks.
+    fn guard_specs_unchanged(&self, _before: &Self::Mode, _after: &Self::Mode) -> bool {
+        false
+    }
+
     /// The value of guard `i` (the event function `g_i(t, x, mode)`).
     fn guard(&self, _i: usize, _t: f64, _x: &[f64], _mode: &Self::Mode) -> f64 {
         0.0

@@ -46,6 +46,7 @@ impl SlotRows {
 pub(crate) type SparseRow = Vec<(usize, f64)>;
 
 /// One integrand term `(a . z)(b . z)` of quadrature `component` (from `q`), rows sparse.
+#[cfg(test)]
 #[derive(Debug, Clone, Default, PartialEq)]
 pub(crate) struct SparseTerm {
     pub component: usize,
@@ -55,11 +56,20 @@ pub(crate) struct SparseTerm {
 
 /// The nonzero entries of `row`.
 pub(crate) fn sparse(row: &[f64]) -> SparseRow {
-    row.iter()
-        .enumerate()
-        .filter(|(_, c)| **c != 0.0)
-        .map(|(i, c)| (i, *c))
-        .collect()
+    let mut out = SparseRow::new();
+    sparse_into(row, &mut out);
+    out
+}
+
+/// The nonzero entries of `row` into `out` (cleared first).
+fn sparse_into(row: &[f64], out: &mut SparseRow) {
+    out.clear();
+    out.extend(
+        row.iter()
+            .enumerate()
+            .filter(|(_, c)| **c != 0.0)
+            .map(|(i, c)| (i, *c)),
+    );
 }
 
 /// The distinct products `(a . z)(b . z)` of a phase's integrand terms, each with the
@@ -82,20 +92,27 @@ pub(crate) struct Product {
 impl Products {
     /// The distinct products of `terms` (`(a, b)` and `(b, a)` are one), in the order of
     /// their first term.
+    #[cfg(test)]
     pub fn new(terms: &[SparseTerm]) -> Self {
-        let mut list: Vec<Product> = Vec::new();
+        let mut products = Self::default();
         for t in terms {
-            let same = |p: &Product| (p.a == t.a && p.b == t.b) || (p.a == t.b && p.b == t.a);
-            match list.iter_mut().find(|p| same(p)) {
-                Some(p) => p.components.push(t.component),
-                None => list.push(Product {
-                    a: t.a.clone(),
-                    b: t.b.clone(),
-                    components: vec![t.component],
-                }),
-            }
+            products.add(t.component, &t.a, &t.b);
         }
-        Self { list }
+        products
+    }
+
+    /// Adds the term `(a . z)(b . z)` of quadrature `component`: to the product it repeats
+    /// (`(a, b)` or `(b, a)`), or as a new one.
+    fn add(&mut self, component: usize, a: &[(usize, f64)], b: &[(usize, f64)]) {
+        let same = |p: &Product| (p.a == a && p.b == b) || (p.a == b && p.b == a);
+        match self.list.iter_mut().find(|p| same(p)) {
+            Some(p) => p.components.push(component),
+            None => self.list.push(Product {
+                a: a.to_vec(),
+                b: b.to_vec(),
+                components: vec![component],
+            }),
+        }
     }
 }
 
@@ -108,15 +125,15 @@ fn read_terms<M: AffineModel>(
     scratch: &mut Vec<QuadratureTerm>,
 ) -> Option<Products> {
     model.quadrature_terms(t, mode, scratch).then(|| {
-        let terms: Vec<SparseTerm> = scratch
-            .iter()
-            .map(|q| SparseTerm {
-                component: q.component,
-                a: sparse(&q.factors[0]),
-                b: sparse(&q.factors[1]),
-            })
-            .collect();
-        Products::new(&terms)
+        // Each term's rows made sparse in two buffers, copied only into a new product.
+        let mut products = Products::default();
+        let (mut a, mut b) = (SparseRow::new(), SparseRow::new());
+        for q in scratch.iter() {
+            sparse_into(&q.factors[0], &mut a);
+            sparse_into(&q.factors[1], &mut b);
+            products.add(q.component, &a, &b);
+        }
+        products
     })
 }
 

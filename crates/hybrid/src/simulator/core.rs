@@ -57,6 +57,9 @@ pub(crate) struct Core<'a, M: HybridModel, O> {
     pub model_guards: Vec<usize>,
     /// Whether the refresh in progress follows a time event.
     pub in_time_event: bool,
+    /// Whether the refresh in progress keeps the active list (a time event that changed no
+    /// guard's specification, [`HybridModel::guard_specs_unchanged`]).
+    pub keep_active: bool,
     pub next_time_event: f64,
     pub wants_steps: bool,
 }
@@ -117,6 +120,7 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
             fired_at: f64::NAN,
             model_guards: Vec::new(),
             in_time_event: false,
+            keep_active: false,
             next_time_event: f64::INFINITY,
             wants_steps,
         }

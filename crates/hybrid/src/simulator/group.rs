@@ -123,6 +123,7 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
     ) -> Result<Option<Outcome>, SimError> {
         self.core.snapshot_spare();
         self.core.before.copy_from_slice(x);
+        let was_sliding = self.core.sliding.is_some();
         let action = self.apply_jump(Jump::Time, t, x);
         let c = &mut self.core;
         c.stats.events += 1;
@@ -136,9 +137,18 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
             self.revalidate_sliding(t, x)?;
         }
         self.eng.invalidate();
-        self.core.in_time_event = true;
+        // The active list is the one of the mode before (every mode change is followed by a
+        // refresh); it stays if the model says no specification changed, outside sliding.
+        let c = &mut self.core;
+        c.keep_active = !was_sliding
+            && c.sliding.is_none()
+            && c.spare_mode
+                .as_ref()
+                .is_some_and(|before| c.model.guard_specs_unchanged(before, c.mode));
+        c.in_time_event = true;
         let refreshed = self.refresh(t, x);
         self.core.in_time_event = false;
+        self.core.keep_active = false;
         refreshed?;
         Ok(None)
     }

@@ -12,9 +12,36 @@ use super::engine::Engine;
 use super::run_loop::Run;
 
 impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
-    /// Rebuilds the active guard list for the current mode (and sliding phase) and evaluates
+    /// Rebuilds the active guard list for the current mode (and sliding phase; kept after a
+    /// time event that changed no guard's specification, `Core::keep_active`) and evaluates
     /// the guards at `(t, x)`; queries the next time event; tells the propagator.
     pub(super) fn refresh(&mut self, t: f64, x: &[f64]) -> Result<(), SimError> {
+        if !self.core.keep_active {
+            self.rebuild_active();
+        }
+        let c = &mut self.core;
+        let mut g = std::mem::take(&mut c.g_now);
+        c.eval_all(t, x, &mut g);
+        c.g_now = g;
+        self.arm_zero_guards(t, x);
+        let c = &mut self.core;
+        // A time event scheduled at `t` itself is due now: a guard event was located on the
+        // very instant the step would have landed on it, and the time event still has to run
+        // (the loop lands on it at once). Right after a time event was handled, one at `t` is
+        // the model not consuming it (against the contract of `next_time_event`): dropped, so
+        // the run cannot loop on the same instant.
+        let te = c.model.next_time_event(t, c.mode).unwrap_or(f64::INFINITY);
+        c.next_time_event = if te > t || (!c.in_time_event && te == t) {
+            te
+        } else {
+            f64::INFINITY
+        };
+        self.eng.refreshed(&mut self.core, t, x)
+    }
+
+    /// The active guard list of the current mode and sliding phase (model guards by index,
+    /// then the sliding exits), with `model_guards` and the length of `g_now`.
+    fn rebuild_active(&mut self) {
         let c = &mut self.core;
         c.active.clear();
         let sliding_guard = c.sliding.as_ref().map(|s| s.guard);
@@ -53,23 +80,6 @@ impl<'a, M: HybridModel, O: Observer<M>, E: Engine<M>> Run<'a, M, O, E> {
                 Slot::Model(i) => Some(i),
                 _ => None,
             }));
-        let mut g = std::mem::take(&mut c.g_now);
-        c.eval_all(t, x, &mut g);
-        c.g_now = g;
-        self.arm_zero_guards(t, x);
-        let c = &mut self.core;
-        // A time event scheduled at `t` itself is due now: a guard event was located on the
-        // very instant the step would have landed on it, and the time event still has to run
-        // (the loop lands on it at once). Right after a time event was handled, one at `t` is
-        // the model not consuming it (against the contract of `next_time_event`): dropped, so
-        // the run cannot loop on the same instant.
-        let te = c.model.next_time_event(t, c.mode).unwrap_or(f64::INFINITY);
-        c.next_time_event = if te > t || (!c.in_time_event && te == t) {
-            te
-        } else {
-            f64::INFINITY
-        };
-        self.eng.refreshed(&mut self.core, t, x)
     }
 
     /// Decides whether a guard that sits on its surface at the start of a segment is armed.

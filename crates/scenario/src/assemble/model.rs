@@ -161,6 +161,15 @@ impl HybridModel for ClosedLoop {
         })
     }
 
+    /// What `guard_spec` reads from the mode: the valves' guard directions, the saturation
+    /// branches and the contact states (the rest is the loop's own configuration).
+    fn guard_specs_unchanged(&self, before: &LoopMode, after: &LoopMode) -> bool {
+        let directions = |m: &LoopMode| m.thrusters.each_ref().map(|v| v.guard_direction());
+        directions(before) == directions(after)
+            && before.saturation == after.saturation
+            && before.contact == after.contact
+    }
+
     fn guard(&self, i: usize, t: f64, x: &[f64], mode: &LoopMode) -> f64 {
         let mut out = [0.0];
         self.guards(&[i], t, x, mode, &mut out);
