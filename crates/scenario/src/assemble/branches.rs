@@ -101,6 +101,7 @@ impl ClosedLoop {
         self.guard(i, t + dt, &x1, mode) > 0.0
     }
 
+    #[inline]
     fn set_branch(&self, id: GuardId, positive: bool, t: f64, x: &[f64], mode: &mut LoopMode) {
         match id {
             GuardId::ForceSign(k) => mode.force_positive[k] = positive,
@@ -117,15 +118,23 @@ impl ClosedLoop {
                 mode.saturation[k] = if positive {
                     0
                 } else {
-                    let d = self.desired(t, mode);
-                    if self.describe(mode, &self.inputs(x, mode, &d)).commands[k] >= 0.0 {
-                        1
-                    } else {
-                        -1
-                    }
+                    self.saturated_side(k, t, x, mode)
                 };
             }
             _ => {}
+        }
+    }
+
+    /// The saturated branch (+1 or -1) of manipulator `k` at `(t, x)`: the sign of its
+    /// command. (Out of line: the branch setting it is called for every kink guard at every
+    /// event, and this is its only large part.)
+    #[inline(never)]
+    fn saturated_side(&self, k: usize, t: f64, x: &[f64], mode: &LoopMode) -> i8 {
+        let d = self.desired(t, mode);
+        if self.describe(mode, &self.inputs(x, mode, &d)).commands[k] >= 0.0 {
+            1
+        } else {
+            -1
         }
     }
 
