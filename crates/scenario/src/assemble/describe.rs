@@ -186,7 +186,7 @@ impl ClosedLoop {
     }
 
     /// The affine quantities of `mode` at `inputs`.
-    #[inline]
+    #[inline(always)]
     pub(super) fn describe<T: Lin>(&self, mode: &LoopMode, inputs: &Inputs<T>) -> Affine<T> {
         let commands = match inputs.held {
             Some(h) => h,
