@@ -29,9 +29,9 @@ impl<M: AffineModel> Engine<M> for Exact {
                 .correct((t, lag), &ph.sparse, &mut self.z_a, self.q);
         }
         self.h_max = ph.h_max;
-        // The slots' rows of a kept phase depend on the phase and the slots only: a segment
-        // start in the phase and with the active set of the last one (most samples of a
-        // sampled loop) keeps them.
+        // The slots' rows of a kept phase depend on its matrix key (or the phase itself,
+        // without one) and the active slots only: a segment start with the matrix key and the
+        // active slots of the last one (most samples of a sampled loop) keeps them.
         let kept = (exits.is_none() && self.cur != 0).then_some(self.cur);
         if kept.is_none() || !self.phases.rows_built_for(self.cur, &core.active) {
             self.rows.clear();
