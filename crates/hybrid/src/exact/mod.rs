@@ -36,8 +36,10 @@ mod phase;
 mod propagator;
 mod quadrature;
 mod sampled;
+mod sampled_plan;
 mod sampled_rows;
 mod sampled_view;
+mod sparse;
 
 use std::sync::Arc;
 
@@ -290,11 +292,13 @@ impl Exact {
         // tells integrand branches and commanded valves apart) and their matrices few (282
         // phases and 12 matrices in a run of the paper's robustness case), so phases that
         // share `M` share its exponentials.
+        // A kept phase (not `list[0]`, whose matrix changes) is found by its index.
         let ph = &self.phases.list[self.cur];
+        let id = (self.cur != 0).then(|| (self.cur, self.fast.epoch()));
         let (z0, z1, sc) = (&self.z_a, &mut self.z1, &mut self.scratch);
         let served = self
             .cache
-            .propagate((&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc);
+            .propagate(id, (&ph.m, &ph.sparse), ph.m_key, h, z0, z1, sc);
         self.served = served;
         match served {
             Served::Hit => core.stats.expm_cache_hits += 1,

@@ -5,6 +5,8 @@
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
+pub(crate) use super::sparse::Sparse;
+
 /// Low mantissa bits of a chunk length dropped in the cache key: lengths that differ only in
 /// them (sample periods `t_{k+1} - t_k` computed in floating point) share one `expm(M h_key)`,
 /// and the rest `d = h - h_key < 2^-28 h` is applied as `I + d M + d^2 M^2 / 2` (its
@@ -13,64 +15,6 @@ const KEY_DROPPED_BITS: u32 = 24;
 
 /// Largest Taylor degree of a chunk.
 pub(crate) const MAX_DEGREE: usize = 40;
-
-/// A matrix as its nonzero entries, row by row (`M` of the loops here is mostly zeros: held
-/// inputs and the constant have zero rows, positions one unit entry), and its products.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(crate) struct Sparse {
-    /// Start of each row's entries in `idx` and `val` (`n + 1` long).
-    ptr: Vec<usize>,
-    idx: Vec<usize>,
-    val: Vec<f64>,
-}
-
-impl Sparse {
-    /// The nonzero entries of the row-major `n` x `n` matrix `m`.
-    pub fn from_dense(m: &[f64], n: usize) -> Self {
-        let mut s = Sparse {
-            ptr: Vec::with_capacity(n + 1),
-            ..Sparse::default()
-        };
-        s.ptr.push(0);
-        for row in m.chunks(n) {
-            for (j, &v) in row.iter().enumerate() {
-                if v != 0.0 {
-                    s.idx.push(j);
-                    s.val.push(v);
-                }
-            }
-            s.ptr.push(s.idx.len());
-        }
-        s
-    }
-
-    /// `out = M v` (the same sums as the dense product, zero terms left out).
-    #[inline]
-    pub fn mat_vec(&self, v: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            let (a, b) = (self.ptr[i], self.ptr[i + 1]);
-            *o = self.idx[a..b]
-                .iter()
-                .zip(&self.val[a..b])
-                .map(|(&j, c)| c * v[j])
-                .sum();
-        }
-    }
-}
-
-impl Sparse {
-    /// `out = |M| v` (entrywise absolute values of `M`).
-    pub fn abs_mat_vec(&self, v: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate() {
-            let (a, b) = (self.ptr[i], self.ptr[i + 1]);
-            *o = self.idx[a..b]
-                .iter()
-                .zip(&self.val[a..b])
-                .map(|(&j, c)| c.abs() * v[j])
-                .sum();
-        }
-    }
-}
 
 /// `out = c M` (a row times the row-major matrix).
 pub(crate) fn row_mat(c: &[f64], m: &[f64], out: &mut [f64]) {
@@ -131,6 +75,7 @@ pub(crate) struct Lengths {
 /// A matrix and its exponentials.
 #[derive(Debug, Clone)]
 struct MatrixEntry {
+    key: u64,
     m: Vec<f64>,
     lengths: Lengths,
 }
@@ -148,9 +93,19 @@ pub(crate) enum Served {
 
 /// `expm(M h)` per `(M, h)`: a few matrices of a run (its modes) times a few chunk lengths
 /// (the full chunk, the sample period, the stretch to a time event).
+///
+/// A matrix is found by its hash and then compared entry by entry with the stored copy
+/// (a collision replaces the stored matrix). A kept phase of the engine's phase cache (whose
+/// matrix never changes while it is kept) is found by its index instead once its matrix has
+/// been compared: a sampled loop propagates a chunk of one of a few phases at every sample,
+/// and the full compare of `M` was a third of the propagation's work.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct ExpmCache {
-    entries: HashMap<u64, MatrixEntry, BuildHasherDefault<KeyHasher>>,
+    entries: Vec<MatrixEntry>,
+    index: HashMap<u64, usize, BuildHasherDefault<KeyHasher>>,
+    /// Per kept phase index: its entry in `entries`, valid for the phase list of `epoch`.
+    by_phase: Vec<Option<usize>>,
+    epoch: u64,
 }
 
 /// Largest number of matrices kept (the cache is cleared past it).
@@ -158,11 +113,20 @@ const MAX_MATRICES: usize = 512;
 /// Largest number of chunk lengths kept per matrix (the oldest is dropped past it).
 const MAX_LENGTHS: usize = 16;
 
+/// A kept phase as [`ExpmCache::propagate`] knows it: its index in the phase cache, and the
+/// epoch of that cache's list (a number that changes whenever the list is cleared, so that an
+/// index may stand for another phase, [`super::sampled::Fast::epoch`]).
+pub(crate) type PhaseId = (usize, u64);
+
 impl ExpmCache {
-    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`): the matrix's entry
-    /// (checked against a stored copy), then [`Lengths::propagate`].
+    /// `z1 = expm(M h) z0` for the matrix `m` (`n` x `n`, hash `key`) of the kept phase
+    /// `phase` (or of a phase that is not kept, `None`): the matrix's entry (by the phase's
+    /// index once its matrix was compared with the stored copy, else by hash and compare),
+    /// then [`Lengths::propagate`].
+    #[allow(clippy::too_many_arguments)]
     pub fn propagate(
         &mut self,
+        phase: Option<PhaseId>,
         (m, sp): (&[f64], &Sparse),
         key: u64,
         h: (f64, bool),
@@ -170,19 +134,59 @@ impl ExpmCache {
         z1: &mut [f64],
         scratch: &mut [f64],
     ) -> Served {
-        if self.entries.len() >= MAX_MATRICES && !self.entries.contains_key(&key) {
-            self.entries.clear();
+        let e = self.entry(phase, m, key);
+        self.entries[e]
+            .lengths
+            .propagate((m, sp), h, z0, z1, scratch)
+    }
+
+    /// The index in `entries` of the matrix `m` (hash `key`) of `phase`, added if new.
+    fn entry(&mut self, phase: Option<PhaseId>, m: &[f64], key: u64) -> usize {
+        if let Some((_, epoch)) = phase {
+            if epoch != self.epoch {
+                self.by_phase.clear();
+                self.epoch = epoch;
+            }
         }
-        let entry = self.entries.entry(key).or_insert_with(|| MatrixEntry {
-            m: m.to_vec(),
-            lengths: Lengths::default(),
-        });
-        if entry.m != m {
-            // A hash collision: this matrix replaces the other.
-            entry.m = m.to_vec();
-            entry.lengths = Lengths::default();
+        let known = phase.and_then(|(i, _)| self.by_phase.get(i).copied().flatten());
+        if let Some(e) = known {
+            debug_assert!(self.entries[e].m == m, "a kept phase's matrix changed");
+            return e;
         }
-        entry.lengths.propagate((m, sp), h, z0, z1, scratch)
+        let e = match self.index.get(&key) {
+            Some(&e) => {
+                if self.entries[e].m != m {
+                    // A hash collision: this matrix replaces the other, and the phases that
+                    // had the other are looked up again.
+                    self.entries[e].m = m.to_vec();
+                    self.entries[e].lengths = Lengths::default();
+                    self.by_phase.clear();
+                }
+                e
+            }
+            None => {
+                if self.entries.len() >= MAX_MATRICES {
+                    self.entries.clear();
+                    self.index.clear();
+                    self.by_phase.clear();
+                }
+                self.entries.push(MatrixEntry {
+                    key,
+                    m: m.to_vec(),
+                    lengths: Lengths::default(),
+                });
+                self.index.insert(key, self.entries.len() - 1);
+                self.entries.len() - 1
+            }
+        };
+        debug_assert_eq!(self.entries[e].key, key);
+        if let Some((i, _)) = phase {
+            if self.by_phase.len() <= i {
+                self.by_phase.resize(i + 1, None);
+            }
+            self.by_phase[i] = Some(e);
+        }
+        e
     }
 }
 
@@ -431,6 +435,7 @@ mod tests {
         let mut scratch = [0.0; 4];
         for (i, &h) in [0.01, 0.01 + 1e-17, 0.3, 0.01].iter().enumerate() {
             let hit = cache.propagate(
+                None,
                 (&m, &sp),
                 key,
                 (h, false),
@@ -450,6 +455,7 @@ mod tests {
         let served: Vec<Served> = (0..3)
             .map(|_| {
                 cache.propagate(
+                    None,
                     (&m, &sp),
                     key,
                     (0.2, true),
@@ -463,6 +469,7 @@ mod tests {
         assert!((z1[0] - 0.2f64.cos()).abs() < 4e-16);
         // A cached length is served at once.
         let s = cache.propagate(
+            None,
             (&m, &sp),
             key,
             (0.3, true),
@@ -482,5 +489,70 @@ mod tests {
         let mut z = [0.0; 2];
         t.z_at(3.0, &mut z);
         assert!((z[0] - 2f64.cos()).abs() < 1e-15 && (z[1] + 2f64.sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_phase_index_finds_its_matrix_until_the_phase_list_is_cleared_and_collisions_are_told_apart(
+    ) {
+        // A rotation and a decay: expm(h R) [1, 0] = [cos h, -sin h], expm(h D) [1, 0] = [e^-h, 0].
+        let rot = [0.0, 1.0, -1.0, 0.0];
+        let decay = [-1.0, 0.0, 0.0, -1.0];
+        let (sr, sd) = (Sparse::from_dense(&rot, 2), Sparse::from_dense(&decay, 2));
+        let mut cache = ExpmCache::default();
+        let mut scratch = [0.0; 4];
+        let h = 0.25;
+        let mut run = |cache: &mut ExpmCache, phase, m: &[f64], sp: &Sparse, key| {
+            let mut z1 = [0.0; 2];
+            let s = cache.propagate(
+                phase,
+                (m, sp),
+                key,
+                (h, false),
+                &[1.0, 0.0],
+                &mut z1,
+                &mut scratch,
+            );
+            assert_ne!(s, Served::Declined);
+            z1
+        };
+        let is_rot = |z: [f64; 2]| (z[0] - h.cos()).abs() < 4e-16 && (z[1] + h.sin()).abs() < 4e-16;
+        let is_decay = |z: [f64; 2]| (z[0] - (-h).exp()).abs() < 4e-16 && z[1] == 0.0;
+        // Phase 1 of epoch 0 is the rotation, looked up by its index the second time.
+        assert!(is_rot(run(
+            &mut cache,
+            Some((1, 0)),
+            &rot,
+            &sr,
+            matrix_hash(&rot)
+        )));
+        assert!(is_rot(run(
+            &mut cache,
+            Some((1, 0)),
+            &rot,
+            &sr,
+            matrix_hash(&rot)
+        )));
+        // The phase list was cleared (epoch 1): index 1 is now the decay.
+        assert!(is_decay(run(
+            &mut cache,
+            Some((1, 1)),
+            &decay,
+            &sd,
+            matrix_hash(&decay)
+        )));
+        assert!(is_decay(run(
+            &mut cache,
+            Some((1, 1)),
+            &decay,
+            &sd,
+            matrix_hash(&decay)
+        )));
+        // Two matrices under one hash (a collision made on purpose): each gets its own
+        // exponential, and the phase that had the replaced one looks its matrix up again.
+        assert!(is_rot(run(&mut cache, Some((2, 1)), &rot, &sr, 7)));
+        assert!(is_decay(run(&mut cache, Some((3, 1)), &decay, &sd, 7)));
+        assert!(is_rot(run(&mut cache, Some((2, 1)), &rot, &sr, 7)));
+        assert!(is_decay(run(&mut cache, None, &decay, &sd, 7)));
+        assert!(is_rot(run(&mut cache, None, &rot, &sr, 7)));
     }
 }

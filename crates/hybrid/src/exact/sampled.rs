@@ -38,6 +38,7 @@
 
 use super::phase::{sparse, Phase, Products, SlotRows, SparseRow};
 use super::propagator::{norm_inf, Sparse};
+use super::sampled_plan::{GuardStack, QuadPlan};
 use super::sampled_rows::{
     dense_of, dot, node_rows, norm1, NodeRows, GL_ERROR, GL_W, GL_X, NODES, TARGET,
 };
@@ -68,7 +69,7 @@ struct FactorCert {
 /// One chunk length of a matrix.
 #[derive(Debug, Clone)]
 struct Length {
-    /// A number no other length of the run has (what a phase's [`FastPhase::slots`] refer to).
+    /// A number no other length of the run has (what a phase's [`FastPhase::plans`] refer to).
     id: u64,
     bits: u64,
     h_key: f64,
@@ -119,13 +120,16 @@ struct FastPhase {
     matrix: Option<usize>,
     /// Factor certificates by model guard index (built on first use).
     guards: Vec<Option<Vec<usize>>>,
+    /// The certificate rows of the active slots met last, stacked (slot `j` is valid while
+    /// it is of the same model guard).
+    stack: GuardStack,
     /// The distinct rows of the quadrature terms, and each term as (component, row, row).
     rows: Vec<SparseRow>,
     terms: Vec<(usize, usize, usize)>,
     terms_ready: bool,
-    /// The indices of `rows` in the `at_nodes` of the lengths met (by length id; the most
-    /// recent [`MAX_LENGTHS`]).
-    slots: Vec<(u64, Vec<usize>)>,
+    /// The rows at the nodes of `rows` stacked per length met (by length id; the most
+    /// recent [`MAX_LENGTHS`]; `None` where the rows cannot serve the length).
+    plans: Vec<(u64, Option<QuadPlan>)>,
 }
 
 /// The fast path's caches (per phase index of the engine's phase cache, and per matrix) and
@@ -134,8 +138,10 @@ struct FastPhase {
 pub(crate) struct Fast {
     phases: Vec<FastPhase>,
     matrices: Vec<MatrixData>,
-    /// The phase list's length when last seen (a shorter list: the phase cache was cleared).
+    /// The phase list's length when last seen (a shorter list: the phase cache was cleared),
+    /// and how many times it was seen cleared ([`Fast::epoch`]).
     seen: usize,
+    epoch: u64,
     /// Projections `(a expm(M s_i)) . z0`, row by row.
     proj: Vec<f64>,
     /// The end values of the distinct rows at `z1` (for the length correction).
@@ -257,20 +263,23 @@ impl MatrixData {
     }
 }
 
-impl FastPhase {
-    /// The indices in `md.certs` of the factors `rows` of model guard `i` (built on first
-    /// use, shared by the phases of the matrix).
-    fn guard(&mut self, md: &mut MatrixData, i: usize, rows: &SlotRows) -> &[usize] {
-        if self.guards.len() <= i {
-            self.guards.resize(i + 1, None);
-        }
-        if self.guards[i].is_none() {
-            let idx = rows.factors.iter().map(|c| md.cert(c)).collect();
-            self.guards[i] = Some(idx);
-        }
-        self.guards[i].as_deref().expect("just built")
+/// The indices in `md.certs` of the factors `rows` of model guard `i`, by guard index in
+/// `guards` (built on first use, shared by the phases of the matrix).
+fn guard_certs<'g>(
+    guards: &'g mut Vec<Option<Vec<usize>>>,
+    md: &mut MatrixData,
+    i: usize,
+    rows: &SlotRows,
+) -> &'g [usize] {
+    if guards.len() <= i {
+        guards.resize(i + 1, None);
     }
+    guards[i]
+        .get_or_insert_with(|| rows.factors.iter().map(|c| md.cert(c)).collect())
+        .as_slice()
+}
 
+impl FastPhase {
     fn terms(&mut self, terms: &Products) {
         if self.terms_ready {
             return;
@@ -311,8 +320,15 @@ impl Fast {
     pub fn track(&mut self, phases: usize) {
         if phases < self.seen {
             self.phases.clear();
+            self.epoch += 1;
         }
         self.seen = phases;
+    }
+
+    /// How many times the engine's phase list was seen cleared ([`Fast::track`], called at
+    /// every phase selection): a phase index of one epoch is one phase.
+    pub fn epoch(&self) -> u64 {
+        self.epoch
     }
 
     /// The phase entry of the chunk and the index of its matrix (found by hash and compared,
@@ -368,14 +384,22 @@ impl Fast {
         let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let h = ch.h;
         for (j, (i, rows)) in slots.enumerate() {
-            let certs = fp.guard(md, i, rows);
+            let st = &mut fp.stack;
+            if st.guards.get(j) != Some(&i) {
+                st.truncate(j);
+                for &c in guard_certs(&mut fp.guards, md, i, rows) {
+                    let f = &md.certs[c];
+                    st.push_factor(&f.c, &f.cm2, f.c_norm, f.cm3_norm);
+                }
+                st.end_slot(i);
+            }
             let (mut lower, mut sign) = (1.0, 1.0);
-            for f in certs.iter().map(|&c| &md.certs[c]) {
-                let (g0, g1) = (dot(&f.c, ch.z0), dot(&f.c, ch.z1));
+            for f in st.slot(j) {
+                let (g0, g1) = st.ends(f, ch.z0, ch.z1);
                 if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0 {
                     return false;
                 }
-                let g2 = dot(&f.cm2, ch.z0).abs() + h * f.cm3_norm * z_big;
+                let g2 = st.curvature(f, ch.z0).abs() + h * f.cm3_norm * z_big;
                 let lo = g0.abs().min(g1.abs()) - g2 * h * h / 8.0 - ALLOWANCE * f.c_norm * z_big;
                 if lo.is_nan() || lo <= 0.0 {
                     return false;
@@ -448,31 +472,27 @@ impl Fast {
         let fp = &mut self.phases[ch.index];
         fp.terms(terms);
         let id = md.lengths[p].id;
-        let e = match fp.slots.iter().position(|(i, _)| *i == id) {
+        let e = match fp.plans.iter().position(|(i, _)| *i == id) {
             Some(e) => e,
             None => {
-                let slots = fp.rows.iter().map(|r| md.node_rows_of(p, r)).collect();
-                if fp.slots.len() >= MAX_LENGTHS {
-                    fp.slots.remove(0);
+                let slots: Vec<usize> = fp.rows.iter().map(|r| md.node_rows_of(p, r)).collect();
+                let at = &md.lengths[p].at_nodes;
+                let plan = QuadPlan::new(slots.iter().map(|&i| (&at[i].0, &at[i].1)));
+                if fp.plans.len() >= MAX_LENGTHS {
+                    fp.plans.remove(0);
                 }
-                fp.slots.push((id, slots));
-                fp.slots.len() - 1
+                fp.plans.push((id, plan));
+                fp.plans.len() - 1
             }
         };
-        let slots = &fp.slots[e].1;
-        let len = &md.lengths[p];
-        if slots.iter().any(|&i| len.at_nodes[i].1.is_none()) {
+        let Some(plan) = &fp.plans[e].1 else {
             return false;
-        }
+        };
+        let len = &md.lengths[p];
         let d = ch.h - len.h_key;
-        let nr = fp.rows.len();
         self.proj.clear();
-        self.proj.resize(nr * NODES, 0.0);
-        for ((&i, row), out) in slots.iter().zip(&fp.rows).zip(self.proj.chunks_mut(NODES)) {
-            if let Some(rows) = &len.at_nodes[i].1 {
-                rows.project(row, ch.z0, out);
-            }
-        }
+        self.proj.resize(fp.rows.len() * NODES, 0.0);
+        plan.project(ch.z0, &mut self.proj);
         self.at_end.clear();
         if d != 0.0 {
             self.at_end.extend(fp.rows.iter().map(|r| dot(r, ch.z1)));
