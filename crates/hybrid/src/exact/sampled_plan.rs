@@ -161,6 +161,7 @@ impl GuardStack {
     }
 
     /// The factors of slot `j`.
+    #[inline]
     pub fn slot(&self, j: usize) -> &[StackFactor] {
         let start = if j == 0 { 0 } else { self.slot_ends[j - 1] };
         &self.factors[start..self.slot_ends[j]]
