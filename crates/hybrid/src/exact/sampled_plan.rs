@@ -180,3 +180,109 @@ impl GuardStack {
         dot(&self.entries[f.cm2.0..f.cm2.1], z0)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::phase::sparse;
+    use super::super::propagator::Sparse;
+    use super::super::sampled_rows::{dot, node_rows, GL_X};
+    use super::*;
+
+    /// A deterministic sequence in `[-1, 1)` with some exact zeros.
+    fn draws(seed: u64, n: usize) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+                if u < 0.25 {
+                    0.0
+                } else {
+                    2.0 * u - 1.0
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_stacked_rows_give_the_row_by_row_sums_bit_for_bit() {
+        let n = 6;
+        // M^T with a zero last row and column (the constant), rows of every kind.
+        let mut mt = draws(1, n * n);
+        for k in 0..n {
+            mt[(n - 1) * n + k] = 0.0;
+            mt[k * n + n - 1] = 0.0;
+        }
+        let (mt, rho1) = (Sparse::from_dense(&mt, n), 6.0);
+        let h = 0.01;
+        let s: Vec<f64> = GL_X.iter().map(|x| 0.5 * h * (1.0 + x)).collect();
+        let mut rows: Vec<SparseRow> = (0..5).map(|k| sparse(&draws(10 + k, n))).collect();
+        rows.push(Vec::new());
+        rows.push(vec![(n - 1, 2.5)]);
+        let at: Vec<(SparseRow, Option<NodeRows>)> = rows
+            .iter()
+            .map(|r| {
+                let mut a = vec![0.0; n];
+                for &(i, c) in r {
+                    a[i] = c;
+                }
+                (r.clone(), node_rows(&mt, rho1, h, &mut a, &s))
+            })
+            .collect();
+        assert!(matches!(at[5].1, Some(NodeRows::Zero)));
+        assert!(matches!(at[6].1, Some(NodeRows::Constant)));
+        let plan = QuadPlan::new(at.iter().map(|(r, a)| (r, a))).expect("every row served");
+        for seed in 0..20 {
+            let z0 = draws(100 + seed, n);
+            let mut got = vec![f64::NAN; rows.len() * NODES];
+            plan.project(&z0, &mut got);
+            for (k, (r, a)) in at.iter().enumerate() {
+                let mut want = [f64::NAN; NODES];
+                a.as_ref().unwrap().project(r, &z0, &mut want);
+                for i in 0..NODES {
+                    assert_eq!(got[k * NODES + i].to_bits(), want[i].to_bits(), "row {k}");
+                }
+            }
+        }
+
+        // The certificate's stack: two slots (one factor, then two), against the sparse dots.
+        let mut st = GuardStack::default();
+        let c: Vec<SparseRow> = (0..6).map(|k| sparse(&draws(200 + k, n))).collect();
+        st.push_factor(&c[0], &c[1], 1.0, 2.0);
+        st.end_slot(4);
+        st.push_factor(&c[2], &c[3], 3.0, 4.0);
+        st.push_factor(&c[4], &c[5], 5.0, 6.0);
+        st.end_slot(1);
+        assert_eq!((st.slot(0).len(), st.slot(1).len()), (1, 2));
+        assert_eq!((st.slot(1)[1].c_norm, st.slot(1)[1].cm3_norm), (5.0, 6.0));
+        for seed in 0..20 {
+            let (z0, z1) = (draws(300 + seed, n), draws(400 + seed, n));
+            let factors = st.slot(0).iter().chain(st.slot(1));
+            for (k, f) in factors.enumerate() {
+                let (a, b) = (&c[2 * k], &c[2 * k + 1]);
+                let want = [dot(a, &z0), dot(a, &z1), dot(b, &z0)];
+                let (g0, g1) = st.ends(f, &z0, &z1);
+                let got = [g0, g1, st.curvature(f, &z0)];
+                for (g, w) in got.iter().zip(&want) {
+                    assert_eq!(g.to_bits(), w.to_bits(), "{g} {w}");
+                }
+            }
+        }
+        // Truncated to its first slot, it is that slot's stack.
+        st.truncate(1);
+        assert_eq!(
+            (st.guards.as_slice(), st.slot(0).len()),
+            ([4].as_slice(), 1)
+        );
+        let z = draws(7, n);
+        assert_eq!(st.ends(&st.slot(0)[0], &z, &z).0, dot(&c[0], &z));
+        st.push_factor(&c[2], &c[3], 3.0, 4.0);
+        st.end_slot(2);
+        assert_eq!(
+            st.curvature(&st.slot(1)[0], &z).to_bits(),
+            dot(&c[3], &z).to_bits()
+        );
+    }
+}
