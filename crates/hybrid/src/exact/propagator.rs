@@ -517,36 +517,15 @@ mod tests {
         };
         let is_rot = |z: [f64; 2]| (z[0] - h.cos()).abs() < 4e-16 && (z[1] + h.sin()).abs() < 4e-16;
         let is_decay = |z: [f64; 2]| (z[0] - (-h).exp()).abs() < 4e-16 && z[1] == 0.0;
-        // Phase 1 of epoch 0 is the rotation, looked up by its index the second time.
-        assert!(is_rot(run(
-            &mut cache,
-            Some((1, 0)),
-            &rot,
-            &sr,
-            matrix_hash(&rot)
-        )));
-        assert!(is_rot(run(
-            &mut cache,
-            Some((1, 0)),
-            &rot,
-            &sr,
-            matrix_hash(&rot)
-        )));
-        // The phase list was cleared (epoch 1): index 1 is now the decay.
-        assert!(is_decay(run(
-            &mut cache,
-            Some((1, 1)),
-            &decay,
-            &sd,
-            matrix_hash(&decay)
-        )));
-        assert!(is_decay(run(
-            &mut cache,
-            Some((1, 1)),
-            &decay,
-            &sd,
-            matrix_hash(&decay)
-        )));
+        let (kr, kd) = (matrix_hash(&rot), matrix_hash(&decay));
+        for _ in 0..2 {
+            // Phase 1 of epoch 0 is the rotation, looked up by its index the second time.
+            assert!(is_rot(run(&mut cache, Some((1, 0)), &rot, &sr, kr)));
+        }
+        for _ in 0..2 {
+            // The phase list was cleared (epoch 1): index 1 is now the decay.
+            assert!(is_decay(run(&mut cache, Some((1, 1)), &decay, &sd, kd)));
+        }
         // Two matrices under one hash (a collision made on purpose): each gets its own
         // exponential, and the phase that had the replaced one looks its matrix up again.
         assert!(is_rot(run(&mut cache, Some((2, 1)), &rot, &sr, 7)));
