@@ -194,9 +194,17 @@ impl MatrixData {
     /// The index in `lengths` of the entry of `h`, built on first use.
     fn length(&mut self, h: f64) -> usize {
         let bits = h.to_bits() & !((1u64 << KEY_DROPPED_BITS) - 1);
-        if let Some(p) = self.lengths.iter().position(|l| l.bits == bits) {
-            return p;
+        match self.lengths.iter().position(|l| l.bits == bits) {
+            Some(p) => p,
+            None => self.add_length(bits),
         }
+    }
+
+    /// [`MatrixData::length`] of a length met for the first time (out of line, as
+    /// [`Fast::entry`]'s).
+    #[cold]
+    #[inline(never)]
+    fn add_length(&mut self, bits: u64) -> usize {
         let h_key = f64::from_bits(bits);
         if self.lengths.len() >= MAX_LENGTHS {
             self.lengths.remove(0);
@@ -337,9 +345,17 @@ impl Fast {
         if self.phases.len() <= ch.index {
             self.phases.resize_with(ch.index + 1, FastPhase::default);
         }
-        if let Some(k) = self.phases[ch.index].matrix {
-            return k;
+        match self.phases[ch.index].matrix {
+            Some(k) => k,
+            None => self.add_entry(ch),
         }
+    }
+
+    /// [`Fast::entry`] of a phase met for the first time (out of line: the look-up of a
+    /// known phase runs at every chunk).
+    #[cold]
+    #[inline(never)]
+    fn add_entry(&mut self, ch: &Chunk<'_>) -> usize {
         let ph = ch.phase;
         let k = match self
             .matrices
