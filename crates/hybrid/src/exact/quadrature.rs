@@ -144,8 +144,18 @@ impl ChunkForms {
         }
         let prod = &mut self.prod;
         let mut used = 0;
+        // `keep` for each `j` is the length of the prefix of `max_b` (nonincreasing) at or
+        // above `tau / A_j`: found by moving last `j`'s count up or down (the sizes fall
+        // with `j`, so it moves little), the same count as a binary search.
+        let max_b = &self.max_b;
+        let mut keep = max_b.len();
         for (j, (&aj, &sa)) in a.iter().zip(&self.size_a).enumerate() {
-            let keep = self.max_b.partition_point(|&m| sa * m >= tau);
+            while keep > 0 && sa * max_b[keep - 1] < tau {
+                keep -= 1;
+            }
+            while keep < max_b.len() && sa * max_b[keep] >= tau {
+                keep += 1;
+            }
             if square {
                 // Pairs k > j once, doubled; the diagonal once.
                 if keep > j {
