@@ -144,18 +144,25 @@ impl ChunkForms {
         }
         let prod = &mut self.prod;
         let mut used = 0;
-        // `keep` for each `j` is the length of the prefix of `max_b` (nonincreasing) at or
-        // above `tau / A_j`: found by moving last `j`'s count up or down (the sizes fall
-        // with `j`, so it moves little), the same count as a binary search.
+        // The pairs kept for `j` are the prefix of `max_b` (nonincreasing) with
+        // `A_j max_b[k] >= tau`: its length is found by moving the last `j`'s up or down
+        // (the sizes fall with `j`, so it moves little), the same count as a binary search;
+        // an `A_j` of zero keeps nothing and leaves the running count where it is (a
+        // rotation's coefficients alternate with zeros).
         let max_b = &self.max_b;
-        let mut keep = max_b.len();
+        let mut last = max_b.len();
         for (j, (&aj, &sa)) in a.iter().zip(&self.size_a).enumerate() {
-            while keep > 0 && sa * max_b[keep - 1] < tau {
-                keep -= 1;
-            }
-            while keep < max_b.len() && sa * max_b[keep] >= tau {
-                keep += 1;
-            }
+            let keep = if sa == 0.0 && tau > 0.0 {
+                0
+            } else {
+                while last > 0 && sa * max_b[last - 1] < tau {
+                    last -= 1;
+                }
+                while last < max_b.len() && sa * max_b[last] >= tau {
+                    last += 1;
+                }
+                last
+            };
             if square {
                 // Pairs k > j once, doubled; the diagonal once.
                 if keep > j {
@@ -549,6 +556,77 @@ mod tests {
         ];
         for (k, (g, w)) in out.iter().zip(want).enumerate() {
             assert!((g - w).abs() < 4e-16, "component {k}: {g} vs {w}");
+        }
+    }
+
+    /// The kept pairs of a product against their definition (`ChunkForms`: pair `(j, k)`
+    /// kept where `A_j max_{k' >= k} B_k' >= tau`), term by term in the same order, on
+    /// coefficients that fall like a chunk's, alternate with zeros (a rotation), or grow
+    /// and fall again: the same coefficients to the bit and the same length.
+    #[test]
+    fn product_keeps_exactly_the_pairs_above_the_cutoff() {
+        let falling: Vec<f64> = (0..24)
+            .map(|k| 3.0f64.powi(k) / (1..=k).product::<i32>().max(1) as f64)
+            .collect();
+        let alternating: Vec<f64> = falling
+            .iter()
+            .enumerate()
+            .map(|(k, v)| if k % 2 == 1 { 0.0 } else { -v })
+            .collect();
+        let hump: Vec<f64> = (0..20)
+            .map(|k| ((k as f64) - 6.0).powi(2).recip().min(4.0) * 1e-3f64.powi(k / 5))
+            .collect();
+        let cases = [
+            (&falling, &falling, true, 0.9),
+            (&falling, &alternating, false, 0.9),
+            (&alternating, &alternating, true, 1.3),
+            (&hump, &falling, false, 0.5),
+            (&alternating, &hump, false, 2.0),
+        ];
+        for (n, (a, b, square, h)) in cases.into_iter().enumerate() {
+            let b = if square { a } else { b };
+            let mut f = ChunkForms::default();
+            let len = f.product(a, b, square, h);
+            // The definition, pair by pair.
+            let size = |c: &[f64]| -> Vec<f64> {
+                c.iter()
+                    .enumerate()
+                    .map(|(k, v)| v.abs() * h.powi(k as i32))
+                    .collect()
+            };
+            let (sa, sb) = (size(a), size(b));
+            let total: f64 = sa.iter().sum::<f64>() * sb.iter().sum::<f64>();
+            let tau = super::PAIR_CUTOFF * total / (a.len() * b.len()) as f64;
+            let max_b: Vec<f64> = (0..b.len())
+                .map(|k| sb[k..].iter().fold(0.0, |m: f64, v| m.max(*v)))
+                .collect();
+            let mut want = vec![0.0; a.len() + b.len() - 1];
+            let mut used = 0;
+            let mut left_out = 0;
+            for j in 0..a.len() {
+                let keep = (0..b.len()).filter(|&k| sa[j] * max_b[k] >= tau).count();
+                left_out += b.len() - keep;
+                if square {
+                    if keep > j {
+                        want[2 * j] += a[j] * a[j];
+                        for k in j + 1..keep {
+                            want[j + k] += 2.0 * (a[j] * b[k]);
+                        }
+                    }
+                } else {
+                    for k in 0..keep {
+                        want[j + k] += a[j] * b[k];
+                    }
+                }
+                if keep > 0 {
+                    used = used.max(j + keep);
+                }
+            }
+            assert!(left_out > 0, "case {n}: the cutoff leaves pairs out");
+            assert_eq!(len, used, "case {n}");
+            for (k, (g, w)) in f.prod[..len].iter().zip(&want).enumerate() {
+                assert_eq!(g.to_bits(), w.to_bits(), "case {n}, coefficient {k}");
+            }
         }
     }
 
