@@ -146,23 +146,16 @@ impl ChunkForms {
         let mut used = 0;
         // The pairs kept for `j` are the prefix of `max_b` (nonincreasing) with
         // `A_j max_b[k] >= tau`: its length is found by moving the last `j`'s up or down
-        // (the sizes fall with `j`, so it moves little), the same count as a binary search;
-        // an `A_j` of zero keeps nothing and leaves the running count where it is (a
-        // rotation's coefficients alternate with zeros).
+        // (the sizes fall with `j`, so it moves little), the same count as a binary search.
         let max_b = &self.max_b;
-        let mut last = max_b.len();
+        let mut keep = max_b.len();
         for (j, (&aj, &sa)) in a.iter().zip(&self.size_a).enumerate() {
-            let keep = if sa == 0.0 && tau > 0.0 {
-                0
-            } else {
-                while last > 0 && sa * max_b[last - 1] < tau {
-                    last -= 1;
-                }
-                while last < max_b.len() && sa * max_b[last] >= tau {
-                    last += 1;
-                }
-                last
-            };
+            while keep > 0 && sa * max_b[keep - 1] < tau {
+                keep -= 1;
+            }
+            while keep < max_b.len() && sa * max_b[keep] >= tau {
+                keep += 1;
+            }
             if square {
                 // Pairs k > j once, doubled; the diagonal once.
                 if keep > j {
