@@ -18,10 +18,10 @@
 //!   certified root-free or monotone before they are skipped, so no crossing is missed. At
 //!   a chunk's end the scan decides on the loop's own reading of the guards (`boundary.rs`),
 //!   so a root exactly on a chunk end is reported once.
-//! - **Quadratures** (`quadrature.rs`): the components from `quadrature_start` on are
-//!   integrated along the exact `z(t)`: in closed form on the chunk's expansion where the model
-//!   gives its integrands as products of affine forms, else by adaptive Gauss–Kronrod 7/15
-//!   between the kinks.
+//! - **Quadratures** (`quadrature.rs`, `forms.rs`): the components from `quadrature_start`
+//!   on are integrated along the exact `z(t)`: in closed form on the chunk's expansion where
+//!   the model gives its integrands as products of affine forms, else by adaptive
+//!   Gauss–Kronrod 7/15 between the kinks.
 //!
 //! Filippov sliding on a guard `c . z` whose two sides' matrices differ only in the constant
 //! column (by `b`) is affine too: `M_s = M- - b (c M-) / (c b)`; other sliding phases fail with
@@ -30,6 +30,7 @@
 mod boundary;
 mod chunk;
 mod engine;
+mod forms;
 mod isolate;
 mod lag;
 mod phase;
