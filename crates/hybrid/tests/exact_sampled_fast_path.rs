@@ -271,3 +271,119 @@ proptest! {
         }
     }
 }
+
+/// Checks every step's monotonicity certificate
+/// ([`oosim_hybrid::ContinuousExtension::head_ends_if_root_free`]) of each plant component
+/// against a dense scan of the step's extension: a certified component has no zero and no
+/// sign change at any of [`DENSE`] points, and the certificate's ends are `eval_head`'s to
+/// rounding.
+#[derive(Debug, Default)]
+struct Certificates {
+    certified: usize,
+    refused: usize,
+    wrong: Vec<String>,
+}
+
+/// Points of the dense scan per step.
+const DENSE: usize = 400;
+
+impl Observer<Sampled> for Certificates {
+    fn on_step(&mut self, step: &oosim_hybrid::StepView<'_, Sampled>) {
+        let (t0, t1) = (step.t0(), step.t1());
+        let dense = step.dense();
+        for rate in 0..3 {
+            let mut ends = [0.0; 6];
+            if !dense.head_ends_if_root_free(t0, t1, rate, &mut ends) {
+                self.refused += 1;
+                continue;
+            }
+            self.certified += 1;
+            let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+            dense.eval_head(t0, &mut a);
+            dense.eval_head(t1, &mut b);
+            // The fast path's end is the propagated state, the expansion's to rounding.
+            let off = |u: f64, v: f64| (u - v).abs() > 1e-13 * u.abs().max(1.0);
+            if (0..3).any(|i| off(ends[i], a[i]) || off(ends[3 + i], b[i])) {
+                self.wrong
+                    .push(format!("ends at [{t0}, {t1}]: {ends:?} vs {a:?} {b:?}"));
+            }
+            let sign = ends[rate].signum();
+            let mut x = [0.0; 3];
+            for k in 0..=DENSE {
+                let t = t0 + (t1 - t0) * k as f64 / DENSE as f64;
+                dense.eval_head(t, &mut x);
+                if x[rate] == 0.0 || x[rate].signum() != sign {
+                    self.wrong
+                        .push(format!("component {rate} is {} at {t}", x[rate]));
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The certificate never claims a sign that a dense scan contradicts, on the fast path's
+    /// chunks and on the general path's, and it certifies steps on both.
+    #[test]
+    fn the_monotonicity_certificate_holds_against_a_dense_scan(
+        a in matrix(),
+        b in prop::array::uniform3(-1.0f64..1.0),
+        r in prop::array::uniform3(-0.5f64..0.5),
+        k in 0.0f64..2.0,
+        relay in row(),
+        x0 in prop::array::uniform3(-1.0f64..1.0),
+    ) {
+        let sys = Sampled { a, b, r, k, rows: vec![relay] };
+        for fast in [true, false] {
+            let mut sim = Simulator::new(SolverConfig::default());
+            sim.set_exact_settings(ExactSettings { sampled_fast_path: fast });
+            let mut model = sys.clone();
+            let mut x = [x0[0], x0[1], x0[2], 0.0];
+            let mut mode = (false, 0.0, 1);
+            let mut check = Certificates::default();
+            sim.run_affine(&mut model, 0.0, &mut x, &mut mode, 1.0, &mut check)
+                .expect("runs");
+            prop_assert!(check.wrong.is_empty(), "fast {}: {:?}", fast, &check.wrong[..check.wrong.len().min(5)]);
+            prop_assert!(check.certified > 0, "fast {}: nothing certified ({} refused)", fast, check.refused);
+        }
+    }
+}
+
+/// Built on purpose: `x0 = 0.5 - A cos(t - t*)` (an oscillator about 0.5, the relay never
+/// switching) dips through zero and back within one sample around `t* = 1.005 s` for
+/// `A = 0.5 + 1e-6` (crossings `2 sqrt(2e-6 / A)`, about 5.7 ms, apart, both ends of the
+/// sample positive): the step is not certified there, on either path, and many others are.
+#[test]
+fn a_component_dipping_through_zero_inside_a_sample_is_not_certified() {
+    let t_star = 1.005;
+    for amp in [0.5 + 1e-6, 0.5 - 1e-6] {
+        let sys = Sampled {
+            a: [[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]],
+            b: [0.0; 3],
+            r: [0.0, 0.5, 0.0],
+            k: 0.0,
+            rows: vec![[0.0, 0.0, 0.0, 0.0, 1.0]],
+        };
+        let x0 = [0.5 - amp * f64::cos(t_star), -amp * f64::sin(t_star), 0.3];
+        for fast in [true, false] {
+            let mut sim = Simulator::new(SolverConfig::default());
+            sim.set_exact_settings(ExactSettings {
+                sampled_fast_path: fast,
+            });
+            let mut model = sys.clone();
+            let mut x = [x0[0], x0[1], x0[2], 0.0];
+            let mut mode = (false, 0.0, 1);
+            let mut check = Certificates::default();
+            sim.run_affine(&mut model, 0.0, &mut x, &mut mode, 1.5, &mut check)
+                .expect("runs");
+            assert!(
+                check.wrong.is_empty(),
+                "A {amp}, fast {fast}: {:?}",
+                check.wrong
+            );
+            assert!(check.certified > 100, "A {amp}, fast {fast}: {check:?}");
+        }
+    }
+}

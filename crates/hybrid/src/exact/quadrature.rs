@@ -486,6 +486,53 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         // The leading components of z(t) are the state's (no quadrature is read).
         self.traj.z_head_at(t, out);
     }
+    /// From the expansion `z_i(t_a + s) = sum_k c_k s^k` (`c_k = v_k[i]`) on `[s0, s1]`
+    /// inside the chunk: `|z_i'| <= D = sum_k k |c_k| s1^(k-1)` plus the tail's derivative
+    /// bound, so `|z_i(s)| >= (|z_i(s0)| + |z_i(s1)| - D (s1 - s0)) / 2` for ends of one sign;
+    /// where that stays positive after the tail's value bound and a rounding allowance
+    /// (`2^-40` of the expansion's magnitude) at both ends, there is no zero. The ends are
+    /// [`ContinuousExtension::eval_head`]'s.
+    fn head_ends_if_root_free(&self, t0: f64, t1: f64, rate: usize, ends: &mut [f64]) -> bool {
+        /// Rounding allowance relative to the expansion's magnitude (2^-40).
+        const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
+        let tr = self.traj;
+        let n = ends.len() / 2;
+        let q = self.model.quadrature_start();
+        let (s0, s1) = (t0 - tr.t_a, t1 - tr.t_a);
+        let inside = s0 >= 0.0 && s1 > s0 && s1 <= tr.len;
+        if n > q || rate >= q || 2 * n != ends.len() || !inside {
+            return false;
+        }
+        let nz = tr.nz;
+        let (mut d, mut pow) = (0.0, 1.0);
+        for k in 1..=tr.degree {
+            d += k as f64 * tr.v[k * nz + rate].abs() * pow;
+            pow *= s1;
+        }
+        d += tr.tail_der;
+        // Component `rate` at both ends (Horner, as `z_head_at` sums it).
+        let at = |s: f64| {
+            (0..tr.degree)
+                .rev()
+                .fold(tr.v[tr.degree * nz + rate], |o, k| {
+                    o * s + tr.v[k * nz + rate]
+                })
+        };
+        let (g0, g1) = (at(s0), at(s1));
+        if g0 == 0.0 || g1 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || !g0.is_finite() || !g1.is_finite()
+        {
+            return false;
+        }
+        let slack = 2.0 * (tr.tail_val + ALLOWANCE * tr.magnitude);
+        let clear = g0.abs() + g1.abs() - slack > d * (s1 - s0);
+        if !clear {
+            return false;
+        }
+        let (a, b) = ends.split_at_mut(n);
+        tr.z_head_at(t0, a);
+        tr.z_head_at(t1, b);
+        true
+    }
 }
 
 #[cfg(test)]

@@ -42,6 +42,10 @@ use super::sampled_rows::{
     dense_of, dot, node_rows, norm1, NodeRows, GL_ERROR, GL_W, GL_X, NODES, TARGET,
 };
 
+// The leading components at uniform times, and the observers' monotonicity certificate.
+#[path = "sampled_head.rs"]
+mod head;
+
 /// Largest `|M|_inf h` of a chunk on the fast path.
 const MAX_NORM_LENGTH: f64 = 0.32;
 /// Rounding allowance of the certificate, relative to `|c|_1 Z` (2^-40).
@@ -80,19 +84,7 @@ struct Length {
     /// where the series did not reach the target).
     at_nodes: Vec<(SparseRow, Option<NodeRows>)>,
     /// The leading components at uniform times, built on first use.
-    head: Option<HeadRows>,
-}
-
-/// The leading `n` components of `z` at the `points` interior times `s_k = h_key k /
-/// (points + 1)` of a chunk: the rows `e_c expm(M s_k)` and `e_c M expm(M s_k)` (the
-/// derivative, for the rest `tau_k - s_k` of the actual times), component by component.
-#[derive(Debug, Clone)]
-struct HeadRows {
-    points: usize,
-    n: usize,
-    s: Vec<f64>,
-    /// `Some` where the series reached the target.
-    rows: Option<Vec<(NodeRows, NodeRows)>>,
+    head: Option<head::HeadRows>,
 }
 
 /// What the fast path keeps of one matrix `M` (shared by the phases that have it: the phase
@@ -229,32 +221,6 @@ impl MatrixData {
     fn m_dim(&self) -> usize {
         (self.m.len() as f64).sqrt().round() as usize
     }
-
-    /// The head rows of length entry `p` for `points` interior times and `n` components.
-    fn head(&mut self, p: usize, points: usize, n: usize) -> &HeadRows {
-        let nz = self.m_dim();
-        let fits = |h: &HeadRows| h.points == points && h.n == n;
-        if !self.lengths[p].head.as_ref().is_some_and(fits) {
-            let h_key = self.lengths[p].h_key;
-            let s: Vec<f64> = (1..=points)
-                .map(|k| h_key * k as f64 / (points + 1) as f64)
-                .collect();
-            let mt = &self.mt;
-            let (mut a, mut d) = (vec![0.0; nz], vec![0.0; nz]);
-            let rows = (0..n)
-                .map(|c| {
-                    a.fill(0.0);
-                    a[c] = 1.0;
-                    mt.mat_vec(&a, &mut d);
-                    let value = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut a, &s)?;
-                    let rate = node_rows(mt, self.rho1, h_key * KEY_SPREAD, &mut d, &s)?;
-                    Some((value, rate))
-                })
-                .collect();
-            self.lengths[p].head = Some(HeadRows { points, n, s, rows });
-        }
-        self.lengths[p].head.as_ref().expect("just built")
-    }
 }
 
 impl FastPhase {
@@ -389,47 +355,6 @@ impl Fast {
             let beyond = |g: f64| g.abs() > band && (g < 0.0) == (sign < 0.0);
             if !(lower > band && beyond(g_start[j]) && beyond(g_end[j])) {
                 return false;
-            }
-        }
-        true
-    }
-
-    /// The leading components of `z` at the times `t0 + (t1 - t0) k / (points + 1)` (s),
-    /// `k = 0..=points + 1`, of a certified chunk `[t0, t1]` into `out`
-    /// (`out.len() / (points + 2)` components each, time by time): `z(t0)`, the propagated end `z(t1)`, and between
-    /// them the cached rows, `(e_c expm(M s_k)) . z0 + (tau_k - s_k) (e_c M expm(M s_k)) . z0`
-    /// (off by `|z''| (tau_k - s_k)^2 / 2`, `|tau_k - s_k| < 2^-28 h`). `false` (nothing
-    /// written) where the rows cannot serve.
-    pub fn head_uniform(
-        &mut self,
-        ch: &Chunk<'_>,
-        (t0, t1): (f64, f64),
-        points: usize,
-        out: &mut [f64],
-    ) -> bool {
-        let nz = ch.z0.len();
-        let n = out.len() / (points + 2);
-        if n == 0 || n > nz || n * (points + 2) != out.len() {
-            return false;
-        }
-        let k = self.entry(ch);
-        let md = &mut self.matrices[k];
-        let p = md.length(ch.h);
-        let head = md.head(p, points, n);
-        let Some(rows) = head.rows.as_ref() else {
-            return false;
-        };
-        out[..n].copy_from_slice(&ch.z0[..n]);
-        out[(points + 1) * n..].copy_from_slice(&ch.z1[..n]);
-        self.proj.resize(2 * points, 0.0);
-        let (vals, rates) = self.proj.split_at_mut(points);
-        for (c, (value, rate)) in rows.iter().enumerate() {
-            value.project(&[(c, 1.0)], ch.z0, vals);
-            rate.project(&[], ch.z0, rates);
-            for k in 1..=points {
-                let tau = t0 + (t1 - t0) * (k as f64) / ((points + 1) as f64) - t0;
-                let delta = tau - head.s[k - 1];
-                out[k * n + c] = vals[k - 1] + delta * rates[k - 1];
             }
         }
         true

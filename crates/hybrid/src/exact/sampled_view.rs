@@ -130,6 +130,31 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
             .borrow_mut()
             .head_uniform(&ch, (t0, t1), points, out)
     }
+
+    /// On the whole chunk only: the fast path's certificate of the component (one dot product
+    /// with a cached row), the ends `z(t_a)` and the propagated `z(t1)` (what
+    /// [`ContinuousExtension::eval_head_uniform`] gives there too).
+    fn head_ends_if_root_free(&self, t0: f64, t1: f64, rate: usize, ends: &mut [f64]) -> bool {
+        let lazy = self.lazy.borrow();
+        let n = ends.len() / 2;
+        let q = self.model.quadrature_start();
+        if t0 != lazy.t_a || t1 != self.t1 || n > q || rate >= q || 2 * n != ends.len() {
+            return false;
+        }
+        let ch = Chunk {
+            index: self.index,
+            phase: lazy.phase,
+            h: lazy.len,
+            z0: lazy.z_a,
+            z1: self.z1,
+        };
+        if !self.fast.borrow_mut().root_free(&ch, rate) {
+            return false;
+        }
+        ends[..n].copy_from_slice(&lazy.z_a[..n]);
+        ends[n..].copy_from_slice(&self.z1[..n]);
+        true
+    }
 }
 
 impl Exact {

@@ -167,6 +167,13 @@ impl Scan {
                 t0 + (t1 - t0) * (k as f64) / ((m + 1) as f64)
             }
         };
+        // Where the extension certifies that e0' keeps its sign over the step, e0 is monotone
+        // there: its extrema are the ends, and the band needs no root unless e0 enters it
+        // (then the samples below bracket the entry as without the certificate, so that the
+        // located time is the same).
+        let mut ends = [0.0; 4];
+        let certified = step.dense().head_ends_if_root_free(t0, t1, 1, &mut ends)
+            && !(ends[2].abs() <= band && ends[0].abs() > band);
         // The step's start is evaluated once: it serves the held forces, the force scan's
         // first sample and the body error's (each evaluation of the continuous extension
         // costs an expansion on the exact engine).
@@ -206,10 +213,12 @@ impl Scan {
             start
         } else {
             // The body error's samples read e0 and e0' only (slots 0 and 1).
-            self.grid.resize((INTERIOR + 2) * 2, 0.0);
-            gridded = step
-                .dense()
-                .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
+            if !certified {
+                self.grid.resize((INTERIOR + 2) * 2, 0.0);
+                gridded = step
+                    .dense()
+                    .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
+            }
             let mut s = probe.at(t0, false);
             if free_flyers {
                 // Held forces are constant over the step (the state does not enter them).
@@ -218,8 +227,21 @@ impl Scan {
             }
             s
         };
-        // The body error, at the ends and INTERIOR points between them.
         self.point(&prev);
+        if certified {
+            let end = Sample {
+                t: t1,
+                e0: ends[2],
+                de0: ends[3],
+                u: probe.held,
+                du: [0.0; 2],
+            };
+            self.monotone(&mut probe, &prev, &end, band, tol, max_iter);
+            self.point(&end);
+            self.buffers = [x, dz, dm];
+            return;
+        }
+        // The body error, at the ends and INTERIOR points between them.
         for k in 1..=INTERIOR + 1 {
             let tk = sample_time(k, INTERIOR);
             let next = if gridded {
