@@ -13,7 +13,7 @@
 use oosim_hybrid::root::illinois;
 use oosim_hybrid::{HybridModel, StepView};
 
-use crate::assemble::{ClosedLoop, Plant};
+use crate::assemble::{ClosedLoop, Law, LoopMode, Plant};
 
 /// Interior samples of the body error per step (as the integrator's default
 /// `guard_samples`).
@@ -219,9 +219,22 @@ impl Scan {
                     .dense()
                     .eval_head_uniform(t0, t1, INTERIOR, &mut self.grid);
             }
-            let mut s = probe.at(t0, false);
-            if free_flyers {
+            let mut s = if certified {
+                Sample {
+                    t: t0,
+                    e0: ends[0],
+                    de0: ends[1],
+                    u: [0.0; 2],
+                    du: [0.0; 2],
+                }
+            } else {
+                probe.at(t0, false)
+            };
+            if free_flyers && !self.held_within_peaks(model, step.mode()) {
                 // Held forces are constant over the step (the state does not enter them).
+                if certified {
+                    probe.at(t0, false);
+                }
                 probe.held = model.signals(t0, probe.x, step.mode(), None).manipulators;
                 s.u = probe.held;
             }
@@ -274,6 +287,25 @@ impl Scan {
             prev = next;
         }
         self.buffers = [x, dz, dm];
+    }
+
+    /// Whether the forces held in `mode` cannot raise either force peak, so that the step
+    /// need not evaluate them: a held manipulator force delivers `efficiency` times its held
+    /// command on the linear branch, the limit on a saturated one, and zero on an open or
+    /// non-pressing contact, so its magnitude is at most the first two (N). `false` without
+    /// held commands.
+    fn held_within_peaks(&self, model: &ClosedLoop, mode: &LoopMode) -> bool {
+        let (Law::Backstepping { manipulators, .. }, Some(held)) = (model.law(), mode.held) else {
+            return false;
+        };
+        (0..2).all(|k| {
+            let m = &manipulators[k];
+            let bound = match (mode.saturation[k], m.force_limit) {
+                (s, Some(limit)) if s != 0 => limit,
+                _ => (held.manipulators[k] * m.efficiency).abs(),
+            };
+            bound <= self.force_peak[k]
+        })
     }
 
     /// Folds a sample into the extrema.
