@@ -160,6 +160,19 @@ impl Observer<Sampled> for Log {
 }
 
 fn run(sys: &Sampled, x0: [f64; 3], fast: bool, t_end: f64) -> (Log, Stats) {
+    let mut log = Log::default();
+    let stats = run_with(sys, x0, fast, t_end, &mut log);
+    (log, stats)
+}
+
+/// A run of `sys` from `x0` to `t_end` with or without the fast path, seen by `obs`.
+fn run_with<O: Observer<Sampled>>(
+    sys: &Sampled,
+    x0: [f64; 3],
+    fast: bool,
+    t_end: f64,
+    obs: &mut O,
+) -> Stats {
     let mut sim = Simulator::new(SolverConfig::default());
     sim.set_exact_settings(ExactSettings {
         sampled_fast_path: fast,
@@ -167,10 +180,9 @@ fn run(sys: &Sampled, x0: [f64; 3], fast: bool, t_end: f64) -> (Log, Stats) {
     let mut model = sys.clone();
     let mut x = [x0[0], x0[1], x0[2], 0.0];
     let mut mode = (false, 0.0, 1);
-    let mut log = Log::default();
-    sim.run_affine(&mut model, 0.0, &mut x, &mut mode, t_end, &mut log)
+    sim.run_affine(&mut model, 0.0, &mut x, &mut mode, t_end, obs)
         .expect("runs");
-    (log, sim.stats())
+    sim.stats()
 }
 
 /// A row `c` with `c . z(t*) = depth` and `c . z'(t*) = 0` at `t* = t_k + frac H` after the
@@ -337,14 +349,8 @@ proptest! {
     ) {
         let sys = Sampled { a, b, r, k, rows: vec![relay] };
         for fast in [true, false] {
-            let mut sim = Simulator::new(SolverConfig::default());
-            sim.set_exact_settings(ExactSettings { sampled_fast_path: fast });
-            let mut model = sys.clone();
-            let mut x = [x0[0], x0[1], x0[2], 0.0];
-            let mut mode = (false, 0.0, 1);
             let mut check = Certificates::default();
-            sim.run_affine(&mut model, 0.0, &mut x, &mut mode, 1.0, &mut check)
-                .expect("runs");
+            run_with(&sys, x0, fast, 1.0, &mut check);
             prop_assert!(check.wrong.is_empty(), "fast {}: {:?}", fast, &check.wrong[..check.wrong.len().min(5)]);
             prop_assert!(check.certified > 0, "fast {}: nothing certified ({} refused)", fast, check.refused);
         }
@@ -368,16 +374,8 @@ fn a_component_dipping_through_zero_inside_a_sample_is_not_certified() {
         };
         let x0 = [0.5 - amp * f64::cos(t_star), -amp * f64::sin(t_star), 0.3];
         for fast in [true, false] {
-            let mut sim = Simulator::new(SolverConfig::default());
-            sim.set_exact_settings(ExactSettings {
-                sampled_fast_path: fast,
-            });
-            let mut model = sys.clone();
-            let mut x = [x0[0], x0[1], x0[2], 0.0];
-            let mut mode = (false, 0.0, 1);
             let mut check = Certificates::default();
-            sim.run_affine(&mut model, 0.0, &mut x, &mut mode, 1.5, &mut check)
-                .expect("runs");
+            run_with(&sys, x0, fast, 1.5, &mut check);
             assert!(
                 check.wrong.is_empty(),
                 "A {amp}, fast {fast}: {:?}",

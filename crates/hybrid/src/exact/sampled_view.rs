@@ -71,6 +71,19 @@ pub(crate) struct SampledView<'a, M: HybridModel> {
     pub z1: &'a [f64],
 }
 
+impl<'a, M: HybridModel> SampledView<'a, M> {
+    /// The chunk as the fast path's caches see it.
+    fn chunk<'b>(&'b self, lazy: &'b Lazy<'a>) -> Chunk<'b> {
+        Chunk {
+            index: self.index,
+            phase: lazy.phase,
+            h: lazy.len,
+            z0: lazy.z_a,
+            z1: self.z1,
+        }
+    }
+}
+
 impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
     fn dim(&self) -> usize {
         self.model.dim()
@@ -119,13 +132,7 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
         if n > self.model.quadrature_start() {
             return false;
         }
-        let ch = Chunk {
-            index: self.index,
-            phase: lazy.phase,
-            h: lazy.len,
-            z0: lazy.z_a,
-            z1: self.z1,
-        };
+        let ch = self.chunk(&lazy);
         self.fast
             .borrow_mut()
             .head_uniform(&ch, (t0, t1), points, out)
@@ -141,13 +148,7 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
         if t0 != lazy.t_a || t1 != self.t1 || n > q || rate >= q || 2 * n != ends.len() {
             return false;
         }
-        let ch = Chunk {
-            index: self.index,
-            phase: lazy.phase,
-            h: lazy.len,
-            z0: lazy.z_a,
-            z1: self.z1,
-        };
+        let ch = self.chunk(&lazy);
         if !self.fast.borrow_mut().root_free(&ch, rate) {
             return false;
         }
