@@ -30,6 +30,7 @@
 mod boundary;
 mod chunk;
 mod engine;
+mod expansion_sign;
 mod isolate;
 mod lag;
 mod phase;

@@ -486,54 +486,16 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         // The leading components of z(t) are the state's (no quadrature is read).
         self.traj.z_head_at(t, out);
     }
-    /// From the expansion `p(s) = sum_k c_k s^k` of `z_i(t_a + s)` (`c_k = v_k[i]`, what
-    /// [`ContinuousExtension::eval_head`] evaluates) on `[s0, s1]` inside the chunk, of width
-    /// `w`, with ends `p0`, `p1` of one sign: `|p'| <= D = sum_k k |c_k| s1^(k-1)`, so
-    /// `|p| >= (|p0| + |p1| - D w) / 2`; and `|p''| <= P2 = sum_k k (k-1) |c_k| s1^(k-2)`, so
-    /// `|p|` stays within `P2 w^2 / 8` of the chord through the ends. Where either lower bound
-    /// stays positive after a rounding allowance (`2^-40` of the expansion's magnitude, with
-    /// the tail's bounds on top), `p` has no zero there. The ends are `eval_head`'s.
+    /// Where [`super::expansion_sign::keeps_sign`] shows that the expansion's component has
+    /// no zero on the step; the ends are `eval_head`'s.
     fn head_ends_if_root_free(&self, t0: f64, t1: f64, rate: usize, ends: &mut [f64]) -> bool {
-        /// Rounding allowance relative to the expansion's magnitude (2^-40).
-        const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
         let tr = self.traj;
         let n = ends.len() / 2;
         let q = self.model.quadrature_start();
-        let (s0, s1) = (t0 - tr.t_a, t1 - tr.t_a);
-        // (The chunk's end `t_a + len` less `t_a` may exceed `len` by rounding.)
-        let inside = s0 >= 0.0 && s1 > s0 && s1 <= tr.len * (1.0 + 1e-12);
-        if n > q || rate >= q || 2 * n != ends.len() || !inside {
+        if n > q || rate >= q || 2 * n != ends.len() {
             return false;
         }
-        let nz = tr.nz;
-        // `pow` is s1^(k-1), `below` s1^(k-2).
-        let (mut d, mut p2, mut pow, mut below) = (0.0, 0.0, 1.0, 0.0);
-        for k in 1..=tr.degree {
-            let c = tr.v[k * nz + rate].abs();
-            d += k as f64 * c * pow;
-            p2 += (k * (k - 1)) as f64 * c * below;
-            below = pow;
-            pow *= s1;
-        }
-        d += tr.tail_der;
-        // Component `rate` at both ends (Horner, as `z_head_at` sums it).
-        let at = |s: f64| {
-            (0..tr.degree)
-                .rev()
-                .fold(tr.v[tr.degree * nz + rate], |o, k| {
-                    o * s + tr.v[k * nz + rate]
-                })
-        };
-        let (g0, g1) = (at(s0), at(s1));
-        if g0 == 0.0 || g1 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || !g0.is_finite() || !g1.is_finite()
-        {
-            return false;
-        }
-        let allowance = tr.tail_val + ALLOWANCE * tr.magnitude;
-        let w = s1 - s0;
-        let first = g0.abs() + g1.abs() - 2.0 * allowance > d * w;
-        let second = g0.abs().min(g1.abs()) - allowance > p2 * w * w / 8.0;
-        if !(first || second) {
+        if !super::expansion_sign::keeps_sign(tr, rate, t0 - tr.t_a, t1 - tr.t_a) {
             return false;
         }
         let (a, b) = ends.split_at_mut(n);
