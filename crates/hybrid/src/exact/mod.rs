@@ -30,6 +30,7 @@
 mod boundary;
 mod chunk;
 mod engine;
+mod expansion_sign;
 mod forms;
 mod isolate;
 mod lag;

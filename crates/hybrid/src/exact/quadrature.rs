@@ -314,6 +314,23 @@ impl<M: HybridModel> ContinuousExtension for ExactView<'_, M> {
         // The leading components of z(t) are the state's (no quadrature is read).
         self.traj.z_head_at(t, out);
     }
+    /// Where [`super::expansion_sign::keeps_sign`] shows that the expansion's component has
+    /// no zero on the step; the ends are `eval_head`'s.
+    fn head_ends_if_root_free(&self, t0: f64, t1: f64, rate: usize, ends: &mut [f64]) -> bool {
+        let tr = self.traj;
+        let n = ends.len() / 2;
+        let q = self.model.quadrature_start();
+        if n > q || rate >= q || 2 * n != ends.len() {
+            return false;
+        }
+        if !super::expansion_sign::keeps_sign(tr, rate, t0 - tr.t_a, t1 - tr.t_a) {
+            return false;
+        }
+        let (a, b) = ends.split_at_mut(n);
+        tr.z_head_at(t0, a);
+        tr.z_head_at(t1, b);
+        true
+    }
 }
 
 #[cfg(test)]

@@ -71,6 +71,19 @@ pub(crate) struct SampledView<'a, M: HybridModel> {
     pub z1: &'a [f64],
 }
 
+impl<'a, M: HybridModel> SampledView<'a, M> {
+    /// The chunk as the fast path's caches see it.
+    fn chunk<'b>(&'b self, lazy: &'b Lazy<'a>) -> Chunk<'b> {
+        Chunk {
+            index: self.index,
+            phase: lazy.phase,
+            h: lazy.len,
+            z0: lazy.z_a,
+            z1: self.z1,
+        }
+    }
+}
+
 impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
     fn dim(&self) -> usize {
         self.model.dim()
@@ -119,16 +132,29 @@ impl<M: HybridModel> ContinuousExtension for SampledView<'_, M> {
         if n > self.model.quadrature_start() {
             return false;
         }
-        let ch = Chunk {
-            index: self.index,
-            phase: lazy.phase,
-            h: lazy.len,
-            z0: lazy.z_a,
-            z1: self.z1,
-        };
+        let ch = self.chunk(&lazy);
         self.fast
             .borrow_mut()
             .head_uniform(&ch, (t0, t1), points, out)
+    }
+
+    /// On the whole chunk only: the fast path's certificate of the component (one dot product
+    /// with a cached row), the ends `z(t_a)` and the propagated `z(t1)` (what
+    /// [`ContinuousExtension::eval_head_uniform`] gives there too).
+    fn head_ends_if_root_free(&self, t0: f64, t1: f64, rate: usize, ends: &mut [f64]) -> bool {
+        let lazy = self.lazy.borrow();
+        let n = ends.len() / 2;
+        let q = self.model.quadrature_start();
+        if t0 != lazy.t_a || t1 != self.t1 || n > q || rate >= q || 2 * n != ends.len() {
+            return false;
+        }
+        let ch = self.chunk(&lazy);
+        if !self.fast.borrow_mut().root_free(&ch, rate) {
+            return false;
+        }
+        ends[..n].copy_from_slice(&lazy.z_a[..n]);
+        ends[n..].copy_from_slice(&self.z1[..n]);
+        true
     }
 }
 
