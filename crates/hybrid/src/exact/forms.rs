@@ -250,7 +250,7 @@ mod tests {
     #[test]
     fn product_keeps_exactly_the_pairs_above_the_cutoff() {
         let falling: Vec<f64> = (0..24)
-            .map(|k| 3.0f64.powi(k) / (1..=k).product::<i32>().max(1) as f64)
+            .map(|k| 3.0f64.powi(k) / (1..=k).map(f64::from).product::<f64>())
             .collect();
         let alternating: Vec<f64> = falling
             .iter()
