@@ -11,12 +11,12 @@
 
 mod common;
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use oosim_hybrid::{
     AffineModel, GuardRows, HybridModel, Observer, QuadratureTerm, Simulator, StepView,
 };
-use oosim_scenario::assemble::{ClosedLoop, LoopMode};
+use oosim_scenario::assemble::{ClosedLoop, ContactState, LoopMode};
 use oosim_scenario::config::{ControllerConfig, ThrustLaw};
 use oosim_scenario::Scenario;
 
@@ -50,7 +50,28 @@ struct Checker {
     /// engine reuses it), and how often that storage had a different number of terms.
     reused: Vec<QuadratureTerm>,
     reuse_resized: usize,
+    /// The matrix keys met in each discrete state the physics reads ([`Physics`]), and the
+    /// phase keys met with each state and integrand branches: one key each, or the keys
+    /// split phases that have the same matrix, rows and terms.
+    matrix_keys_of: HashMap<Physics, HashSet<u128>>,
+    phase_keys_of: HashMap<(Physics, [bool; 4]), HashSet<u128>>,
+    /// Points where flipping both signs of a manipulator's power was checked.
+    flips_checked: usize,
 }
+
+/// What the closed loop's matrix and guard rows read from a mode, written from its fields:
+/// the valves' firing states, their commanded states where the valves have guards
+/// (continuous control: the threshold), whether commands are held, the saturation branches,
+/// the contact states and push branches, and the reference piece (its end corner).
+type Physics = (
+    [bool; 2],
+    Option<[bool; 2]>,
+    bool,
+    [i8; 2],
+    [ContactState; 2],
+    [bool; 2],
+    u64,
+);
 
 type Phase = (
     Vec<f64>,
@@ -191,6 +212,45 @@ impl Checker {
                 self.phases.insert(key, phase);
             }
         }
+        let physics: Physics = (
+            mode.thrusters.each_ref().map(|v| v.is_firing()),
+            (m.sample_period() == 0.0)
+                .then(|| mode.thrusters.each_ref().map(|v| v.is_commanded_on())),
+            mode.held.is_some(),
+            mode.saturation,
+            mode.contact,
+            mode.pressing,
+            mode.segment_end.to_bits(),
+        );
+        let branches = [
+            mode.velocity_positive[0],
+            mode.velocity_positive[1],
+            mode.power_positive(0),
+            mode.power_positive(1),
+        ];
+        self.matrix_keys_of.entry(physics).or_default().insert(mkey);
+        let keys = self.phase_keys_of.entry((physics, branches)).or_default();
+        keys.insert(key);
+        // Both signs of a manipulator's power flipped: the same power branch, so the same
+        // phase key, and the numeric flow integrates the same (the terms read the signs only
+        // through the branch).
+        for k in 0..2 {
+            let mut flipped = mode.clone();
+            flipped.force_positive[k] = !mode.force_positive[k];
+            flipped.relative_velocity_positive[k] = !mode.relative_velocity_positive[k];
+            assert_eq!(
+                m.phase_key(t, &flipped),
+                Some(key),
+                "t={t}: flipping both signs of power {k} changes the phase key"
+            );
+            let mut df = vec![0.0; m.dim()];
+            m.flow(t, x, &flipped, &mut df);
+            assert_eq!(
+                df, dx,
+                "t={t}: flipping both signs of power {k} changes the flow"
+            );
+            self.flips_checked += 1;
+        }
         if m.sample_period() > 0.0 {
             let key = (
                 mode.thrusters[0].is_firing(),
@@ -267,6 +327,17 @@ fn run(s: &Scenario, label: &str, proportional: bool) -> Checker {
     assert!(c.checked > 20, "{label}: only {} points", c.checked);
     assert!(c.failures.is_empty(), "{label}: {:#?}", c.failures);
     assert!(c.phase_repeats > 0, "{label}: no phase key seen twice");
+    assert!(c.flips_checked > 0, "{label}: no power flip checked");
+    for (physics, keys) in &c.matrix_keys_of {
+        assert_eq!(
+            keys.len(),
+            1,
+            "{label}: {physics:?} has matrix keys {keys:x?}"
+        );
+    }
+    for (state, keys) in &c.phase_keys_of {
+        assert_eq!(keys.len(), 1, "{label}: {state:?} has phase keys {keys:x?}");
+    }
     assert_eq!(
         c.terms_checked > 0,
         !proportional,

@@ -232,20 +232,19 @@ impl AffineModel for ClosedLoop {
         }
     }
 
-    /// The valves (firing, commanded: the threshold), the saturation branches, the arms'
-    /// contact states and push branches, the integrands' branches, whether commands are held,
-    /// and the reference piece (by its end
-    /// corner): everything `M`, the guard rows and the integrand terms read from the mode
-    /// (the held values themselves are states of `z`).
+    /// The matrix key and the integrands' branches: everything `M`, the guard rows and the
+    /// integrand terms read from the mode (the held values themselves are states of `z`).
     fn phase_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
-        Some(mode_key(mode, true))
+        Some(self.matrix_bits(mode) | integrand_bits(mode))
     }
 
-    /// The phase key without the integrands' branches (signs of the manipulator forces, the
-    /// relative and the absolute velocities): they choose what the quadratures integrate,
-    /// not `M` or the guard rows.
+    /// What `M` and the guard rows read from the mode: the valves' firing states, their
+    /// commanded states where valve guards exist (continuous control: the threshold), the
+    /// saturation branches, the arms' contact states and push branches, whether commands are
+    /// held, and the reference piece (by its end corner). Not the integrands' branches: they
+    /// choose what the quadratures integrate, not how the state moves.
     fn matrix_key(&self, _t: f64, mode: &LoopMode) -> Option<u128> {
-        Some(mode_key(mode, false))
+        Some(self.matrix_bits(mode))
     }
 
     fn quadrature_terms(&self, t: f64, mode: &LoopMode, out: &mut Vec<QuadratureTerm>) -> bool {
@@ -283,38 +282,56 @@ impl AffineModel for ClosedLoop {
     }
 }
 
-/// The key of [`AffineModel::phase_key`] (with the integrands' branches) or of
-/// [`AffineModel::matrix_key`] (without them).
-fn mode_key(mode: &LoopMode, integrands: bool) -> u128 {
+impl ClosedLoop {
+    /// The key of [`AffineModel::matrix_key`] (bits 0..4 the valves, 16.. the saturation
+    /// branches, 20.. the contacts, 64.. the reference piece's end corner).
+    #[inline]
+    fn matrix_bits(&self, mode: &LoopMode) -> u128 {
+        // A valve's commanded state sets only its guard's threshold: sampled control has no
+        // valve guards, so there it is left out.
+        let guarded = self.sample_period == 0.0;
+        let flags = [
+            mode.thrusters[0].is_firing(),
+            mode.thrusters[1].is_firing(),
+            guarded && mode.thrusters[0].is_commanded_on(),
+            guarded && mode.thrusters[1].is_commanded_on(),
+            mode.held.is_some(),
+        ];
+        let mut bits = flags
+            .iter()
+            .enumerate()
+            .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
+        for (k, &s) in mode.saturation.iter().enumerate() {
+            bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
+        }
+        // Contacts change the arms' forces and the locked robots' accelerations, so `M`.
+        for (k, (&c, &pressing)) in mode.contact.iter().zip(&mode.pressing).enumerate() {
+            let state: u64 = match c {
+                ContactState::Stroke => 0,
+                ContactState::LockedZero => 1,
+                ContactState::LockedReach => 2,
+                ContactState::Open => 3,
+            };
+            bits |= (state | u64::from(pressing) << 2) << (20 + 3 * k);
+        }
+        (u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits)
+    }
+}
+
+/// The integrands' branches as bits 8..12 of [`AffineModel::phase_key`]: the `|v|` branch
+/// under each thruster and whether each manipulator's power is counted in `max(P, 0)`. The
+/// terms read the force and relative-velocity signs only through the latter (both factors of
+/// `P_k` of one sign), so phases that differ only in both signs have the same terms.
+#[inline]
+fn integrand_bits(mode: &LoopMode) -> u128 {
     let flags = [
-        mode.thrusters[0].is_firing(),
-        mode.thrusters[1].is_firing(),
-        mode.thrusters[0].is_commanded_on(),
-        mode.thrusters[1].is_commanded_on(),
-        integrands && mode.force_positive[0],
-        integrands && mode.force_positive[1],
-        integrands && mode.relative_velocity_positive[0],
-        integrands && mode.relative_velocity_positive[1],
-        integrands && mode.velocity_positive[0],
-        integrands && mode.velocity_positive[1],
-        mode.held.is_some(),
+        mode.velocity_positive[0],
+        mode.velocity_positive[1],
+        mode.power_positive(0),
+        mode.power_positive(1),
     ];
-    let mut bits = flags
+    flags
         .iter()
         .enumerate()
-        .fold(0u64, |b, (i, &f)| b | (u64::from(f) << i));
-    for (k, &s) in mode.saturation.iter().enumerate() {
-        bits |= u64::from((s + 1) as u8 & 3) << (16 + 2 * k);
-    }
-    // Contacts change the arms' forces and the locked robots' accelerations, so `M`.
-    for (k, (&c, &pressing)) in mode.contact.iter().zip(&mode.pressing).enumerate() {
-        let state: u64 = match c {
-            ContactState::Stroke => 0,
-            ContactState::LockedZero => 1,
-            ContactState::LockedReach => 2,
-            ContactState::Open => 3,
-        };
-        bits |= (state | u64::from(pressing) << 2) << (20 + 3 * k);
-    }
-    (u128::from(mode.segment_end.to_bits()) << 64) | u128::from(bits)
+        .fold(0u128, |b, (i, &f)| b | (u128::from(f) << (8 + i)))
 }
