@@ -116,6 +116,14 @@ pub trait AffineModel: HybridModel {
         None
     }
 
+    /// [`AffineModel::phase_key`] with [`AffineModel::matrix_key`], in one call (the engine
+    /// asks for both at every segment start): override it where the two share their work.
+    /// Must return what the two give.
+    fn phase_keys(&self, t: f64, mode: &Self::Mode) -> Option<(u128, Option<u128>)> {
+        self.phase_key(t, mode)
+            .map(|key| (key, self.matrix_key(t, mode)))
+    }
+
     /// The quadratures' integrands in `mode` (valid on the same span as
     /// [`AffineModel::flow_matrix`]) as sums of products of two affine forms of `z`, into
     /// `out` (cleared first): then the engine integrates them in closed form along the

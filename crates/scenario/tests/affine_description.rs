@@ -228,6 +228,11 @@ impl Checker {
             mode.power_positive(0),
             mode.power_positive(1),
         ];
+        assert_eq!(
+            m.phase_keys(t, mode),
+            Some((key, Some(mkey))),
+            "t={t}: the two keys in one call differ from each alone"
+        );
         self.matrix_keys_of.entry(physics).or_default().insert(mkey);
         let keys = self.phase_keys_of.entry((physics, branches)).or_default();
         keys.insert(key);

@@ -316,11 +316,10 @@ impl PhaseCache {
         mode: &M::Mode,
         scratch: &mut Vec<QuadratureTerm>,
     ) -> usize {
-        let Some(key) = model.phase_key(t, mode) else {
+        let Some((key, matrix)) = model.phase_keys(t, mode) else {
             self.list[0] = Phase::read(model, t, mode, scratch);
             return 0;
         };
-        let matrix = model.matrix_key(t, mode);
         if let Some((k, mk, i)) = self.last {
             if k == key && mk == matrix {
                 return i;

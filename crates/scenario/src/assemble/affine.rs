@@ -247,6 +247,12 @@ impl AffineModel for ClosedLoop {
         Some(self.matrix_bits(mode))
     }
 
+    /// Both keys from one reading of the matrix side.
+    fn phase_keys(&self, _t: f64, mode: &LoopMode) -> Option<(u128, Option<u128>)> {
+        let matrix = self.matrix_bits(mode);
+        Some((matrix | integrand_bits(mode), Some(matrix)))
+    }
+
     fn quadrature_terms(&self, t: f64, mode: &LoopMode, out: &mut Vec<QuadratureTerm>) -> bool {
         let Some(terms) = self.integrand_rows(t, mode) else {
             return false;
