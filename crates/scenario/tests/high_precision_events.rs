@@ -96,11 +96,13 @@ fn dp5_switchings_agree_with_the_double_double_replay() {
     }
 }
 
-/// The exact engine on every paper scenario. Measured: 2.1e-12 s on the sine (1.2e-11 s
-/// before the engine applied each jump at its guard's root instead of at the float after it,
-/// `exact/lag.rs` in `oosim-hybrid`), 8.6e-12 s on the trapezoid, 3.4e-12 s on the PD limit
-/// cycle (whose switchings are ill-conditioned: in the replay itself a body mass 2 ulps
-/// heavier moves them by up to 9e-12 s, at 64 s), 1.7e-13 s on the PD trapezoid.
+/// The exact engine on every paper scenario. Measured (2026-12-22): 1.65e-12 s on the sine
+/// (1.2e-11 s before the engine applied each jump at its guard's root instead of at the float
+/// after it, `exact/lag.rs` in `oosim-hybrid`), 8.23e-12 s on the trapezoid (it moves with
+/// rounding in the state path: between 3e-12 s and 2e-11 s for other chunk lengths),
+/// 4.18e-12 s on the PD limit cycle (whose switchings are ill-conditioned: in the replay itself
+/// a body mass 2 ulps heavier moves them by up to 9e-12 s, at 64 s), 1.74e-13 s on the PD
+/// trapezoid.
 #[test]
 fn exact_engine_switchings_agree_with_the_double_double_replay_to_1e_11_s() {
     for path in PAPER {
