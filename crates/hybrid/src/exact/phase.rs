@@ -232,10 +232,11 @@ impl Phase {
 /// [`AffineModel::matrix_key`] (the same `M` and guard rows, other integrands) share the
 /// matrix side: a new one copies `M` and its norms from a sibling instead of reading them, and
 /// the guard rows read so far move to whichever of them is selected (`holder`), so each is
-/// read once per matrix. The exponentials stay with each phase: shared, a chunk length met
-/// once by each of two siblings gets a cached exponential where each sibling evaluated it on
-/// the chunk's expansion, which is the more accurate of the two (the paper trapezoid's
-/// switchings moved from 2.5e-12 s to 8.2e-12 s from the double-double replay).
+/// read once per matrix. The exponentials are not kept here: `ExpmCache` (propagator.rs)
+/// shares them per matrix, so a chunk length met once by each of two siblings gets a cached
+/// exponential where each sibling alone would have evaluated it on the chunk's expansion, the
+/// more accurate of the two (sharing moved the paper trapezoid's switchings from 2.5e-12 s to
+/// 8.2e-12 s from the double-double replay: rounding, within the 1e-11 s bound).
 #[derive(Debug, Clone)]
 pub(crate) struct PhaseCache {
     pub list: Vec<Phase>,
