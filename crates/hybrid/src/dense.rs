@@ -5,6 +5,8 @@
 //! matches the step's endpoints and their derivatives. It costs no extra right-hand-side
 //! evaluation: `r1..r5` are combinations of the seven stages the step computed anyway.
 
+use crate::chord::{chord_margin, same_strict_sign, ROUNDING_ALLOWANCE};
+
 /// A segment's continuous extension, whatever propagated it: the DP5 interpolant
 /// ([`DenseOutput`]) or the exact solution of an affine segment.
 pub trait ContinuousExtension {
@@ -186,12 +188,9 @@ impl DenseOutput {
     /// [`DenseOutput::root_free`] with the component's values `p0`, `p1` at `t0`, `t1`
     /// already evaluated.
     fn root_free_with(&self, t0: f64, t1: f64, i: usize, p0: f64, p1: f64) -> bool {
-        /// Rounding allowance relative to the size of the coefficients (2^-40).
-        const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
         let (th0, th1) = (self.theta(t0), self.theta(t1));
         let inside = self.h > 0.0 && th0 >= 0.0 && th1 > th0 && th1 <= 1.0;
-        let one_sign = p0 != 0.0 && p1 != 0.0 && (p0 < 0.0) == (p1 < 0.0);
-        if !(inside && one_sign && p0.is_finite() && p1.is_finite()) {
+        if !(inside && same_strict_sign(p0, p1)) {
             return false;
         }
         let n = self.dim;
@@ -200,7 +199,7 @@ impl DenseOutput {
         let p2 = 2.0 * a2.abs() + 6.0 * a3.abs() + 12.0 * a4.abs();
         let w = th1 - th0;
         let size: f64 = r.iter().map(|c| c.abs()).sum();
-        p0.abs().min(p1.abs()) - p2 * w * w / 8.0 - ALLOWANCE * size > 0.0
+        chord_margin(p0, p1, p2, w, ROUNDING_ALLOWANCE * size) > 0.0
     }
 
     /// One interpolated component at time `t` (s).

@@ -46,6 +46,7 @@
 #![warn(missing_docs)]
 
 pub mod affine;
+mod chord;
 pub mod config;
 pub mod dense;
 pub mod dopri;

@@ -4,9 +4,7 @@
 //! a sign change of that component where it does).
 
 use super::propagator::Taylor;
-
-/// Rounding allowance relative to the expansion's magnitude (2^-40).
-const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
+use crate::chord::{same_strict_sign, ROUNDING_ALLOWANCE};
 
 /// Whether component `i` of the expansion `tr`, `p(s) = sum_k c_k s^k` (`c_k = v_k[i]`, what
 /// the view's `eval_head` evaluates; `s` in seconds from the chunk's start), has no zero on
@@ -40,10 +38,10 @@ pub(super) fn keeps_sign(tr: &Taylor, i: usize, s0: f64, s1: f64) -> bool {
             .fold(tr.v[tr.degree * nz + i], |o, k| o * s + tr.v[k * nz + i])
     };
     let (g0, g1) = (at(s0), at(s1));
-    if g0 == 0.0 || g1 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || !g0.is_finite() || !g1.is_finite() {
+    if !same_strict_sign(g0, g1) {
         return false;
     }
-    let allowance = tr.tail_val + ALLOWANCE * tr.magnitude;
+    let allowance = tr.tail_val + ROUNDING_ALLOWANCE * tr.magnitude;
     let w = s1 - s0;
     let first = g0.abs() + g1.abs() - 2.0 * allowance > d * w;
     let second = g0.abs().min(g1.abs()) - allowance > p2 * w * w / 8.0;

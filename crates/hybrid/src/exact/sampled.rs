@@ -42,15 +42,37 @@ use super::sampled_plan::{GuardStack, QuadPlan};
 use super::sampled_rows::{
     dense_of, dot, node_rows, norm1, NodeRows, GL_ERROR, GL_W, GL_X, NODES, TARGET,
 };
+use crate::chord::{chord_margin, ROUNDING_ALLOWANCE};
 
 // The leading components at uniform times, and the observers' monotonicity certificate.
 #[path = "sampled_head.rs"]
 mod head;
 
+/// `Z = exp(|M|_inf h) |z(t_a)|_inf`, a bound on `|z|_inf` over the chunk (`growth` is
+/// `exp(|M|_inf h)` of the chunk's length entry; the units of `z`).
+#[inline]
+fn state_bound(growth: f64, z0: &[f64]) -> f64 {
+    growth * z0.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
+/// The certificate's lower bound on `|g|` over a chunk of length `h` (s) for a guard factor
+/// `g = c . z` with ends `(g0, g1)`, `c M^2 z(t_a)` = `curvature` and norms `(|c|_1,
+/// |c M^3|_1)` (the module's doc: `G2 = |c M^2 z(t_a)| + h |c M^3|_1 Z`, allowance
+/// `2^-40 |c|_1 Z`), for ends of one strict sign (the caller's test). The units of `g`.
+#[inline]
+fn factor_margin(
+    (g0, g1): (f64, f64),
+    curvature: f64,
+    (c_norm, cm3_norm): (f64, f64),
+    h: f64,
+    z_big: f64,
+) -> f64 {
+    let g2 = curvature.abs() + h * cm3_norm * z_big;
+    chord_margin(g0, g1, g2, h, ROUNDING_ALLOWANCE * c_norm * z_big)
+}
+
 /// Largest `|M|_inf h` of a chunk on the fast path.
 const MAX_NORM_LENGTH: f64 = 0.32;
-/// Rounding allowance of the certificate, relative to `|c|_1 Z` (2^-40).
-const ALLOWANCE: f64 = 9.094_947_017_729_282e-13;
 /// Low mantissa bits of a chunk length dropped in the key of its rows.
 const KEY_DROPPED_BITS: u32 = 24;
 /// Every length sharing a key is below `h_key` times this (`1 + 2^-28` and a margin).
@@ -363,7 +385,7 @@ impl Fast {
         let p = md.length(ch.h);
         let growth = md.lengths[p].growth;
         let fp = &mut self.phases[ch.index];
-        let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let z_big = state_bound(growth, ch.z0);
         let h = ch.h;
         for (j, (i, rows)) in slots.enumerate() {
             let st = &mut fp.stack;
@@ -381,8 +403,8 @@ impl Fast {
                 if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || g1 == 0.0 {
                     return false;
                 }
-                let g2 = st.curvature(f, ch.z0).abs() + h * f.cm3_norm * z_big;
-                let lo = g0.abs().min(g1.abs()) - g2 * h * h / 8.0 - ALLOWANCE * f.c_norm * z_big;
+                let curvature = st.curvature(f, ch.z0);
+                let lo = factor_margin((g0, g1), curvature, (f.c_norm, f.cm3_norm), h, z_big);
                 if lo.is_nan() || lo <= 0.0 {
                     return false;
                 }

@@ -10,7 +10,8 @@
 //! guards' rounding allowance), `g` keeps its sign over the whole chunk.
 
 use super::super::sampled_rows::{node_rows, NodeRows};
-use super::{Chunk, Fast, MatrixData, ALLOWANCE, KEY_SPREAD};
+use super::{factor_margin, state_bound, Chunk, Fast, MatrixData, KEY_SPREAD};
+use crate::chord::same_strict_sign;
 
 /// The leading `n` components of `z` at the `points` interior times `s_k = h_key k /
 /// (points + 1)` of a chunk: the rows `e_c expm(M s_k)` and `e_c M expm(M s_k)` (the
@@ -104,8 +105,7 @@ impl Fast {
             return false;
         }
         let (g0, g1) = (ch.z0[i], ch.z1[i]);
-        if g0 == 0.0 || g1 == 0.0 || (g0 < 0.0) != (g1 < 0.0) || !g0.is_finite() || !g1.is_finite()
-        {
+        if !same_strict_sign(g0, g1) {
             return false;
         }
         let k = self.entry(ch);
@@ -118,9 +118,8 @@ impl Fast {
             None => md.cert(&unit.to_vec()),
         };
         let f = &md.certs[c];
-        let z_big = growth * ch.z0.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let g2 = super::dot(&f.cm2, ch.z0).abs() + h * f.cm3_norm * z_big;
-        let lo = g0.abs().min(g1.abs()) - g2 * h * h / 8.0 - ALLOWANCE * f.c_norm * z_big;
-        lo > 0.0
+        let curvature = super::dot(&f.cm2, ch.z0);
+        let z_big = state_bound(growth, ch.z0);
+        factor_margin((g0, g1), curvature, (f.c_norm, f.cm3_norm), h, z_big) > 0.0
     }
 }
