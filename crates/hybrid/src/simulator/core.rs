@@ -85,6 +85,16 @@ pub(crate) fn phase_rhs<M: HybridModel>(
     }
 }
 
+/// Where an event record's mode before the event is ([`Core::emit`]).
+enum ModeBefore<'m, Mode> {
+    /// A copy the caller made.
+    Given(&'m Mode),
+    /// The copy in the spare storage ([`Core::snapshot_spare`]).
+    Spare,
+    /// The current mode (an event that leaves it as it is).
+    Current,
+}
+
 impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
     pub fn new(
         cfg: &'a SolverConfig,
@@ -192,6 +202,20 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
     /// Reports an event: the state before is `self.before` (callers set it), the mode before
     /// is `mode_before`, the sides after are `x_after` and the current mode.
     pub fn report(&mut self, t: f64, kind: EventKind, x_after: &[f64], mode_before: &M::Mode) {
+        self.emit(t, kind, x_after, ModeBefore::Given(mode_before));
+    }
+
+    /// Hands the observer one event record; the state before is `self.before`, the sides
+    /// after are `x_after` and the current mode.
+    fn emit(&mut self, t: f64, kind: EventKind, x_after: &[f64], before: ModeBefore<'_, M::Mode>) {
+        let mode_before = match before {
+            ModeBefore::Given(m) => m,
+            ModeBefore::Spare => self
+                .spare_mode
+                .as_ref()
+                .expect("snapshot_spare made the copy"),
+            ModeBefore::Current => &*self.mode,
+        };
         let record = EventRecord {
             t,
             kind,
@@ -234,34 +258,13 @@ impl<'a, M: HybridModel, O: Observer<M>> Core<'a, M, O> {
     /// [`Core::report`] with the mode before the event in the spare storage
     /// ([`Core::snapshot_spare`]).
     pub fn report_spare(&mut self, t: f64, kind: EventKind, x_after: &[f64]) {
-        let record = EventRecord {
-            t,
-            kind,
-            x_before: &self.before,
-            x_after,
-            mode_before: self
-                .spare_mode
-                .as_ref()
-                .expect("snapshot_spare made the copy"),
-            mode_after: &*self.mode,
-            model: &*self.model,
-        };
-        self.obs.on_event(&record);
+        self.emit(t, kind, x_after, ModeBefore::Spare);
     }
 
     /// Reports an event that leaves the mode as it is (the current mode on both sides; no
     /// copy of it is made).
     pub fn report_in_mode(&mut self, t: f64, kind: EventKind, x_after: &[f64]) {
-        let record = EventRecord {
-            t,
-            kind,
-            x_before: &self.before,
-            x_after,
-            mode_before: &*self.mode,
-            mode_after: &*self.mode,
-            model: &*self.model,
-        };
-        self.obs.on_event(&record);
+        self.emit(t, kind, x_after, ModeBefore::Current);
     }
 
     /// Ends the run successfully at `(t, x)`.
